@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(gantry_reflectance VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Executables land in build/bin (the command-line contract).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GANTRY_WERROR "Treat warnings as errors" ON)
+option(GANTRY_AVX2 "Use AVX2/FMA (x86-64-v3) when the build machine has them" ON)
+
+add_compile_options(-Wall -Wextra)
+if(GANTRY_WERROR)
+  add_compile_options(-Werror)
+endif()
+# x86-64-v3 rather than -march=native: GCC 12 gives false -Warray-bounds with Eigen's AVX-512 code,
+# and v3 binaries run on any AVX2 machine. Only enabled when this CPU has AVX2 and FMA.
+if(GANTRY_AVX2 AND EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo GANTRY_CPUINFO)
+  if(GANTRY_CPUINFO MATCHES " avx2 " AND GANTRY_CPUINFO MATCHES " fma ")
+    add_compile_options(-march=x86-64-v3)
+  endif()
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+# Where tests and benchmarks find the measured data (never copied into the repository).
+set(GANTRY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "The shared measured data")
+
+add_subdirectory(core)
+add_subdirectory(tools)
+add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,46 @@
+// Decode time per material onto the MERL grid, one core.
+//   build/bin/bench_decode [FILE.json|FILE.binary ...]   (default: every ../shared/data/nbrdf/merl material)
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "brdf/analytic/generator.h"
+#include "brdf/material_source.h"
+#include "brdf/merl_grid.h"
+
+namespace {
+
+double time_decode(const brdf::Material& m, std::vector<float>& out) {
+  const auto& cells = brdf::merl::horizon_valid_cells();
+  const auto t0 = std::chrono::steady_clock::now();
+  m.decode(cells, out.data());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void report(const char* what, std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  std::printf("%-28s n=%3zu  median %.3f s  min %.3f s  max %.3f s\n", what, t.size(), t[t.size() / 2], t.front(),
+              t.back());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  omp_set_num_threads(1);
+  std::vector<std::filesystem::path> paths;
+  for (int i = 1; i < argc; ++i) paths.emplace_back(argv[i]);
+  if (paths.empty()) paths.emplace_back(GANTRY_SHARED_DATA_DIR "/nbrdf/merl");
+  const auto materials = brdf::open_materials(paths);
+  std::vector<float> out(3 * brdf::merl::horizon_valid_cells().size());
+  time_decode(*materials.front(), out);  // first call builds the shared input table
+  std::vector<double> t;
+  for (const auto& m : materials) t.push_back(time_decode(*m, out));
+  report("measured (files given)", t);
+  t.clear();
+  for (const auto& m : brdf::analytic::generate_materials(21, 1)) t.push_back(time_decode(m, out));
+  report("built-in analytic", t);
+  std::printf("cells decoded per material: %zu (horizon-valid of 1458000)\n", brdf::merl::horizon_valid_cells().size());
+}

@@ -1,0 +1,97 @@
+#pragma once
+// The model file: a versioned little-endian binary with a fixed 512-byte header, then 64-byte aligned
+// sections, memory-mapped read-only on load (milliseconds, whatever its size):
+//   header   magic "GNTRYPCA", version, grid dims, observations m, components k, cells p, eps, cos clip,
+//            section table, payload checksum (Checksum64 over every section), header checksum
+//   meta     JSON: role, source, training materials, explained variance, held-out projection errors,
+//            soft/specular rule and each material's peak ratio
+//   cells    p x uint32  MERL linear index of each model row, ascending
+//   rows     1,458,000 x int32  model row of each MERL cell, -1 if the model has none
+//   ref      p x float32 rho_ref (per-cell median, 1/sr)
+//   cw       p x float32 cosine weight (eq. 2)
+//   mean     p x float32 mu (mapped)
+//   sigma    k x float64 singular values
+//   q        p x k float32, row-major: Q = V S, row = cell
+// Opening checks magic, version, header checksum, file size, section bounds and consistency; with
+// Verify::full also the payload checksum. Any failure is an InputError naming the file and the problem.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "brdf/mapping.h"
+#include "brdf/material_split.h"
+#include "brdf/pca.h"
+#include "brdf/training.h"
+
+namespace brdf {
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+
+struct ModelInfo {
+  std::string role;    // "all", "soft", "specular"
+  std::string source;  // how the training set was made
+  std::vector<std::string> materials;
+  std::vector<double> peak_ratio;
+  SoftSpecularRule split_rule;
+  std::vector<double> explained_variance;  // sigma_i^2 / sum sigma^2
+  std::vector<HoldoutProjection> holdout;
+  double seconds_decode = 0, seconds_total = 0;
+};
+
+class Model {
+ public:
+  enum class Verify { header, full };
+
+  static Model open(const std::filesystem::path& path, Verify verify = Verify::header);
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+  ~Model();
+
+  const std::filesystem::path& path() const { return path_; }
+  const ModelInfo& info() const { return info_; }
+  const MappingParams& mapping() const { return mapping_; }
+  std::uint64_t checksum() const { return checksum_; }
+  std::string checksum_hex() const;
+  std::size_t file_bytes() const { return bytes_; }
+
+  std::size_t cell_count() const { return cells_.size(); }
+  int components() const { return static_cast<int>(sigma_.size()); }
+  int observations() const { return observations_; }
+
+  std::span<const std::uint32_t> cells() const { return cells_; }
+  std::int32_t row_of_cell(std::size_t linear) const { return rows_[linear]; }
+  std::span<const float> reference() const { return ref_; }
+  std::span<const float> cos_weight() const { return cw_; }
+  std::span<const float> mean() const { return mean_; }
+  std::span<const double> sigma() const { return sigma_; }
+  // Q, p x k row-major, a view into the mapped file.
+  Eigen::Map<const RowMatrixXf> q() const;
+  const float* q_row(std::size_t row) const { return q_ + row * sigma_.size(); }
+
+ private:
+  Model() = default;
+  void unmap();
+
+  std::filesystem::path path_;
+  void* base_ = nullptr;
+  std::size_t bytes_ = 0;
+  ModelInfo info_;
+  MappingParams mapping_;
+  std::uint64_t checksum_ = 0;
+  int observations_ = 0;
+  std::span<const std::uint32_t> cells_;
+  std::span<const std::int32_t> rows_;
+  std::span<const float> ref_, cw_, mean_;
+  std::span<const double> sigma_;
+  const float* q_ = nullptr;
+};
+
+// Writes atomically (temporary file, then rename). Returns the payload checksum.
+std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel& model);
+
+}  // namespace brdf

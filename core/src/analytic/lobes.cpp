@@ -1,0 +1,79 @@
+#include "brdf/analytic/lobes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "brdf/analytic/fresnel.h"
+
+namespace brdf::analytic {
+namespace {
+
+constexpr double kInvPi = 1.0 / std::numbers::pi;
+
+Rgb scale(const Rgb& c, double s) { return {c[0] * s, c[1] * s, c[2] * s}; }
+
+struct LobeEval {
+  const Eigen::Vector3d& wi;
+  const Eigen::Vector3d& wo;
+
+  Rgb operator()(const Lambertian& l) const { return scale(l.albedo, kInvPi); }
+
+  Rgb operator()(const OrenNayar& l) const {
+    const double s2 = l.sigma_rad * l.sigma_rad;
+    const double A = 1.0 - 0.5 * s2 / (s2 + 0.33);
+    const double B = 0.45 * s2 / (s2 + 0.09);
+    const double ti = std::acos(std::clamp(wi.z(), -1.0, 1.0)), to = std::acos(std::clamp(wo.z(), -1.0, 1.0));
+    const double ri = std::hypot(wi.x(), wi.y()), ro = std::hypot(wo.x(), wo.y());
+    const double cos_dphi = (ri > 1e-12 && ro > 1e-12) ? (wi.x() * wo.x() + wi.y() * wo.y()) / (ri * ro) : 0.0;
+    const double a = std::max(ti, to), b = std::min(ti, to);
+    return scale(l.albedo, kInvPi * (A + B * std::max(0.0, cos_dphi) * std::sin(a) * std::tan(b)));
+  }
+
+  Rgb operator()(const MicrofacetLobe& l) const {
+    const Eigen::Vector3d h = (wi + wo).normalized();
+    const double ci = wi.z(), co = wo.z();
+    const double common = ndf(l.distribution, h.z(), l.alpha) * smith_g1(l.distribution, ci, l.alpha) *
+                          smith_g1(l.distribution, co, l.alpha) / (4.0 * ci * co);
+    const Rgb F = eval_fresnel(l.fresnel, std::clamp(wi.dot(h), 0.0, 1.0));
+    return {l.tint[0] * F[0] * common, l.tint[1] * F[1] * common, l.tint[2] * F[2] * common};
+  }
+
+  Rgb operator()(const Retroreflective& l) const {
+    const double g = std::acos(std::clamp(wi.dot(wo), -1.0, 1.0));
+    return scale(l.albedo, std::exp(-g * g / (2.0 * l.width_rad * l.width_rad)));
+  }
+
+  Rgb operator()(const Sheen& l) const {
+    const Eigen::Vector3d h = (wi + wo).normalized();
+    const double sin_h = std::sqrt(std::max(0.0, 1.0 - h.z() * h.z()));
+    const double inv_r = 1.0 / l.roughness;
+    const double D = (2.0 + inv_r) * std::pow(sin_h, inv_r) / (2.0 * std::numbers::pi);
+    const double ci = wi.z(), co = wo.z();
+    return scale(l.color, D / (4.0 * (ci + co - ci * co)));
+  }
+};
+
+struct FresnelEval {
+  double cos_i;
+  Rgb operator()(const SchlickFresnel& f) const {
+    return {fresnel_schlick(f.f0[0], cos_i), fresnel_schlick(f.f0[1], cos_i), fresnel_schlick(f.f0[2], cos_i)};
+  }
+  Rgb operator()(const DielectricFresnel& f) const {
+    const double v = fresnel_dielectric(cos_i, f.eta);
+    return {v, v, v};
+  }
+  Rgb operator()(const ConductorFresnel& f) const {
+    return {fresnel_conductor(cos_i, f.eta[0]), fresnel_conductor(cos_i, f.eta[1]), fresnel_conductor(cos_i, f.eta[2])};
+  }
+};
+
+}  // namespace
+
+Rgb eval_fresnel(const Fresnel& f, double cos_i) { return std::visit(FresnelEval{cos_i}, f); }
+
+Rgb eval_lobe(const Lobe& lobe, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
+  return std::visit(LobeEval{wi, wo}, lobe);
+}
+
+}  // namespace brdf::analytic

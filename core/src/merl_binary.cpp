@@ -1,0 +1,78 @@
+#include "brdf/merl_binary.h"
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "brdf/error.h"
+
+static_assert(std::endian::native == std::endian::little, "MERL files are little-endian");
+
+namespace brdf {
+namespace {
+
+constexpr std::size_t kHeaderBytes = 3 * sizeof(std::int32_t);
+constexpr std::size_t kPayloadBytes = 3 * merl::kCells * sizeof(double);
+
+std::string channel_name(std::size_t c) { return c == 0 ? "red" : c == 1 ? "green" : "blue"; }
+
+}  // namespace
+
+MerlTable read_merl_binary(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where + ": cannot open MERL .binary file");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  in.seekg(0, std::ios::beg);
+  if (size < kHeaderBytes) throw InputError(where + ": truncated MERL file: " + std::to_string(size) +
+                                            " bytes, the header alone is 12");
+
+  std::int32_t dims[3];
+  in.read(reinterpret_cast<char*>(dims), sizeof dims);
+  if (dims[0] != merl::kThetaHBins || dims[1] != merl::kThetaDBins || dims[2] != merl::kPhiDBins)
+    throw InputError(where + ": MERL header dimensions are " + std::to_string(dims[0]) + " x " +
+                     std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + ", expected 90 x 90 x 180");
+  const std::size_t expected = kHeaderBytes + kPayloadBytes;
+  if (size < expected)
+    throw InputError(where + ": truncated MERL file: " + std::to_string(size) + " bytes, expected " +
+                     std::to_string(expected));
+  if (size > expected)
+    throw InputError(where + ": oversized MERL file: " + std::to_string(size) + " bytes, expected " +
+                     std::to_string(expected));
+
+  MerlTable t;
+  in.read(reinterpret_cast<char*>(t.raw.data()), kPayloadBytes);
+  if (!in) throw InputError(where + ": read error in MERL payload");
+  for (std::size_t n = 0; n < t.raw.size(); ++n) {
+    if (!std::isfinite(t.raw[n])) {
+      const std::size_t c = n / merl::kCells, l = n % merl::kCells;
+      const merl::Cell cell = merl::cell_of(l);
+      throw InputError(where + ": non-finite value in " + channel_name(c) + " channel at cell [" +
+                       std::to_string(cell.theta_h) + ", " + std::to_string(cell.theta_d) + ", " +
+                       std::to_string(cell.phi_d) + "] (linear " + std::to_string(l) + ")");
+    }
+  }
+  return t;
+}
+
+void write_merl_binary(const std::filesystem::path& path, const MerlTable& table) {
+  if (table.raw.size() != 3 * merl::kCells)
+    throw InputError(path.string() + ": MERL table has " + std::to_string(table.raw.size()) +
+                     " values, expected " + std::to_string(3 * merl::kCells));
+  for (std::size_t n = 0; n < table.raw.size(); ++n)
+    if (!std::isfinite(table.raw[n]))
+      throw InputError(path.string() + ": refusing to write a non-finite value at index " + std::to_string(n));
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(path.string() + ": cannot create file");
+  const std::int32_t dims[3] = {merl::kThetaHBins, merl::kThetaDBins, merl::kPhiDBins};
+  out.write(reinterpret_cast<const char*>(dims), sizeof dims);
+  out.write(reinterpret_cast<const char*>(table.raw.data()), kPayloadBytes);
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+}  // namespace brdf

@@ -1,0 +1,13 @@
+add_executable(test_core
+  main.cpp
+  test_rusinkiewicz.cpp
+  test_merl_grid.cpp
+  test_merl_binary.cpp
+  test_nbrdf.cpp
+  test_analytic.cpp
+  test_median_pca.cpp
+  test_training.cpp
+)
+target_link_libraries(test_core PRIVATE brdf_core Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(test_core PRIVATE GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
+catch_discover_tests(test_core)

@@ -1,0 +1,124 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "brdf/analytic/fresnel.h"
+#include "brdf/analytic/generator.h"
+#include "brdf/analytic/microfacet.h"
+#include "brdf/material_split.h"
+#include "brdf/rng.h"
+
+using namespace brdf::analytic;
+using Eigen::Vector3d;
+
+namespace {
+
+Vector3d dir(double theta, double phi) {
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+
+// Directional albedo at incidence theta_i: int f cos_o dw_o, midpoint rule in (theta_o, phi_o).
+brdf::Rgb albedo(const AnalyticMaterial& m, double theta_i, int n = 200) {
+  brdf::Rgb a{0, 0, 0};
+  const Vector3d wi = dir(theta_i, 0);
+  const double dt = std::numbers::pi / 2 / n, dp = 2 * std::numbers::pi / (2 * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double t = (i + 0.5) * dt;
+      const Vector3d wo = dir(t, (j + 0.5) * dp);
+      const auto f = m.eval_vectors(wi, wo);
+      for (int c = 0; c < 3; ++c) a[c] += f[c] * std::cos(t) * std::sin(t) * dt * dp;
+    }
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("Fresnel equations", "[analytic]") {
+  CHECK(fresnel_dielectric(1.0, 1.5) == Approx(0.04));                   // ((n-1)/(n+1))^2
+  CHECK(fresnel_dielectric(0.0, 1.5) == Approx(1.0));                    // grazing
+  CHECK(fresnel_dielectric(0.5, 1.0 / 1.5) == 1.0);                      // total internal reflection
+  CHECK(fresnel_schlick(0.04, 1.0) == Approx(0.04));
+  CHECK(fresnel_schlick(0.04, 0.0) == Approx(1.0));
+  for (double c = 0.05; c <= 1.0; c += 0.05)
+    CHECK(fresnel_conductor(c, {1.5, 0.0}) == Approx(fresnel_dielectric(c, 1.5)).epsilon(1e-9));
+  // Gold at normal incidence: ((n-1)^2 + k^2) / ((n+1)^2 + k^2)
+  const std::complex<double> au(0.18, 3.42);
+  CHECK(fresnel_conductor(1.0, au) == Approx((std::pow(0.18 - 1, 2) + 3.42 * 3.42) / (std::pow(1.18, 2) + 3.42 * 3.42)));
+  // Brewster angle: p-polarised reflectance vanishes, unpolarised = rs^2 / 2
+  const double cb = std::cos(std::atan(1.5));
+  CHECK(fresnel_dielectric(cb, 1.5) < 0.08);
+}
+
+TEST_CASE("Microfacet distributions are normalised and Smith masking is bounded", "[analytic]") {
+  for (auto d : {Distribution::ggx, Distribution::beckmann})
+    for (double alpha : {0.05, 0.2, 0.6}) {
+      // int D(h) cos(h) dw = 1
+      const int n = 20000;
+      double sum = 0;
+      for (int i = 0; i < n; ++i) {
+        const double t = (i + 0.5) * (std::numbers::pi / 2) / n;
+        sum += ndf(d, std::cos(t), alpha) * std::cos(t) * std::sin(t) * (std::numbers::pi / 2 / n) * 2 * std::numbers::pi;
+      }
+      CAPTURE(alpha, static_cast<int>(d));
+      CHECK(sum == Approx(1.0).epsilon(2e-3));
+      for (double c = 0.01; c <= 1.0; c += 0.01) {
+        const double g = smith_g1(d, c, alpha);
+        REQUIRE(g >= 0.0);
+        REQUIRE(g <= 1.0 + 1e-12);
+      }
+      CHECK(smith_g1(d, 1.0, alpha) == Approx(1.0));
+    }
+}
+
+TEST_CASE("Lambertian albedo integrates to its albedo", "[analytic]") {
+  const AnalyticMaterial m("lambert", {Lambertian{{0.2, 0.5, 0.8}}});
+  const auto a = albedo(m, 0.7);
+  CHECK(a[0] == Approx(0.2).epsilon(1e-3));
+  CHECK(a[1] == Approx(0.5).epsilon(1e-3));
+  CHECK(a[2] == Approx(0.8).epsilon(1e-3));
+}
+
+TEST_CASE("Generated materials: deterministic, reciprocal, energy-conserving and varied", "[analytic]") {
+  const auto a = generate_materials(28, 5);
+  const auto b = generate_materials(40, 5);
+  const auto c = generate_materials(28, 6);
+  brdf::Rng rng(1);
+  int differ = 0, above = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].name() == b[i].name());
+    for (int s = 0; s < 20; ++s) {
+      const brdf::HalfDiff hd{rng.uniform(0, 1.4), rng.uniform(0, 1.4), rng.uniform(0, std::numbers::pi)};
+      const auto va = a[i].eval(hd), vb = b[i].eval(hd), vc = c[i].eval(hd);
+      REQUIRE(va == vb);  // material i does not depend on n
+      const auto cp = brdf::normal_cosines(hd);
+      if (cp.cos_light > 0 && cp.cos_view > 0) {
+        ++above;
+        differ += va != vc;
+      }
+      // Reciprocity: phi_d + 180 deg swaps light and view.
+      const auto vr = a[i].eval({hd.theta_h_rad, hd.theta_d_rad, hd.phi_d_rad + std::numbers::pi});
+      for (int ch = 0; ch < 3; ++ch) {
+        REQUIRE(std::isfinite(va[ch]));
+        REQUIRE(va[ch] >= 0.0);
+        REQUIRE(vr[ch] == Approx(va[ch]).epsilon(1e-9).margin(1e-12));
+      }
+    }
+  }
+  CHECK(above > 100);
+  CHECK(differ == above);  // another seed gives other materials
+  // Energy: directional albedo at most 1 (small tolerance for quadrature of sharp lobes).
+  for (std::size_t i = 0; i < 14; ++i)
+    for (double ti : {0.1, 0.8, 1.3}) {
+      const auto al = albedo(a[i], ti, 150);
+      CAPTURE(a[i].name(), a[i].describe(), ti);
+      for (int ch = 0; ch < 3; ++ch) CHECK(al[ch] <= 1.02);
+    }
+  // Variety: soft and specular materials both present by the Sec. 8 rule.
+  const auto rule = brdf::SoftSpecularRule::paper_default();
+  int specular = 0;
+  for (const auto& m : a) specular += rule.is_specular(rule.ratio(m));
+  CHECK(specular >= 6);
+  CHECK(specular <= 22);
+}

@@ -1,0 +1,178 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "brdf/analytic/generator.h"
+#include "brdf/checksum.h"
+#include "brdf/error.h"
+#include "brdf/material_source.h"
+#include "brdf/median.h"
+#include "brdf/merl_grid.h"
+#include "brdf/model_file.h"
+#include "brdf/training.h"
+#include "test_data.h"
+
+namespace fs = std::filesystem;
+namespace merl = brdf::merl;
+
+namespace {
+
+struct Fixture {
+  std::vector<brdf::analytic::AnalyticMaterial> mats = brdf::analytic::generate_materials(8, 3);
+  std::vector<const brdf::Material*> training, holdout;
+  brdf::TrainedModel tm;
+  Fixture() {
+    for (std::size_t i = 0; i < mats.size(); ++i) (i < 7 ? training : holdout).push_back(&mats[i]);
+    tm = brdf::train_model(training, holdout, {});
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("The model's reference is the per-cell median of the raw values", "[training]") {
+  auto& f = fixture();
+  REQUIRE(f.tm.cells.size() == merl::kHorizonValidCells);  // analytic materials measure every cell
+  for (std::size_t r = 0; r < f.tm.cells.size(); r += 7919) {
+    const auto hd = merl::cell_angles(merl::cell_of(f.tm.cells[r]));
+    std::vector<float> v;
+    for (const auto* m : f.training)
+      for (double x : m->eval(hd)) v.push_back(static_cast<float>(x));
+    REQUIRE(f.tm.reference[r] == Approx(brdf::median_inplace(v.data(), v.size())).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("Projecting a training observation onto all components recovers it", "[training]") {
+  auto& f = fixture();
+  const auto& tm = f.tm;
+  const std::size_t p = tm.cells.size();
+  const Eigen::Index k = tm.pca.sigma.size();
+  CHECK(k == 3 * 7 - 1);
+  const auto q = tm.pca.q();
+  for (int t : {0, 3, 6}) {
+    const Eigen::MatrixXf x = brdf::map_material(*f.training[t], tm.cells, tm.reference, tm.cos_weight, tm.mapping);
+    for (int c = 0; c < 3; ++c) {
+      Eigen::VectorXd xc(p);
+      for (std::size_t r = 0; r < p; ++r) xc(r) = double(x(r, c)) - tm.mean[r];
+      const Eigen::VectorXd coef = q.cast<double>().transpose() * xc;           // Q^T x = S V^T x
+      const Eigen::VectorXd c_v = coef.array() / tm.pca.sigma.array();           // V^T x
+      const Eigen::VectorXd recon = q.cast<double>() * (c_v.array() / tm.pca.sigma.array()).matrix();  // V V^T x
+      const double rmse = std::sqrt((recon - xc).squaredNorm() / p);
+      const double scale = std::sqrt(xc.squaredNorm() / p);
+      CAPTURE(t, c, rmse, scale);
+      CHECK(rmse < 1e-3 * scale + 1e-5);
+      // And the coefficients equal the observation's row of U times S.
+      const Eigen::VectorXd us = tm.pca.u.row(3 * t + c).transpose().cwiseProduct(tm.pca.sigma);
+      CHECK((c_v - us).norm() < 1e-3 * us.norm() + 1e-6);
+    }
+  }
+}
+
+TEST_CASE("Mapping, mean and scaling follow eq. 1-6", "[training]") {
+  auto& f = fixture();
+  const auto& tm = f.tm;
+  const auto q = tm.pca.q();
+  const Eigen::Index m = 21;
+  for (std::size_t r = 11; r < tm.cells.size(); r += 15013) {
+    const auto cell = merl::cell_of(tm.cells[r]);
+    const auto hd = merl::cell_angles(cell);
+    REQUIRE(tm.cos_weight[r] == Approx(merl::cos_weight(cell, 0.01)));
+    // x_j - mu = (Q U^T)_j: rebuild every observation at this cell from the components.
+    const Eigen::VectorXd rebuilt = tm.pca.u * q.row(r).cast<double>().transpose();  // A = Q U^T
+    double mean = 0;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const double rho = f.training[j / 3]->eval(hd)[j % 3];
+      const double x = std::log((rho * tm.cos_weight[r] + 1e-3) / (tm.reference[r] * tm.cos_weight[r] + 1e-3));
+      mean += x / m;
+      REQUIRE(rebuilt(j) + tm.mean[r] == Approx(x).margin(2e-3));
+    }
+    REQUIRE(tm.mean[r] == Approx(mean).margin(1e-5));
+  }
+  // Q = V S: column norms are the singular values.
+  for (Eigen::Index i = 0; i < tm.pca.sigma.size(); ++i)
+    CHECK(q.col(i).cast<double>().norm() == Approx(tm.pca.sigma(i)).epsilon(1e-4));
+  // Held-out projection error decreases with k and starts at the mean-only error.
+  REQUIRE(tm.holdout.size() == 1);
+  const auto& e = tm.holdout[0].rmse_by_k;
+  for (std::size_t k = 1; k < e.size(); ++k)
+    for (int c = 0; c < 3; ++c) REQUIRE(e[k][c] <= e[k - 1][c] + 1e-9);
+  CHECK(e.back()[0] < e.front()[0]);
+}
+
+TEST_CASE("Cells a MERL material did not measure are left out of the model", "[training]") {
+  auto& f = fixture();
+  brdf::MerlTable t;
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t l = 0; l < merl::kCells; ++l) t.set_fr(c, l, f.mats[0].eval(merl::cell_angles(merl::cell_of(l)))[c]);
+  const auto& valid = merl::horizon_valid_cells();
+  const std::uint32_t hole = valid[1000];
+  t.raw[merl::kCells + hole] = -1.0;  // green unmeasured at one valid cell
+  const brdf::MerlFileMaterial merl_mat("holey", std::move(t));
+  std::vector<const brdf::Material*> training = {&merl_mat, &f.mats[1], &f.mats[2]};
+  const auto tm = brdf::train_model(training, {}, {});
+  CHECK(tm.cells.size() == valid.size() - 1);
+  CHECK(!std::binary_search(tm.cells.begin(), tm.cells.end(), hole));
+  CHECK_THROWS_AS(brdf::train_model(std::vector<const brdf::Material*>{&f.mats[0]}, {}, {}), brdf::InputError);
+}
+
+TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are errors", "[model]") {
+  auto& f = fixture();
+  const auto dir = test::scratch_dir("model");
+  const fs::path path = dir / "m.model";
+  const std::uint64_t sum = brdf::write_model(path, f.tm);
+  const auto model = brdf::Model::open(path, brdf::Model::Verify::full);
+  CHECK(model.checksum() == sum);
+  CHECK(model.checksum_hex() == brdf::hex64(sum));
+  CHECK(model.cell_count() == f.tm.cells.size());
+  CHECK(model.components() == f.tm.pca.sigma.size());
+  CHECK(model.observations() == 21);
+  CHECK(model.info().materials == f.tm.materials);
+  CHECK(model.info().holdout.size() == 1);
+  CHECK(model.mapping().eps == 1e-3);
+  CHECK(model.mapping().cos_clip == 0.01);
+  CHECK(std::equal(model.cells().begin(), model.cells().end(), f.tm.cells.begin()));
+  CHECK(std::equal(model.reference().begin(), model.reference().end(), f.tm.reference.begin()));
+  CHECK(std::equal(model.mean().begin(), model.mean().end(), f.tm.mean.begin()));
+  CHECK((model.q() - f.tm.pca.q()).cwiseAbs().maxCoeff() == 0.0f);
+  for (std::size_t r = 0; r < model.cell_count(); r += 999) CHECK(model.row_of_cell(model.cells()[r]) == int(r));
+  CHECK(model.row_of_cell(merl::linear_index({89, 89, 0})) == -1);
+  // Same training, same bytes.
+  brdf::write_model(dir / "again.model", f.tm);
+  CHECK(brdf::Model::open(dir / "again.model").checksum() == sum);
+
+  auto bytes = [&] {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+  }();
+  auto expect = [&](const std::vector<char>& b, const std::string& what, brdf::Model::Verify v) {
+    const fs::path bad = dir / "bad.model";
+    std::ofstream(bad, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
+    try {
+      brdf::Model::open(bad, v);
+      FAIL("accepted: " << what);
+    } catch (const brdf::InputError& e) {
+      CAPTURE(e.what());
+      CHECK(std::string(e.what()).find("bad.model") != std::string::npos);
+      CHECK(std::string(e.what()).find(what) != std::string::npos);
+    }
+  };
+  expect({bytes.begin(), bytes.end() - 100}, "truncated", brdf::Model::Verify::header);
+  expect({bytes.begin(), bytes.begin() + 100}, "header alone", brdf::Model::Verify::header);
+  auto flipped = bytes;
+  flipped[bytes.size() - 5] ^= 0x40;
+  expect(flipped, "payload checksum", brdf::Model::Verify::full);
+  auto magic = bytes;
+  magic[0] = 'X';
+  expect(magic, "magic", brdf::Model::Verify::header);
+  auto header = bytes;
+  header[60] ^= 1;
+  expect(header, "header checksum", brdf::Model::Verify::header);
+  std::vector<char> merl_like(12 + 3 * merl::kCells * 8, 0);
+  expect(merl_like, "magic", brdf::Model::Verify::header);
+  CHECK_THROWS_AS(brdf::Model::open(dir / "missing.model"), brdf::InputError);
+  fs::remove_all(dir);
+}

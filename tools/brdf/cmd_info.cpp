@@ -1,0 +1,82 @@
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "brdf/model_file.h"
+#include "commands.h"
+
+namespace brdf::cli {
+namespace {
+
+struct InfoArgs {
+  std::string model;
+  bool no_verify = false;
+};
+
+int run_info(const InfoArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model m = Model::open(a.model, a.no_verify ? Model::Verify::header : Model::Verify::full);
+  const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const ModelInfo& info = m.info();
+  std::printf("model        %s\n", a.model.c_str());
+  std::printf("format       gantry PCA model v%u, %zu bytes, checksum %s (%s, %.1f ms)\n", kModelFormatVersion,
+              m.file_bytes(), m.checksum_hex().c_str(), a.no_verify ? "header checked" : "payload verified", load_ms);
+  std::printf("grid         90 x 90 x 180 (theta_h, theta_d, phi_d), %zu cells in the model\n", m.cell_count());
+  std::printf("mapping      log-relative, eps %.6g, cosine clip %.6g, reference = per-cell median\n", m.mapping().eps,
+              m.mapping().cos_clip);
+  std::printf("role         %s\n", info.role.c_str());
+  std::printf("source       %s\n", info.source.c_str());
+  std::printf("training     %zu materials, %d observations:\n", info.materials.size(), m.observations());
+  const auto& rule = info.split_rule;
+  for (std::size_t t = 0; t < info.materials.size(); ++t)
+    std::printf("  %-32s peak ratio %10.3g  %s\n", info.materials[t].c_str(), info.peak_ratio[t],
+                rule.is_specular(info.peak_ratio[t]) ? "specular" : "soft");
+  std::printf("split rule   specular if f(%g,%g,%g deg) / f(%g,%g,%g deg) > %g (Sec. 8)\n",
+              rule.in_peak.theta_h_rad * 180 / std::numbers::pi, rule.in_peak.theta_d_rad * 180 / std::numbers::pi,
+              rule.in_peak.phi_d_rad * 180 / std::numbers::pi, rule.out_of_peak.theta_h_rad * 180 / std::numbers::pi,
+              rule.out_of_peak.theta_d_rad * 180 / std::numbers::pi, rule.out_of_peak.phi_d_rad * 180 / std::numbers::pi, rule.threshold);
+  std::printf("components   %d\n", m.components());
+  std::printf("  %4s %14s %10s %10s", "k", "sigma", "explained", "cumulative");
+  if (!info.holdout.empty()) std::printf(" %16s", "held-out RMSE");
+  std::printf("\n");
+  double cum = 0;
+  auto holdout_rmse = [&](int k) {
+    double s = 0;
+    for (const auto& h : info.holdout) s += h.rmse_by_k[k][0] + h.rmse_by_k[k][1] + h.rmse_by_k[k][2];
+    return s / (3.0 * info.holdout.size());
+  };
+  if (!info.holdout.empty()) std::printf("  %4d %14s %10s %10s %16.4f\n", 0, "(mean only)", "", "", holdout_rmse(0));
+  for (int k = 0; k < m.components(); ++k) {
+    cum += info.explained_variance[k];
+    std::printf("  %4d %14.4f %10.6f %10.6f", k + 1, m.sigma()[k], info.explained_variance[k], cum);
+    if (!info.holdout.empty()) std::printf(" %16.4f", holdout_rmse(k + 1));
+    std::printf("\n");
+  }
+  if (!info.holdout.empty()) {
+    std::printf("held out     %zu materials, projection RMSE (mapped) per material at k = 1, 5, 10, 20, all:\n",
+                info.holdout.size());
+    for (const auto& h : info.holdout) {
+      std::printf("  %-32s", h.material.c_str());
+      for (int k : {1, 5, 10, 20, m.components()}) {
+        if (k > m.components()) continue;
+        const auto& e = h.rmse_by_k[k];
+        std::printf(" %.4f", (e[0] + e[1] + e[2]) / 3.0);
+      }
+      std::printf("\n");
+    }
+  }
+  std::printf("trained in   %.1f s (decode %.1f s)\n", info.seconds_total, info.seconds_decode);
+  return 0;
+}
+
+}  // namespace
+
+Action add_info(CLI::App& app) {
+  auto a = std::make_shared<InfoArgs>();
+  app.add_option("MODEL", a->model, "The model file")->required();
+  app.add_flag("--no-verify", a->no_verify, "Check the header only, not the payload checksum");
+  return [a] { return run_info(*a); };
+}
+
+}  // namespace brdf::cli

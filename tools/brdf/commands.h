@@ -1,0 +1,15 @@
+#pragma once
+// Subcommands of `brdf`. Each registers its options on the app and returns the action to run after
+// parsing. Actions return the process exit code: 0 success, 2 bad input (InputError), 1 other failure.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace brdf::cli {
+
+using Action = std::function<int()>;
+
+Action add_train(CLI::App& app);
+Action add_info(CLI::App& app);
+
+}  // namespace brdf::cli
