@@ -1,2 +1,19 @@
 include(Catch)
 add_subdirectory(core)
+
+# Command-line contract.
+add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+
+# The shared 90-material MERL model (paper's hold-out), trained once through the CLI.
+set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)
+file(MAKE_DIRECTORY ${GANTRY_FIXTURE_DIR})
+add_test(NAME fixture_merl90_train
+         COMMAND brdf train --materials ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl --holdout paper10
+                 --split soft-specular --out ${GANTRY_FIXTURE_DIR}/merl90.model)
+set_tests_properties(fixture_merl90_train PROPERTIES FIXTURES_SETUP merl90 RUN_SERIAL TRUE)
+
+add_executable(test_merl90 merl/test_merl90.cpp)
+target_link_libraries(test_merl90 PRIVATE brdf_core Catch2::Catch2)
+target_compile_definitions(test_merl90 PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}")
+add_test(NAME merl90 COMMAND test_merl90)
+set_tests_properties(merl90 PROPERTIES FIXTURES_REQUIRED merl90)

@@ -85,9 +85,7 @@ std::string meta_json(const TrainedModel& m) {
          {"peak_ratio", m.peak_ratio},
          {"split_rule", rule_to_json(m.split_rule)},
          {"explained_variance", explained},
-         {"holdout", holdout},
-         {"seconds_decode", m.seconds_decode},
-         {"seconds_total", m.seconds_total}};
+         {"holdout", holdout}};
   return j.dump();
 }
 
@@ -102,8 +100,6 @@ ModelInfo info_from_json(const std::string& text) {
   info.explained_variance = j.at("explained_variance").get<std::vector<double>>();
   for (const auto& h : j.at("holdout"))
     info.holdout.push_back({h.at("material").get<std::string>(), h.at("rmse_by_k").get<std::vector<std::array<double, 3>>>()});
-  info.seconds_decode = j.value("seconds_decode", 0.0);
-  info.seconds_total = j.value("seconds_total", 0.0);
   return info;
 }
 

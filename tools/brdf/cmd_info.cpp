@@ -66,7 +66,6 @@ int run_info(const InfoArgs& a) {
       std::printf("\n");
     }
   }
-  std::printf("trained in   %.1f s (decode %.1f s)\n", info.seconds_total, info.seconds_decode);
   return 0;
 }
 

@@ -40,7 +40,6 @@ struct ModelInfo {
   SoftSpecularRule split_rule;
   std::vector<double> explained_variance;  // sigma_i^2 / sum sigma^2
   std::vector<HoldoutProjection> holdout;
-  double seconds_decode = 0, seconds_total = 0;
 };
 
 class Model {
@@ -91,7 +90,8 @@ class Model {
   const float* q_ = nullptr;
 };
 
-// Writes atomically (temporary file, then rename). Returns the payload checksum.
+// Writes atomically (temporary file, then rename). Returns the payload checksum. The file holds no
+// timestamps or timings: the same training gives the same bytes.
 std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel& model);
 
 }  // namespace brdf
