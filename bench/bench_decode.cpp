@@ -13,8 +13,16 @@
 
 namespace {
 
-double time_decode(const brdf::Material& m, std::vector<float>& out) {
-  const auto& cells = brdf::merl::horizon_valid_cells();
+const std::vector<std::uint32_t>& all_cells() {
+  static const std::vector<std::uint32_t> v = [] {
+    std::vector<std::uint32_t> c(brdf::merl::kCells);
+    for (std::uint32_t l = 0; l < c.size(); ++l) c[l] = l;
+    return c;
+  }();
+  return v;
+}
+
+double time_decode(const brdf::Material& m, std::vector<float>& out, const std::vector<std::uint32_t>& cells) {
   const auto t0 = std::chrono::steady_clock::now();
   m.decode(cells, out.data());
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -34,13 +42,17 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) paths.emplace_back(argv[i]);
   if (paths.empty()) paths.emplace_back(GANTRY_SHARED_DATA_DIR "/nbrdf/merl");
   const auto materials = brdf::open_materials(paths);
-  std::vector<float> out(3 * brdf::merl::horizon_valid_cells().size());
-  time_decode(*materials.front(), out);  // first call builds the shared input table
-  std::vector<double> t;
-  for (const auto& m : materials) t.push_back(time_decode(*m, out));
-  report("measured (files given)", t);
-  t.clear();
-  for (const auto& m : brdf::analytic::generate_materials(21, 1)) t.push_back(time_decode(m, out));
-  report("built-in analytic", t);
-  std::printf("cells decoded per material: %zu (horizon-valid of 1458000)\n", brdf::merl::horizon_valid_cells().size());
+  std::vector<float> out(3 * brdf::merl::kCells);
+  const auto& valid = brdf::merl::horizon_valid_cells();
+  time_decode(*materials.front(), out, valid);  // first call builds the shared input table
+  const auto builtin = brdf::analytic::generate_materials(21, 1);
+  for (const auto* cells : {&valid, &all_cells()}) {
+    std::printf("-- %zu cells per material (%s)\n", cells->size(), cells == &valid ? "horizon-valid, as training decodes" : "the full grid");
+    std::vector<double> t;
+    for (const auto& m : materials) t.push_back(time_decode(*m, out, *cells));
+    report("measured (files given)", t);
+    t.clear();
+    for (const auto& m : builtin) t.push_back(time_decode(m, out, *cells));
+    report("built-in analytic", t);
+  }
 }
