@@ -12,6 +12,12 @@ add_library(brdf_core STATIC
   src/model_file.cpp
   src/training.cpp
   src/material_split.cpp
+  src/model_lookup.cpp
+  src/reconstruction.cpp
+  src/direction_sets.cpp
+  src/directions.cpp
+  src/evaluation.cpp
+  src/replay_objective.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
   src/analytic/lobes.cpp

@@ -21,8 +21,8 @@ namespace {
 
 using Json = nlohmann::json;
 
-enum SectionId { kMeta, kCells, kRows, kRef, kCw, kMean, kSigma, kQ, kSectionCount };
-const char* const kSectionNames[kSectionCount] = {"meta", "cells", "rows", "ref", "cw", "mean", "sigma", "q"};
+enum SectionId { kMeta, kCells, kRows, kRef, kCw, kMean, kSigma, kQ, kU, kSectionCount };
+const char* const kSectionNames[kSectionCount] = {"meta", "cells", "rows", "ref", "cw", "mean", "sigma", "q", "u"};
 
 struct Section {
   std::uint64_t offset;
@@ -43,7 +43,7 @@ struct Header {
   std::uint64_t file_bytes;
   Section sections[kSectionCount];
   std::uint64_t payload_checksum;
-  std::uint8_t pad[296];
+  std::uint8_t pad[280];
   std::uint64_t header_checksum;  // Checksum64 of the 504 bytes before it
 };
 static_assert(sizeof(Header) == 512);
@@ -115,8 +115,13 @@ std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel&
   const std::string meta = meta_json(m);
 
   const void* data[kSectionCount] = {meta.data(), m.cells.data(), rows.data(), m.reference.data(),
-                                     m.cos_weight.data(), m.mean.data(), m.pca.sigma.data(), m.pca.q().data()};
-  const std::uint64_t bytes[kSectionCount] = {meta.size(), p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4};
+                                     m.cos_weight.data(), m.mean.data(), m.pca.sigma.data(), m.pca.q().data(),
+                                     m.pca.u.data()};
+  const std::uint64_t obs = m.materials.size() * 3;
+  if (static_cast<std::uint64_t>(m.pca.u.rows()) != obs || static_cast<std::uint64_t>(m.pca.u.cols()) != k)
+    throw std::logic_error("write_model: U is not observations x components");
+  const std::uint64_t bytes[kSectionCount] = {meta.size(), p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4,
+                                              obs * k * 8};
 
   Header h{};
   std::memcpy(h.magic, kMagic, 8);
@@ -183,6 +188,7 @@ Model& Model::operator=(Model&& o) noexcept {
     mean_ = o.mean_;
     sigma_ = o.sigma_;
     q_ = o.q_;
+    u_ = o.u_;
   }
   return *this;
 }
@@ -198,6 +204,10 @@ std::string Model::checksum_hex() const { return hex64(checksum_); }
 
 Eigen::Map<const RowMatrixXf> Model::q() const {
   return {q_, static_cast<Eigen::Index>(cells_.size()), static_cast<Eigen::Index>(sigma_.size())};
+}
+
+Eigen::Map<const Eigen::MatrixXd> Model::u() const {
+  return {u_, static_cast<Eigen::Index>(observations_), static_cast<Eigen::Index>(sigma_.size())};
 }
 
 Model Model::open(const std::filesystem::path& path, Verify verify) {
@@ -244,7 +254,8 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
                                                std::to_string(h.observations) + " observations");
   if (!(h.eps > 0) || !(h.cos_clip > 0) || !std::isfinite(h.eps) || !std::isfinite(h.cos_clip))
     throw bad("eps or cos clip not positive");
-  const std::uint64_t want[kSectionCount] = {0, p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4};
+  const std::uint64_t want[kSectionCount] = {0, p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4,
+                                             std::uint64_t{h.observations} * k * 8};
   for (int s = 0; s < kSectionCount; ++s) {
     const Section& sec = h.sections[s];
     if (sec.offset % kAlign != 0 || sec.offset < sizeof(Header) || sec.offset > size || sec.bytes > size - sec.offset)
@@ -277,6 +288,7 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
   model.mean_ = {reinterpret_cast<const float*>(at(kMean)), p};
   model.sigma_ = {reinterpret_cast<const double*>(at(kSigma)), k};
   model.q_ = reinterpret_cast<const float*>(at(kQ));
+  model.u_ = reinterpret_cast<const double*>(at(kU));
   std::size_t mapped_rows = 0;
   for (std::size_t l = 0; l < merl::kCells; ++l) {
     const std::int32_t r = model.rows_[l];

@@ -138,6 +138,7 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
   CHECK(std::equal(model.reference().begin(), model.reference().end(), f.tm.reference.begin()));
   CHECK(std::equal(model.mean().begin(), model.mean().end(), f.tm.mean.begin()));
   CHECK((model.q() - f.tm.pca.q()).cwiseAbs().maxCoeff() == 0.0f);
+  CHECK((model.u() - f.tm.pca.u).cwiseAbs().maxCoeff() == 0.0);
   for (std::size_t r = 0; r < model.cell_count(); r += 999) CHECK(model.row_of_cell(model.cells()[r]) == int(r));
   CHECK(model.row_of_cell(merl::linear_index({89, 89, 0})) == -1);
   // Same training, same bytes.

@@ -3,6 +3,11 @@ add_executable(brdf
   main.cpp
   cmd_train.cpp
   cmd_info.cpp
+  cmd_directions.cpp
+  cmd_reconstruct.cpp
+  cmd_eval.cpp
   holdout_sets.cpp
+  dirs_file.cpp
+  direction_source.cpp
 )
-target_link_libraries(brdf PRIVATE brdf_core CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(brdf PRIVATE brdf_core CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -11,5 +11,8 @@ using Action = std::function<int()>;
 
 Action add_train(CLI::App& app);
 Action add_info(CLI::App& app);
+Action add_directions(CLI::App& app);
+Action add_reconstruct(CLI::App& app);
+Action add_eval(CLI::App& app);
 
 }  // namespace brdf::cli

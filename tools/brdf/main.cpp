@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   };
   add("train", "Learn the PCA model from MERL, NBRDF or built-in analytic materials", brdf::cli::add_train);
   add("info", "Print a model's grid, training set, components and explained variance", brdf::cli::add_info);
+  add("directions", "Optimise sampling directions on a model (condition number, Sec. 4)", brdf::cli::add_directions);
+  add("reconstruct", "Reconstruct a full MERL BRDF from measured samples (eq. 12)", brdf::cli::add_reconstruct);
+  add("eval", "Accuracy of a direction set and reconstruction on test materials", brdf::cli::add_eval);
 
   try {
     app.parse(argc, argv);

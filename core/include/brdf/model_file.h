@@ -12,6 +12,7 @@
 //   mean     p x float32 mu (mapped)
 //   sigma    k x float64 singular values
 //   q        p x k float32, row-major: Q = V S, row = cell
+//   u        m x k float64, column-major: U, the training observations' coordinates (X_j - mu = Q U_j^T)
 // Opening checks magic, version, header checksum, file size, section bounds and consistency; with
 // Verify::full also the payload checksum. Any failure is an InputError naming the file and the problem.
 #include <cstdint>
@@ -71,6 +72,9 @@ class Model {
   // Q, p x k row-major, a view into the mapped file.
   Eigen::Map<const RowMatrixXf> q() const;
   const float* q_row(std::size_t row) const { return q_ + row * sigma_.size(); }
+  // U (m x k): training observation j is mu + Q U(j, :)^T, so training data can be replayed from the
+  // model alone (cross-validation of reconstruction parameters).
+  Eigen::Map<const Eigen::MatrixXd> u() const;
 
  private:
   Model() = default;
@@ -88,6 +92,7 @@ class Model {
   std::span<const float> ref_, cw_, mean_;
   std::span<const double> sigma_;
   const float* q_ = nullptr;
+  const double* u_ = nullptr;
 };
 
 // Writes atomically (temporary file, then rename). Returns the payload checksum. The file holds no

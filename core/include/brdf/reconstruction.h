@@ -1,0 +1,103 @@
+#pragma once
+// Reconstruction of a full BRDF from a few samples (Nielsen et al. 2015, Sec. 5, eq. 12), per colour
+// channel:  c = (Q~^T W Q~ + eta I)^-1 Q~^T W (x~ - mu~),  x = Q c + mu,  then the inverse mapping.
+// Q~ are the (interpolated) rows of Q at the sample directions, first k columns; W the per-sample
+// weights (1 without uncertainties; with 1-sigma values, 1 / sigma_x^2 normalised to mean 1, sigma_x
+// the mapped-space sigma from the delta method  sigma_x = sigma_rho cw / (rho cw + eps)).
+//
+// Pipelines:
+//   paper: k = n (the first n components for n samples), eta = 40, as the reference code.
+//   best:  k and eta chosen by replaying the training observations through the model (Model::u()):
+//          every training observation is "measured" at the same directions with all of its components,
+//          reconstructed with k components, and its full-volume mapped error (exact, from
+//          ||Q (c - u)||^2 = sum_i sigma_i^2 (c_i - u_i)^2) averaged; the (k, eta) with the least error
+//          wins. Components beyond k act as the unmodelled part a new material brings.
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "brdf/material.h"
+#include "brdf/merl_binary.h"
+#include "brdf/model_file.h"
+#include "brdf/model_lookup.h"
+
+namespace brdf {
+
+struct Sample {
+  HalfDiff direction;          // the direction actually measured
+  Rgb rgb{};                   // f_r [1/sr]
+  std::optional<Rgb> sigma;    // absolute 1-sigma [1/sr]
+};
+
+enum class Pipeline { paper, best };
+
+struct RidgeSettings {
+  int components = 0;  // k, columns of Q used
+  double eta = 40.0;
+};
+
+struct ReconstructionOptions {
+  Pipeline pipeline = Pipeline::best;
+  std::optional<int> components;  // override k
+  std::optional<double> eta;      // override eta
+};
+
+// The replay objective of the `best` pipeline: mean full-volume mapped MSE of the training observations
+// reconstructed from samples at `rows` with settings s.
+double replay_mse(const Model& model, std::span<const RowBlend> rows, const RidgeSettings& s);
+
+// The (k, eta) the pipeline uses for samples at `rows`.
+RidgeSettings choose_settings(const Model& model, std::span<const RowBlend> rows, const ReconstructionOptions& o);
+
+class Reconstruction {
+ public:
+  const Model& model() const { return *model_; }
+  const RidgeSettings& settings() const { return settings_; }
+  // k x 3 coefficients.
+  const Eigen::MatrixXd& coefficients() const { return coef_; }
+
+  // Mapped value (eq. 1 space) and f_r at a direction; builds nothing (< 1 us).
+  Rgb mapped(const HalfDiff& hd) const;
+  Rgb eval(const HalfDiff& hd) const;
+  // Mapped value at a model row.
+  double mapped_at_row(std::size_t row, int channel) const;
+  // 1-sigma of the mapped value at a direction, from the regularised normal equations.
+  Rgb mapped_sigma(const HalfDiff& hd) const;
+
+  // The full volume (only when asked): every model cell, others written as -1 (below the horizon).
+  MerlTable to_merl_table() const;
+  // Mapped values at every model row for one channel (p floats).
+  void mapped_volume(int channel, float* out) const;
+
+  // Albedo at incidence theta_i: integral of f_r cos theta_o over the outgoing hemisphere.
+  Rgb albedo(double theta_i_rad) const;
+
+  // Per-sample mapped residuals (fit - measured), n x 3.
+  const Eigen::MatrixXd& residuals() const { return residuals_; }
+  // Noise variance per channel assumed for the uncertainty (mapped units^2).
+  const Eigen::Vector3d& noise_variance() const { return noise_var_; }
+
+ private:
+  friend Reconstruction reconstruct_rows(const Model&, std::span<const RowBlend>, const Eigen::MatrixXd&,
+                                         const Eigen::MatrixXd*, const RidgeSettings&);
+  const Model* model_ = nullptr;
+  RidgeSettings settings_;
+  Eigen::MatrixXd coef_;                    // k x 3
+  std::array<Eigen::MatrixXd, 3> cov_;      // k x k per channel, posterior covariance of c
+  Eigen::MatrixXd residuals_;
+  Eigen::Vector3d noise_var_ = Eigen::Vector3d::Zero();
+};
+
+// Core solver: mapped, mean-subtracted targets y (n x 3) at `rows`, optional weights (n x 3).
+Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
+                                const Eigen::MatrixXd* weights, const RidgeSettings& s);
+
+// From measured samples at any directions. Throws InputError naming the sample for a direction below
+// the horizon or outside the model, a non-finite or negative value, or a non-positive sigma.
+Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, const ReconstructionOptions& o);
+
+// Mapped targets of f_r values at blended rows: x - mu (eq. 1).
+Eigen::MatrixXd mapped_targets(const Model& model, std::span<const RowBlend> rows, std::span<const Rgb> rgb);
+
+}  // namespace brdf

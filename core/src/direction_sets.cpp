@@ -1,0 +1,58 @@
+#include "brdf/direction_sets.h"
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace brdf {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<HalfDiff> from_degrees(std::initializer_list<std::array<double, 3>> v) {
+  std::vector<HalfDiff> out;
+  for (const auto& d : v) out.push_back({d[0] * kDeg, d[1] * kDeg, d[2] * kDeg});
+  return out;
+}
+
+}  // namespace
+
+std::vector<HalfDiff> table1_directions(int n) {
+  switch (n) {
+    case 1: return from_degrees({{0, 66, 0}});
+    case 2: return from_degrees({{2, 40, 24}, {29, 21, 52}});
+    case 5: return from_degrees({{1, 4, 36}, {77, 13, 86}, {8, 79, 85}, {3, 74, 145}, {13, 52, 80}});
+    case 10:
+      return from_degrees({{3, 12, 28}, {63, 19, 89}, {5, 77, 77}, {2, 60, 180}, {15, 4, 130}, {1, 6, 37},
+                           {2, 79, 110}, {39, 76, 89}, {0, 71, 104}, {5, 75, 180}});
+    case 20:
+      return from_degrees({{9, 12, 69},  {66, 35, 103}, {4, 76, 150}, {3, 79, 107}, {33, 63, 105},
+                           {1, 7, 174},  {21, 8, 180},  {7, 64, 180}, {6, 73, 180}, {2, 63, 95},
+                           {11, 11, 124}, {6, 74, 123}, {1, 62, 129}, {33, 49, 24}, {14, 71, 55},
+                           {8, 35, 180}, {31, 77, 91},  {2, 72, 130}, {2, 47, 113}, {10, 43, 68}});
+    default: return {};
+  }
+}
+
+std::vector<double> table2_theta_d_rad(int n) {
+  switch (n) {
+    case 1: return {5 * kDeg};
+    case 2: return {4 * kDeg, 70 * kDeg};
+    case 5: return {4 * kDeg, 10 * kDeg, 31 * kDeg, 68 * kDeg, 75 * kDeg};
+    default: return {};
+  }
+}
+
+std::vector<HalfDiff> industry_directions() {
+  const Eigen::Vector3d light(std::sin(45 * kDeg), 0.0, std::cos(45 * kDeg));
+  std::vector<HalfDiff> out;
+  for (double aspecular : {15.0, 25.0, 45.0, 75.0, 110.0}) {
+    // The mirror direction is at -45 deg; rotating it by the aspecular angle towards the light.
+    const double t = (-45.0 + aspecular) * kDeg;
+    const Eigen::Vector3d view(std::sin(t), 0.0, std::cos(t));
+    out.push_back(from_light_view(light, view).hd);
+  }
+  return out;
+}
+
+}  // namespace brdf

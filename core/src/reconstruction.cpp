@@ -1,0 +1,279 @@
+#include "brdf/reconstruction.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "brdf/error.h"
+#include "brdf/mapping.h"
+
+namespace brdf {
+namespace {
+
+// Rows of Q at the blends, first k columns, in double (n x k).
+Eigen::MatrixXd q_rows(const Model& model, std::span<const RowBlend> rows, int k) {
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), k);
+  for (std::size_t i = 0; i < rows.size(); ++i) a.row(static_cast<Eigen::Index>(i)) = model_point(model, rows[i], k).q;
+  return a;
+}
+
+std::vector<int> candidate_components(int n, int k_max) {
+  std::vector<int> c;
+  for (int v : {n / 2, n, 3 * n / 2, 2 * n, 3 * n, 4 * n, 10, 20, 30, 40, 60, 80, 100, 150})
+    if (v >= 1 && v <= k_max && std::find(c.begin(), c.end(), v) == c.end()) c.push_back(v);
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+std::vector<double> candidate_etas() {
+  std::vector<double> e;
+  for (int i = -6; i <= 8; ++i) e.push_back(std::pow(10.0, 0.5 * i));  // 1e-3 .. 1e4
+  return e;
+}
+
+// Replay errors for one k and many etas at once, via the eigen-decomposition of A^T A.
+std::vector<double> replay_errors(const Model& model, const Eigen::MatrixXd& a_full, int k,
+                                  const std::vector<double>& etas) {
+  const auto u = model.u();  // m x K
+  const Eigen::Index K = a_full.cols(), m = u.rows();
+  const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), K);
+  const Eigen::MatrixXd y = a_full * u.transpose();  // n x m: every training observation at the samples
+  const Eigen::MatrixXd a = a_full.leftCols(k);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a.transpose() * a);
+  const Eigen::MatrixXd b = es.eigenvectors().transpose() * (a.transpose() * y);  // k x m, rotated
+  const Eigen::MatrixXd uk = u.leftCols(k).transpose();                          // k x m
+  const double tail = (sigma.tail(K - k).array().square().matrix().asDiagonal() *
+                       u.rightCols(K - k).transpose().cwiseAbs2()).sum();
+  const Eigen::VectorXd s2 = sigma.head(k).array().square();
+  std::vector<double> out;
+  for (double eta : etas) {
+    const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + eta).inverse();
+    const Eigen::MatrixXd c = es.eigenvectors() * (inv.asDiagonal() * b);
+    const double in_model = (s2.asDiagonal() * (c - uk).cwiseAbs2()).sum();
+    out.push_back((in_model + tail) / (static_cast<double>(m) * static_cast<double>(model.cell_count())));
+  }
+  return out;
+}
+
+}  // namespace
+
+double replay_mse(const Model& model, std::span<const RowBlend> rows, const RidgeSettings& s) {
+  const Eigen::MatrixXd a_full = q_rows(model, rows, model.components());
+  return replay_errors(model, a_full, s.components, {s.eta}).front();
+}
+
+RidgeSettings choose_settings(const Model& model, std::span<const RowBlend> rows, const ReconstructionOptions& o) {
+  const int n = static_cast<int>(rows.size());
+  const int k_max = model.components();
+  if (o.pipeline == Pipeline::paper) {
+    RidgeSettings s{std::min(n, k_max), 40.0};
+    if (o.components) s.components = std::clamp(*o.components, 1, k_max);
+    if (o.eta) s.eta = *o.eta;
+    return s;
+  }
+  const Eigen::MatrixXd a_full = q_rows(model, rows, k_max);
+  std::vector<int> ks = o.components ? std::vector<int>{std::clamp(*o.components, 1, k_max)} : candidate_components(n, k_max);
+  const std::vector<double> etas = o.eta ? std::vector<double>{*o.eta} : candidate_etas();
+  RidgeSettings best{ks.front(), etas.front()};
+  double best_err = std::numeric_limits<double>::infinity();
+  for (int k : ks) {
+    const auto errs = replay_errors(model, a_full, k, etas);
+    for (std::size_t e = 0; e < etas.size(); ++e)
+      if (errs[e] < best_err) {
+        best_err = errs[e];
+        best = {k, etas[e]};
+      }
+  }
+  return best;
+}
+
+Eigen::MatrixXd mapped_targets(const Model& model, std::span<const RowBlend> rows, std::span<const Rgb> rgb) {
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(rows.size()), 3);
+  const double eps = model.mapping().eps;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ModelPoint p = model_point(model, rows[i], 0);
+    for (int c = 0; c < 3; ++c)
+      y(static_cast<Eigen::Index>(i), c) = map_log_relative(rgb[i][c], p.reference, p.cos_weight, eps) - p.mean;
+  }
+  return y;
+}
+
+Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
+                                const Eigen::MatrixXd* weights, const RidgeSettings& s) {
+  const int k = s.components;
+  const Eigen::Index n = static_cast<Eigen::Index>(rows.size());
+  const Eigen::MatrixXd a = q_rows(model, rows, k);
+  Reconstruction r;
+  r.model_ = &model;
+  r.settings_ = s;
+  r.coef_.resize(k, 3);
+  r.residuals_.resize(n, 3);
+  const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());
+  // Variance per cell of the components left out, per observation: the floor of the noise estimate.
+  const double tail_var = sigma.tail(model.components() - k).squaredNorm() /
+                          (static_cast<double>(model.observations()) * static_cast<double>(model.cell_count()));
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
+    double unit_var = 1.0;  // noise variance of a sample of weight 1
+    if (weights) {
+      w = weights->col(c);
+      const double mean_w = w.mean();
+      w /= mean_w;
+      unit_var = 1.0 / mean_w;
+    }
+    const Eigen::MatrixXd m = a.transpose() * w.asDiagonal() * a + s.eta * Eigen::MatrixXd::Identity(k, k);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
+    r.coef_.col(c) = ldlt.solve(a.transpose() * w.asDiagonal() * y.col(c));
+    r.residuals_.col(c) = a * r.coef_.col(c) - y.col(c);
+    const Eigen::MatrixXd m_inv = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
+    if (!weights) {
+      const double dof = (a * m_inv * a.transpose()).trace();
+      const double resid = r.residuals_.col(c).squaredNorm();
+      unit_var = n - dof > 0.5 ? resid / (n - dof) : 0.0;
+      unit_var = std::max(unit_var, tail_var);
+    }
+    r.noise_var_(c) = unit_var;
+    r.cov_[c] = unit_var * m_inv;
+  }
+  return r;
+}
+
+Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, const ReconstructionOptions& o) {
+  if (samples.empty()) throw InputError("no samples to reconstruct from");
+  std::vector<RowBlend> rows;
+  std::vector<Rgb> rgb;
+  Eigen::MatrixXd weights(static_cast<Eigen::Index>(samples.size()), 3);
+  bool any_sigma = false, all_sigma = true;
+  const double eps = model.mapping().eps;
+  constexpr double deg = 180.0 / std::numbers::pi;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    char where[160];
+    std::snprintf(where, sizeof where, "sample %zu (theta_h %.4g, theta_d %.4g, phi_d %.4g deg)", i,
+                  s.direction.theta_h_rad * deg, s.direction.theta_d_rad * deg, s.direction.phi_d_rad * deg);
+    if (!std::isfinite(s.direction.theta_h_rad) || !std::isfinite(s.direction.theta_d_rad) ||
+        !std::isfinite(s.direction.phi_d_rad))
+      throw InputError(std::string("sample ") + std::to_string(i) + ": non-finite direction");
+    const CosPair cp = normal_cosines(s.direction);
+    if (!(cp.cos_light > 0.0) || !(cp.cos_view > 0.0)) {
+      char b[96];
+      std::snprintf(b, sizeof b, ": below the horizon (cos theta_i %.4g, cos theta_o %.4g, both must be > 0)",
+                    cp.cos_light, cp.cos_view);
+      throw InputError(where + std::string(b));
+    }
+    for (int c = 0; c < 3; ++c) {
+      if (!std::isfinite(s.rgb[c]) || s.rgb[c] < 0.0)
+        throw InputError(where + std::string(": rgb[") + std::to_string(c) + "] = " + std::to_string(s.rgb[c]) +
+                         ", must be finite and >= 0");
+      if (s.sigma && (!std::isfinite((*s.sigma)[c]) || (*s.sigma)[c] <= 0.0))
+        throw InputError(where + std::string(": sigma[") + std::to_string(c) + "] = " +
+                         std::to_string((*s.sigma)[c]) + ", must be finite and > 0");
+    }
+    const auto blend = blend_rows(model, s.direction);
+    if (!blend) throw InputError(where + std::string(": no model cell near this direction"));
+    rows.push_back(*blend);
+    rgb.push_back(s.rgb);
+    any_sigma |= s.sigma.has_value();
+    all_sigma &= s.sigma.has_value();
+    if (s.sigma) {
+      const ModelPoint p = model_point(model, *blend, 0);
+      for (int c = 0; c < 3; ++c) {
+        // Delta method: d/d rho of ln(rho cw + eps) = cw / (rho cw + eps).
+        const double sx = (*s.sigma)[c] * p.cos_weight / (s.rgb[c] * p.cos_weight + eps);
+        weights(static_cast<Eigen::Index>(i), c) = 1.0 / (sx * sx);
+      }
+    }
+  }
+  if (any_sigma && !all_sigma) throw InputError("either every sample has a sigma or none has");
+  const Eigen::MatrixXd y = mapped_targets(model, rows, rgb);
+  const RidgeSettings s = choose_settings(model, rows, o);
+  return reconstruct_rows(model, rows, y, all_sigma ? &weights : nullptr, s);
+}
+
+Rgb Reconstruction::mapped(const HalfDiff& hd) const {
+  const auto blend = blend_rows(*model_, hd);
+  if (!blend) return {std::nan(""), std::nan(""), std::nan("")};
+  const int k = settings_.components;
+  Rgb x{0, 0, 0};
+  for (int i = 0; i < blend->count; ++i) {
+    const std::size_t r = static_cast<std::size_t>(blend->rows[i]);
+    const float* q = model_->q_row(r);
+    for (int c = 0; c < 3; ++c) {
+      double dot = 0;
+      for (int j = 0; j < k; ++j) dot += q[j] * coef_(j, c);
+      x[c] += blend->weights[i] * (dot + model_->mean()[r]);
+    }
+  }
+  return x;
+}
+
+Rgb Reconstruction::eval(const HalfDiff& hd) const {
+  const auto blend = blend_rows(*model_, hd);
+  if (!blend) return {0, 0, 0};
+  const ModelPoint p = model_point(*model_, *blend, 0);
+  const Rgb x = mapped(hd);
+  Rgb f;
+  for (int c = 0; c < 3; ++c) f[c] = unmap_log_relative(x[c], p.reference, p.cos_weight, model_->mapping().eps);
+  return f;
+}
+
+double Reconstruction::mapped_at_row(std::size_t row, int channel) const {
+  const float* q = model_->q_row(row);
+  double dot = 0;
+  for (int j = 0; j < settings_.components; ++j) dot += q[j] * coef_(j, channel);
+  return dot + model_->mean()[row];
+}
+
+Rgb Reconstruction::mapped_sigma(const HalfDiff& hd) const {
+  const auto blend = blend_rows(*model_, hd);
+  if (!blend) return {std::nan(""), std::nan(""), std::nan("")};
+  const Eigen::VectorXd q = model_point(*model_, *blend, settings_.components).q;
+  return {std::sqrt(q.dot(cov_[0] * q)), std::sqrt(q.dot(cov_[1] * q)), std::sqrt(q.dot(cov_[2] * q))};
+}
+
+void Reconstruction::mapped_volume(int channel, float* out) const {
+  const Eigen::Index p = static_cast<Eigen::Index>(model_->cell_count()), K = model_->components();
+  const int k = settings_.components;
+  const Eigen::Map<const RowMatrixXf, 0, Eigen::OuterStride<>> q(model_->q_row(0), p, k, Eigen::OuterStride<>(K));
+  Eigen::Map<Eigen::VectorXf> x(out, p);
+  x.noalias() = q * coef_.col(channel).cast<float>();
+  x += Eigen::Map<const Eigen::VectorXf>(model_->mean().data(), p);
+}
+
+MerlTable Reconstruction::to_merl_table() const {
+  MerlTable t;  // every cell -1 until set
+  const std::size_t p = model_->cell_count();
+  std::vector<float> x(p);
+  const float eps = static_cast<float>(model_->mapping().eps);
+  const Eigen::Map<const Eigen::ArrayXf> ref(model_->reference().data(), static_cast<Eigen::Index>(p));
+  const Eigen::Map<const Eigen::ArrayXf> cw(model_->cos_weight().data(), static_cast<Eigen::Index>(p));
+  for (int c = 0; c < 3; ++c) {
+    mapped_volume(c, x.data());
+    Eigen::Map<Eigen::ArrayXf> xa(x.data(), static_cast<Eigen::Index>(p));
+    xa = ((xa.exp() * (ref * cw + eps) - eps) / cw).max(0.0f);  // inverse of eq. 1, clamped at 0
+    for (std::size_t r = 0; r < p; ++r) t.set_fr(c, model_->cells()[r], x[r]);
+  }
+  return t;
+}
+
+Rgb Reconstruction::albedo(double theta_i_rad) const {
+  const Eigen::Vector3d wi(std::sin(theta_i_rad), 0.0, std::cos(theta_i_rad));
+  constexpr int kTheta = 90, kPhi = 180;
+  const double dt = std::numbers::pi / 2 / kTheta, dp = 2 * std::numbers::pi / kPhi;
+  Rgb a{0, 0, 0};
+  for (int i = 0; i < kTheta; ++i) {
+    const double t = (i + 0.5) * dt;
+    for (int j = 0; j < kPhi; ++j) {
+      const double ph = (j + 0.5) * dp;
+      const Eigen::Vector3d wo(std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t));
+      const Rgb f = eval(from_light_view(wi, wo).hd);
+      for (int c = 0; c < 3; ++c) a[c] += f[c] * std::cos(t) * std::sin(t) * dt * dp;
+    }
+  }
+  return a;
+}
+
+}  // namespace brdf

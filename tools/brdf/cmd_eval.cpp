@@ -1,0 +1,158 @@
+#include <cstdio>
+#include <memory>
+
+#include "brdf/error.h"
+#include "brdf/evaluation.h"
+#include "brdf/material_source.h"
+#include "commands.h"
+#include "direction_source.h"
+#include "dirs_file.h"
+#include "holdout_sets.h"
+
+namespace brdf::cli {
+namespace {
+
+using Json = nlohmann::json;
+
+struct EvalArgs {
+  std::string model, directions, ns, reconstruction = "best", json, mask, objective = "replay";
+  std::vector<std::string> test;
+  int restarts = 50, candidates = 500, random_draws = 20, components = 0;
+  double eta = 0;
+  std::uint64_t seed = 1;
+};
+
+std::vector<int> parse_ns(const std::string& s) {
+  std::vector<int> out;
+  for (const auto& t : split_commas(s)) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || v < 1 || v > 1000) throw InputError("-n: \"" + t + "\" is not an integer in [1, 1000]");
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError("-n: no value");
+  return out;
+}
+
+int run_eval(const EvalArgs& a) {
+  const Model model = Model::open(a.model);
+  ReconstructionOptions ro;
+  if (a.reconstruction != "paper" && a.reconstruction != "best")
+    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper or best");
+  ro.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
+  if (a.components > 0) ro.components = a.components;
+  if (a.eta > 0) ro.eta = a.eta;
+
+  std::vector<int> ns;
+  const int file_n = file_direction_count(a.directions);
+  if (!a.ns.empty())
+    ns = parse_ns(a.ns);
+  else if (file_n > 0)
+    ns = {file_n};
+  else if (a.directions == "industry")
+    ns = {5};
+  else
+    ns = {1, 2, 5, 10, 20};
+
+  std::vector<std::uint8_t> mask;
+  DirectionRequest req{a.directions, a.restarts, a.candidates, a.seed, a.random_draws, nullptr};
+  if (a.objective != "replay" && a.objective != "condition")
+    throw InputError("--objective \"" + a.objective + "\": expected replay or condition");
+  req.objective = a.objective == "replay" ? Objective::replay : Objective::condition_number;
+  if (!a.mask.empty()) {
+    mask = read_mask(a.mask);
+    req.mask = &mask;
+  }
+
+  std::vector<std::filesystem::path> paths(a.test.begin(), a.test.end());
+  const auto owned = open_materials(paths);
+  std::vector<const Material*> mats;
+  for (const auto& m : owned) mats.push_back(m.get());
+  const auto tests = prepare_test_materials(model, mats);
+
+  Json report{{"model", a.model},
+              {"model_checksum", model.checksum_hex()},
+              {"directions", a.directions},
+              {"reconstruction", a.reconstruction},
+              {"seed", a.seed},
+              {"restarts", a.restarts},
+              {"objective", a.objective},
+              {"candidates", a.candidates},
+              {"random_draws", a.random_draws},
+              {"test_materials", Json::array()},
+              {"results", Json::array()}};
+  double proj = 0;
+  for (const auto& t : tests) {
+    report["test_materials"].push_back(t.name);
+    proj += projection_rmse(model, t).sum();
+  }
+  report["projection_bound"] = proj / (3.0 * tests.size());
+  std::printf("%-10s %4s %10s %6s %10s %12s\n", "method", "n", "RMSE", "k", "eta", "kappa");
+  const std::string method = file_n > 0 ? "file" : a.directions;
+  for (int n : ns) {
+    const auto draws = resolve_directions(model, req, n);
+    std::vector<Eigen::Vector3d> per(tests.size(), Eigen::Vector3d::Zero());
+    double kappa = 0;
+    RidgeSettings s;
+    for (const auto& d : draws) {
+      s = choose_settings(model, d.rows, ro);
+      kappa += d.condition_number / draws.size();
+      for (std::size_t t = 0; t < tests.size(); ++t) per[t] += evaluate_rows(model, tests[t], d.rows, s) / draws.size();
+    }
+    double mean = 0;
+    Json per_material = Json::object();
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      mean += per[t].sum();
+      per_material[tests[t].name] = {per[t](0), per[t](1), per[t](2)};
+    }
+    mean /= 3.0 * tests.size();
+    Json r{{"method", method}, {"n", n}, {"mean_mapped_rmse", mean}, {"per_material", per_material},
+           {"condition_number", kappa}};
+    if (draws.size() == 1) {
+      Json dirs = Json::array();
+      for (const auto& c : draws[0].cells) dirs.push_back(direction_json(c));
+      r["directions"] = dirs;
+      r["components"] = s.components;
+      r["eta"] = s.eta;
+    } else {
+      r["draws"] = draws.size();
+    }
+    report["results"].push_back(r);
+    std::printf("%-10s %4d %10.4f %6s %10s %12.4g\n", method.c_str(), n, mean,
+                draws.size() == 1 ? std::to_string(s.components).c_str() : "-",
+                draws.size() == 1 ? std::to_string(s.eta).substr(0, 8).c_str() : "-", kappa);
+  }
+  std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
+  if (!a.json.empty()) write_json(a.json, report);
+  return 0;
+}
+
+}  // namespace
+
+Action add_eval(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  app.add_option("--model", a->model, "The model file")->required();
+  app.add_option("--test", a->test, "Test materials: MERL .binary, NBRDF .json, or folders")->required();
+  app.add_option("--directions", a->directions, "table1, industry, random, optimized, or a DIRS.json file")->required();
+  app.add_option("-n", a->ns, "Comma-separated sample counts (default 1,2,5,10,20; industry 5; a file its own n)");
+  app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40) or best")->capture_default_str();
+  app.add_option("--components", a->components, "Override k, the number of components used");
+  app.add_option("--eta", a->eta, "Override the ridge parameter eta");
+  app.add_option("--restarts", a->restarts, "Optimiser restarts (optimized)")->capture_default_str();
+  app.add_option("--candidates", a->candidates, "Random candidates per added point (optimized)")->capture_default_str();
+  app.add_option("--seed", a->seed, "Seed of the optimiser and of random directions")->capture_default_str();
+  app.add_option("--random-draws", a->random_draws, "Draws averaged for random directions")->capture_default_str();
+  app.add_option("--mask", a->mask, "MASK.bin: only these cells may be chosen (optimized, random)");
+  app.add_option("--objective", a->objective,
+                 "optimized: replay (expected error over the training set) or condition (the paper's kappa)")
+      ->capture_default_str();
+  app.add_option("--json", a->json, "Write REPORT.json");
+  return [a] { return run_eval(*a); };
+}
+
+}  // namespace brdf::cli

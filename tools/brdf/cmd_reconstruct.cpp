@@ -1,0 +1,79 @@
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "brdf/error.h"
+#include "brdf/merl_binary.h"
+#include "commands.h"
+#include "dirs_file.h"
+
+namespace brdf::cli {
+namespace {
+
+struct ReconstructArgs {
+  std::string model, samples, out, reconstruction = "best", json;
+  int components = 0;
+  double eta = 0;
+};
+
+int run_reconstruct(const ReconstructArgs& a) {
+  const Model model = Model::open(a.model);
+  const auto samples = read_samples(a.samples);
+  ReconstructionOptions o;
+  if (a.reconstruction != "paper" && a.reconstruction != "best")
+    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper or best");
+  o.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
+  if (a.components > 0) o.components = a.components;
+  if (a.eta > 0) o.eta = a.eta;
+  const Reconstruction r = reconstruct(model, samples, o);
+  write_merl_binary(a.out, r.to_merl_table());
+
+  constexpr double deg = std::numbers::pi / 180.0;
+  nlohmann::json summary{{"model_checksum", model.checksum_hex()},
+                         {"reconstruction", a.reconstruction},
+                         {"components", r.settings().components},
+                         {"eta", r.settings().eta},
+                         {"samples", samples.size()},
+                         {"out", a.out}};
+  std::printf("reconstructed %s from %zu samples (%s: k = %d, eta = %g), model %s\n", a.out.c_str(), samples.size(),
+              a.reconstruction.c_str(), r.settings().components, r.settings().eta, model.checksum_hex().c_str());
+  std::printf("  sample  residual (mapped, r g b)      sigma of the fit (mapped)\n");
+  nlohmann::json per_sample = nlohmann::json::array();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Rgb s = r.mapped_sigma(samples[i].direction);
+    const auto res = r.residuals().row(static_cast<Eigen::Index>(i));
+    std::printf("  %6zu  %8.4f %8.4f %8.4f    %8.4f %8.4f %8.4f\n", i, res(0), res(1), res(2), s[0], s[1], s[2]);
+    per_sample.push_back({{"residual_mapped", {res(0), res(1), res(2)}}, {"sigma_mapped", {s[0], s[1], s[2]}}});
+  }
+  summary["per_sample"] = per_sample;
+  nlohmann::json albedo = nlohmann::json::array();
+  bool flagged = false;
+  std::printf("  albedo at incidence (r g b):\n");
+  for (int t = 0; t <= 80; t += 10) {
+    const Rgb al = r.albedo(t * deg);
+    const bool high = al[0] > 1 || al[1] > 1 || al[2] > 1;
+    flagged |= high;
+    std::printf("    %2d deg  %.4f %.4f %.4f%s\n", t, al[0], al[1], al[2], high ? "  ABOVE 1: not physically plausible" : "");
+    albedo.push_back({{"theta_i_deg", t}, {"rgb", {al[0], al[1], al[2]}}, {"above_one", high}});
+  }
+  summary["albedo"] = albedo;
+  summary["albedo_above_one"] = flagged;
+  if (!a.json.empty()) write_json(a.json, summary);
+  return 0;
+}
+
+}  // namespace
+
+Action add_reconstruct(CLI::App& app) {
+  auto a = std::make_shared<ReconstructArgs>();
+  app.add_option("--model", a->model, "The model file")->required();
+  app.add_option("--samples", a->samples, "SAMPLES.json")->required();
+  app.add_option("--out", a->out, "The MERL .binary to write")->required();
+  app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
+  app.add_option("--components", a->components, "Override k");
+  app.add_option("--eta", a->eta, "Override eta");
+  app.add_option("--json", a->json, "Write a summary: settings, residuals, uncertainty, albedo");
+  return [a] { return run_reconstruct(*a); };
+}
+
+}  // namespace brdf::cli

@@ -1,0 +1,92 @@
+#include "direction_source.h"
+
+#include <filesystem>
+
+#include "brdf/direction_sets.h"
+#include "brdf/error.h"
+#include "brdf/rng.h"
+#include "dirs_file.h"
+
+namespace brdf::cli {
+namespace {
+
+DirectionDraw from_directions(const Model& model, const std::vector<HalfDiff>& dirs, const std::string& what) {
+  DirectionDraw d;
+  std::vector<std::int32_t> rows;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const merl::Cell c = merl::lookup(dirs[i]);
+    const auto b = cell_row(model, c);
+    if (!b)
+      throw InputError(what + ": direction " + std::to_string(i) + " falls in cell [" + std::to_string(c.theta_h) + ", " +
+                       std::to_string(c.theta_d) + ", " + std::to_string(c.phi_d) + "], which the model does not hold");
+    d.rows.push_back(*b);
+    d.cells.push_back(c);
+    rows.push_back(b->rows[0]);
+  }
+  d.condition_number = condition_number(model, rows, std::min<int>(static_cast<int>(rows.size()), model.components()));
+  return d;
+}
+
+DirectionDraw from_rows(const Model& model, const std::vector<std::int32_t>& rows, double kappa) {
+  DirectionDraw d;
+  for (std::int32_t r : rows) {
+    const merl::Cell c = merl::cell_of(model.cells()[static_cast<std::size_t>(r)]);
+    d.rows.push_back(*cell_row(model, c));
+    d.cells.push_back(c);
+  }
+  d.condition_number = kappa;
+  return d;
+}
+
+}  // namespace
+
+int file_direction_count(const std::string& set) {
+  if (set == "table1" || set == "industry" || set == "random" || set == "optimized") return 0;
+  return static_cast<int>(read_dirs(set).directions.size());
+}
+
+std::vector<DirectionDraw> resolve_directions(const Model& model, const DirectionRequest& req, int n) {
+  if (req.set == "table1") {
+    const auto dirs = table1_directions(n);
+    if (dirs.empty()) throw InputError("--directions table1: Table 1 has sets for n = 1, 2, 5, 10, 20, not " + std::to_string(n));
+    return {from_directions(model, dirs, "table1")};
+  }
+  if (req.set == "industry") {
+    if (n != 5) throw InputError("--directions industry: the Westlund-Meyer set has n = 5, not " + std::to_string(n));
+    return {from_directions(model, industry_directions(), "industry")};
+  }
+  if (req.set == "random") {
+    const auto allowed = allowed_rows(model, req.mask, n);
+    std::vector<DirectionDraw> draws;
+    for (int d = 0; d < req.random_draws; ++d) {
+      Rng rng(req.seed * 1000003ull + static_cast<std::uint64_t>(d) * 7919ull + static_cast<std::uint64_t>(n));
+      std::vector<std::int32_t> rows;
+      while (static_cast<int>(rows.size()) < n) {
+        const std::int32_t r = allowed[rng.below(allowed.size())];
+        if (std::find(rows.begin(), rows.end(), r) == rows.end()) rows.push_back(r);
+      }
+      draws.push_back(from_rows(model, rows, condition_number(model, rows, std::min(n, model.components()))));
+    }
+    return draws;
+  }
+  if (req.set == "optimized") {
+    OptimizerOptions o;
+    o.n = n;
+    o.restarts = req.restarts;
+    o.candidates = req.candidates;
+    o.seed = req.seed;
+    o.mask = req.mask;
+    o.objective = req.objective;
+    o.ridge = req.ridge;
+    const DirectionSet s = optimize_directions(model, o);
+    return {from_rows(model, s.rows, s.condition_number)};
+  }
+  if (!std::filesystem::exists(req.set))
+    throw InputError("--directions \"" + req.set + "\": not table1, industry, random, optimized or an existing DIRS.json");
+  const DirsFile f = read_dirs(req.set);
+  if (static_cast<int>(f.directions.size()) != n)
+    throw InputError(req.set + ": holds " + std::to_string(f.directions.size()) + " directions, asked for n = " + std::to_string(n));
+  return {from_directions(model, f.directions, req.set)};
+}
+
+}  // namespace brdf::cli

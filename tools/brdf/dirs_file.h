@@ -1,0 +1,39 @@
+#pragma once
+// DIRS.json and SAMPLES.json (../shared/docs/interfaces.md). Angles in files are degrees.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brdf/directions.h"
+#include "brdf/reconstruction.h"
+
+namespace brdf::cli {
+
+struct DirsFile {
+  std::string mode = "point";
+  std::vector<HalfDiff> directions;
+  double condition_number = 0;
+  int components_used = 0;
+  std::string model_checksum;
+};
+
+// Throws InputError naming the file and the JSON pointer of a bad field.
+DirsFile read_dirs(const std::filesystem::path& path);
+
+// One point-mode direction as written: angles of the cell's bin start and the cell.
+nlohmann::json direction_json(const merl::Cell& cell);
+nlohmann::json dirs_json(const Model& model, const DirectionSet& set, const nlohmann::json& extra);
+
+std::vector<Sample> read_samples(const std::filesystem::path& path);
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& j);
+
+}  // namespace brdf::cli
+
+namespace brdf::cli {
+// MASK.bin: 1,458,000 bytes, one per MERL cell, 1 = measurable. Throws InputError for another size or
+// a byte other than 0 and 1.
+std::vector<std::uint8_t> read_mask(const std::filesystem::path& path);
+}  // namespace brdf::cli
