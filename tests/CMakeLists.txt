@@ -14,6 +14,7 @@ set_tests_properties(fixture_merl90_train PROPERTIES FIXTURES_SETUP merl90 RUN_S
 
 add_executable(test_merl90 merl/test_merl90.cpp)
 target_link_libraries(test_merl90 PRIVATE brdf_core Catch2::Catch2)
-target_compile_definitions(test_merl90 PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}")
+target_compile_definitions(test_merl90 PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
+                                               GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
 add_test(NAME merl90 COMMAND test_merl90)
 set_tests_properties(merl90 PROPERTIES FIXTURES_REQUIRED merl90)

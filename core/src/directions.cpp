@@ -47,9 +47,11 @@ struct Search {
   const OptimizerOptions& o;
   const std::vector<std::int32_t>& allowed;
   std::vector<char> allowed_row;  // by model row
+  mutable long evaluations = 0;   // per restart (each restart has its own Search copy's counter)
 
   int cols(std::size_t n) const { return static_cast<int>(std::min<std::size_t>(n, model.components())); }
   double kappa(const std::vector<std::int32_t>& rows) const {
+    ++evaluations;
     if (o.objective == Objective::condition_number) return condition_number(model, rows, cols(rows.size()));
     RidgeSettings s = o.ridge;
     if (s.components <= 0) s.components = cols(rows.size());
@@ -137,8 +139,13 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
   for (std::int32_t r : allowed) s.allowed_row[static_cast<std::size_t>(r)] = 1;
 
   std::vector<std::pair<std::vector<std::int32_t>, double>> results(static_cast<std::size_t>(o.restarts));
+  std::vector<long> evals(static_cast<std::size_t>(o.restarts), 0);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int r = 0; r < o.restarts; ++r) results[static_cast<std::size_t>(r)] = s.run(r);
+  for (int r = 0; r < o.restarts; ++r) {
+    Search local = s;
+    results[static_cast<std::size_t>(r)] = local.run(r);
+    evals[static_cast<std::size_t>(r)] = local.evaluations;
+  }
 
   DirectionSet out;
   out.components_used = s.cols(static_cast<std::size_t>(o.n));
@@ -153,6 +160,86 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
     }
   }
   out.condition_number = condition_number(model, out.rows, out.components_used);
+  for (long e : evals) out.evaluations += e;
+  return out;
+}
+
+DirectionSet random_swap_directions(const Model& model, const OptimizerOptions& o, long evaluations) {
+  const std::vector<std::int32_t> allowed = allowed_rows(model, o.mask, o.n);
+  Search s{model, o, allowed, std::vector<char>(model.cell_count(), 0)};
+  Rng rng(o.seed * 0xD1B54A32D192ED03ull + 17);
+  std::vector<std::int32_t> sel;
+  while (static_cast<int>(sel.size()) < o.n) {
+    const std::int32_t r = allowed[rng.below(allowed.size())];
+    if (std::find(sel.begin(), sel.end(), r) == sel.end()) sel.push_back(r);
+  }
+  double cur = s.kappa(sel);
+  while (s.evaluations < evaluations) {
+    const std::size_t p = rng.below(sel.size());
+    const std::int32_t r = allowed[rng.below(allowed.size())];
+    if (std::find(sel.begin(), sel.end(), r) != sel.end()) continue;
+    const std::int32_t old = sel[p];
+    sel[p] = r;
+    const double k = s.kappa(sel);
+    if (k < cur)
+      cur = k;
+    else
+      sel[p] = old;
+  }
+  DirectionSet out;
+  out.rows = sel;
+  out.objective = cur;
+  out.components_used = s.cols(sel.size());
+  out.condition_number = condition_number(model, sel, out.components_used);
+  out.evaluations = s.evaluations;
+  out.restart = 0;
+  out.restart_objective = {cur};
+  return out;
+}
+
+DirectionSet brute_force_pair(const Model& model, int stride) {
+  if (stride < 1) throw InputError("stride must be >= 1");
+  std::vector<std::int32_t> rows;
+  for (std::size_t r = 0; r < model.cell_count(); ++r) {
+    const merl::Cell c = merl::cell_of(model.cells()[r]);
+    if (c.theta_h % stride == 0 && c.theta_d % stride == 0 && c.phi_d % stride == 0)
+      rows.push_back(static_cast<std::int32_t>(r));
+  }
+  const long n = static_cast<long>(rows.size());
+  std::vector<double> q0(rows.size()), q1(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    q0[i] = model.q_row(static_cast<std::size_t>(rows[i]))[0];
+    q1[i] = model.q_row(static_cast<std::size_t>(rows[i]))[1];
+  }
+  // kappa^2 = l_max / l_min of A^T A, A = [[a, b], [c, d]]: trace T, det D = (ad - bc)^2,
+  // l = T/2 +- sqrt(T^2/4 - D). Minimising kappa = minimising l_max / l_min.
+  double best = std::numeric_limits<double>::infinity();
+  long bi = 0, bj = 1;
+#pragma omp parallel
+  {
+    double lbest = std::numeric_limits<double>::infinity();
+    long li = 0, lj = 1;
+#pragma omp for schedule(dynamic, 64)
+    for (long i = 0; i < n; ++i)
+      for (long j = i + 1; j < n; ++j) {
+        const double a = q0[i], b = q1[i], c = q0[j], d = q1[j];
+        const double t = a * a + b * b + c * c + d * d, det = (a * d - b * c) * (a * d - b * c);
+        const double h = 0.5 * t, disc = std::sqrt(std::max(h * h - det, 0.0));
+        const double lmin = h - disc;
+        if (!(lmin > 0)) continue;
+        const double ratio = (h + disc) / lmin;
+        if (ratio < lbest) lbest = ratio, li = i, lj = j;
+      }
+#pragma omp critical
+    if (lbest < best || (lbest == best && (li < bi || (li == bi && lj < bj)))) best = lbest, bi = li, bj = lj;
+  }
+  DirectionSet out;
+  out.rows = {rows[static_cast<std::size_t>(bi)], rows[static_cast<std::size_t>(bj)]};
+  out.components_used = 2;
+  out.condition_number = condition_number(model, out.rows, 2);
+  out.objective = out.condition_number;
+  out.evaluations = n * (n - 1) / 2;
+  out.restart = 0;
   return out;
 }
 

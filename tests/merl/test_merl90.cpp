@@ -74,3 +74,135 @@ TEST_CASE("MERL 90: the Sec. 8 soft and specular models partition the training s
   // Each sub-model explains its own class better than the joint model with as many components.
   CHECK(soft.components() == 3 * static_cast<int>(s.size()) - 1);
 }
+
+// ---- Directions and reconstruction on the shared model ----------------------------------------------
+#include <omp.h>
+
+#include "brdf/direction_sets.h"
+#include "brdf/directions.h"
+#include "brdf/evaluation.h"
+#include "brdf/nbrdf.h"
+#include "brdf/replay_objective.h"
+
+namespace {
+
+const std::vector<brdf::TestMaterial>& paper10_tests() {
+  static const std::vector<brdf::TestMaterial> t = [] {
+    std::vector<brdf::NbrdfMaterial> mats;
+    for (const auto& n : kPaper10)
+      mats.push_back(brdf::NbrdfMaterial::load(std::string(GANTRY_SHARED_DATA_DIR) + "/nbrdf/merl/" + n + ".json"));
+    std::vector<const brdf::Material*> ptrs;
+    for (const auto& m : mats) ptrs.push_back(&m);
+    return brdf::prepare_test_materials(merl90(), ptrs);
+  }();
+  return t;
+}
+
+std::vector<brdf::RowBlend> cells_of(const std::vector<brdf::HalfDiff>& dirs) {
+  std::vector<brdf::RowBlend> rows;
+  for (const auto& d : dirs) rows.push_back(*brdf::cell_row(merl90(), brdf::merl::lookup(d)));
+  return rows;
+}
+
+std::vector<brdf::RowBlend> blends_of(const std::vector<std::int32_t>& model_rows) {
+  std::vector<brdf::RowBlend> rows;
+  for (auto r : model_rows) rows.push_back(*brdf::cell_row(merl90(), brdf::merl::cell_of(merl90().cells()[r])));
+  return rows;
+}
+
+double mean_error(const std::vector<brdf::RowBlend>& rows, brdf::Pipeline p) {
+  const auto s = brdf::choose_settings(merl90(), rows, {p, std::nullopt, std::nullopt});
+  double sum = 0;
+  for (const auto& t : paper10_tests()) sum += brdf::evaluate_rows(merl90(), t, rows, s).sum();
+  return sum / (3.0 * paper10_tests().size());
+}
+
+brdf::DirectionSet optimise(int n, brdf::Objective obj, int restarts) {
+  brdf::OptimizerOptions o;
+  o.n = n;
+  o.objective = obj;
+  o.restarts = restarts;
+  o.seed = 1;
+  return brdf::optimize_directions(merl90(), o);
+}
+
+}  // namespace
+
+TEST_CASE("MERL 90: the paper pipeline with Table 1 reproduces the check figures within 2 %", "[merl90][eval]") {
+  CHECK(mean_error(cells_of(brdf::table1_directions(5)), brdf::Pipeline::paper) == Approx(0.3849).epsilon(0.02));
+  CHECK(mean_error(cells_of(brdf::table1_directions(20)), brdf::Pipeline::paper) == Approx(0.2393).epsilon(0.02));
+  CHECK(mean_error(cells_of(brdf::table1_directions(1)), brdf::Pipeline::paper) == Approx(0.9666).epsilon(0.02));
+  CHECK(mean_error(cells_of(brdf::industry_directions()), brdf::Pipeline::paper) == Approx(1.0072).epsilon(0.02));
+  double proj = 0;
+  for (const auto& t : paper10_tests()) proj += brdf::projection_rmse(merl90(), t).sum();
+  CHECK(proj / 30.0 == Approx(0.0389).epsilon(0.02));
+}
+
+TEST_CASE("MERL 90: the O(k) error identity equals the explicit volume", "[merl90][eval]") {
+  const auto rows = cells_of(brdf::table1_directions(10));
+  const auto& t = paper10_tests()[1];
+  for (auto s : {brdf::RidgeSettings{10, 40.0}, brdf::RidgeSettings{60, 0.1}}) {
+    const auto r = brdf::reconstruct_rows(merl90(), rows, brdf::material_targets(merl90(), t, rows), nullptr, s);
+    const Eigen::Vector3d fast = brdf::mapped_rmse(merl90(), t, r.coefficients());
+    const Eigen::Vector3d slow = brdf::mapped_rmse_explicit(merl90(), t, r);
+    for (int c = 0; c < 3; ++c) CHECK(fast(c) == Approx(slow(c)).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("MERL 90: the replay objective's closed form equals the direct replay", "[merl90][directions]") {
+  for (int n : {2, 5, 20}) {
+    const auto rows = cells_of(brdf::table1_directions(n));
+    std::vector<std::int32_t> r;
+    for (const auto& b : rows) r.push_back(b.rows[0]);
+    for (auto s : {brdf::RidgeSettings{n, 40.0}, brdf::RidgeSettings{3 * n, 0.5}}) {
+      CAPTURE(n, s.components, s.eta);
+      CHECK(brdf::replay_objective(merl90(), r, s) == Approx(brdf::replay_mse(merl90(), rows, s)).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE("MERL 90: optimised directions beat Table 1 and random; best beats the paper pipeline", "[merl90][eval]") {
+  for (int n : {5, 10, 20}) {
+    const auto opt = optimise(n, brdf::Objective::replay, 4);
+    const auto opt_rows = blends_of(opt.rows);
+    const auto t1 = cells_of(brdf::table1_directions(n));
+    const double opt_paper = mean_error(opt_rows, brdf::Pipeline::paper);
+    const double t1_paper = mean_error(t1, brdf::Pipeline::paper);
+    const double opt_best = mean_error(opt_rows, brdf::Pipeline::best);
+    const double t1_best = mean_error(t1, brdf::Pipeline::best);
+    CAPTURE(n, opt_paper, t1_paper, opt_best, t1_best);
+    CHECK(opt_paper < t1_paper);
+    CHECK(opt_best < t1_best);
+    CHECK(opt_best <= 0.85 * t1_paper);
+  }
+}
+
+TEST_CASE("MERL 90: the condition-number optimiser reaches the brute-force n = 2 minimum", "[merl90][directions]") {
+  const auto brute = brdf::brute_force_pair(merl90(), 3);
+  const auto opt = optimise(2, brdf::Objective::condition_number, 20);
+  // kappa is flat near its minimum of 1: "reaching" it means ending within 0.5 % of the brute-force value
+  // (random pairs have kappa of 10 to 1000). The full grid holds the coarse one, so the best restart is
+  // at least as good.
+  int reached = 0;
+  for (double k : opt.restart_objective) reached += k <= brute.condition_number * 1.005;
+  CAPTURE(brute.condition_number, opt.condition_number, reached);
+  CHECK(brute.condition_number < 1.001);
+  CHECK(opt.condition_number <= brute.condition_number);
+  CHECK(reached >= 16);  // most restarts
+}
+
+TEST_CASE("MERL 90: optimisation is deterministic whatever the thread count", "[merl90][directions]") {
+  omp_set_num_threads(1);
+  const auto one = optimise(8, brdf::Objective::replay, 3);
+  omp_set_num_threads(2);
+  const auto two = optimise(8, brdf::Objective::replay, 3);
+  CHECK(one.rows == two.rows);
+  CHECK(one.objective == two.objective);
+  // The random-swap baseline with the optimiser's budget does worse.
+  brdf::OptimizerOptions o;
+  o.n = 8;
+  o.objective = brdf::Objective::replay;
+  const auto swap = brdf::random_swap_directions(merl90(), o, one.evaluations / 3);
+  CHECK(swap.evaluations >= one.evaluations / 3);
+  CHECK(swap.objective > one.objective);
+}

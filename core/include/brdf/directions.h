@@ -41,6 +41,7 @@ struct DirectionSet {
   int components_used = 0;
   int restart = -1;                // which restart produced it
   std::vector<double> restart_objective;  // the final objective of every restart
+  long evaluations = 0;            // objective evaluations, summed over restarts
 };
 
 // The paper's optimiser: leverage point first, then greedy addition from random candidates, then
@@ -48,6 +49,16 @@ struct DirectionSet {
 // random restarts keep the best. Deterministic for a seed, whatever the thread count (restart r uses
 // its own generator seeded from (seed, r); ties go to the lower restart).
 DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o);
+
+// Baseline after Matusik et al. 2003: start from n random allowed cells; repeatedly propose swapping a
+// random selected point for a random allowed cell and keep the swap if the objective drops; stop after
+// `evaluations` objective evaluations (a budget, so runs are deterministic and comparable with
+// optimize_directions().evaluations).
+DirectionSet random_swap_directions(const Model& model, const OptimizerOptions& o, long evaluations);
+
+// Brute-force global minimum of kappa for n = 2 over a coarsened grid: the model cells whose
+// (theta_h, theta_d, phi_d) bins are all multiples of `stride`. kappa of a 2 x 2 selection in closed form.
+DirectionSet brute_force_pair(const Model& model, int stride);
 
 // The allowed model rows under a mask (all rows if mask is null). Throws InputError for a mask of the
 // wrong size or one that allows fewer than n cells.

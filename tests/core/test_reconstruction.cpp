@@ -1,0 +1,191 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "brdf/rng.h"
+
+#include "brdf/analytic/generator.h"
+#include "brdf/directions.h"
+#include "brdf/error.h"
+#include "brdf/evaluation.h"
+#include "brdf/model_file.h"
+#include "brdf/reconstruction.h"
+#include "brdf/training.h"
+#include "test_data.h"
+
+namespace merl = brdf::merl;
+
+namespace {
+
+struct SmallModel {
+  std::vector<brdf::analytic::AnalyticMaterial> mats = brdf::analytic::generate_materials(10, 21);
+  std::filesystem::path dir = test::scratch_dir("recon");
+  brdf::Model model = [this] {
+    std::vector<const brdf::Material*> t;
+    for (const auto& m : mats) t.push_back(&m);
+    brdf::write_model(dir / "small.model", brdf::train_model(t, {}, {}));
+    return brdf::Model::open(dir / "small.model");
+  }();
+  ~SmallModel() { std::filesystem::remove_all(dir); }
+};
+
+SmallModel& small() {
+  static SmallModel s;
+  return s;
+}
+
+brdf::HalfDiff deg(double h, double d, double p) { return {h * test::kDeg, d * test::kDeg, p * test::kDeg}; }
+
+std::vector<brdf::Sample> samples_of(const brdf::Material& m, int n, std::uint64_t seed) {
+  brdf::Rng rng(seed);
+  std::vector<brdf::Sample> s;
+  while (static_cast<int>(s.size()) < n) {
+    const brdf::HalfDiff hd{rng.uniform(0, 1.5), rng.uniform(0, 1.5), rng.uniform(0, std::numbers::pi)};
+    const auto c = brdf::normal_cosines(hd);
+    if (c.cos_light < 0.05 || c.cos_view < 0.05) continue;
+    s.push_back({hd, m.eval(hd), std::nullopt});
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Rows are interpolated between bin starts", "[reconstruction]") {
+  const auto& m = small().model;
+  const merl::Cell c{20, 30, 40};
+  const auto at = brdf::blend_rows(m, merl::cell_angles(c));
+  REQUIRE(at);
+  CHECK(at->count == 1);
+  CHECK(at->rows[0] == m.row_of_cell(merl::linear_index(c)));
+  auto mid = merl::cell_angles(c);
+  mid.theta_d_rad += 0.5 * test::kDeg;
+  const auto b = brdf::blend_rows(m, mid);
+  REQUIRE(b);
+  REQUIRE(b->count == 2);
+  CHECK(b->weights[0] == Approx(0.5));
+  CHECK(b->rows[1] == m.row_of_cell(merl::linear_index({20, 31, 40})));
+  // phi_d just below 180 deg blends cell 179 with cell 0 (reciprocity).
+  const auto w = brdf::blend_rows(m, deg(10, 20, 179.75));  // theta_h 10 deg is the start of bin 30
+  REQUIRE(w);
+  REQUIRE(w->count == 2);
+  CHECK(w->rows[0] == m.row_of_cell(merl::linear_index({30, 20, 179})));
+  CHECK(w->weights[0] == Approx(0.25));
+  CHECK(w->rows[1] == m.row_of_cell(merl::linear_index({30, 20, 0})));
+}
+
+TEST_CASE("A training material sampled densely is recovered; lazy and full evaluation agree", "[reconstruction]") {
+  const auto& m = small().model;
+  const auto& mat = small().mats[3];
+  const auto samples = samples_of(mat, 80, 5);
+  const auto r = brdf::reconstruct(m, samples, {brdf::Pipeline::best, m.components(), 1e-4});
+  CHECK(r.settings().components == m.components());
+  const brdf::Material* ptr = &mat;
+  const auto t = brdf::prepare_test_materials(m, std::span<const brdf::Material* const>(&ptr, 1));
+  const Eigen::Vector3d err = brdf::mapped_rmse(m, t[0], r.coefficients());
+  CAPTURE(err.transpose());
+  CHECK(err.maxCoeff() < 0.05);  // interpolated rows vs exact values: small, not zero
+  const auto table = r.to_merl_table();
+  for (std::size_t row = 0; row < m.cell_count(); row += 4999) {
+    const std::size_t cell = m.cells()[row];
+    const auto v = r.eval(merl::cell_angles(merl::cell_of(cell)));
+    for (int c = 0; c < 3; ++c) {
+      REQUIRE(v[c] >= 0.0);
+      REQUIRE(table.fr(c, cell) == Approx(v[c]).epsilon(1e-4).margin(1e-7));
+    }
+  }
+  CHECK(table.raw_at(0, merl::linear_index({89, 89, 0})) == -1.0);  // below the horizon
+  // Its albedo at normal incidence matches the analytic truth.
+  const brdf::analytic::AnalyticMaterial& truth = mat;
+  brdf::Rgb want{0, 0, 0};
+  const Eigen::Vector3d wi(0, 0, 1);
+  for (int i = 0; i < 90; ++i)
+    for (int j = 0; j < 180; ++j) {
+      const double th = (i + 0.5) * std::numbers::pi / 180, ph = (j + 0.5) * std::numbers::pi / 90;
+      const auto f = truth.eval_vectors(wi, {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
+      for (int c = 0; c < 3; ++c) want[c] += f[c] * std::cos(th) * std::sin(th) * (std::numbers::pi / 180) * (std::numbers::pi / 90);
+    }
+  const auto got = r.albedo(0.0);
+  for (int c = 0; c < 3; ++c) CHECK(got[c] == Approx(want[c]).epsilon(0.05));
+}
+
+TEST_CASE("Bad samples are rejected with the sample named", "[reconstruction]") {
+  const auto& m = small().model;
+  auto s = samples_of(small().mats[0], 5, 9);
+  auto expect = [&](std::vector<brdf::Sample> v, const std::string& what) {
+    try {
+      brdf::reconstruct(m, v, {});
+      FAIL("accepted: " << what);
+    } catch (const brdf::InputError& e) {
+      CAPTURE(e.what());
+      CHECK(std::string(e.what()).find(what) != std::string::npos);
+    }
+  };
+  auto v = s;
+  v[2].direction = deg(80, 80, 0);
+  expect(v, "sample 2");
+  expect(v, "below the horizon");
+  v = s;
+  v[1].rgb[1] = std::nan("");
+  expect(v, "sample 1");
+  v = s;
+  v[4].rgb[0] = -0.1;
+  expect(v, "rgb[0]");
+  v = s;
+  for (auto& x : v) x.sigma = brdf::Rgb{0.1, 0.1, 0.1};
+  v[3].sigma = brdf::Rgb{0.1, 0.0, 0.1};
+  expect(v, "sigma[1]");
+  v = s;
+  v[0].sigma = brdf::Rgb{0.1, 0.1, 0.1};
+  expect(v, "either every sample");
+  expect({}, "no samples");
+  v = s;
+  v[0].direction.theta_h_rad = std::numeric_limits<double>::infinity();
+  expect(v, "non-finite direction");
+}
+
+TEST_CASE("Per-sample sigmas weight the fit; uncertainty is reported", "[reconstruction]") {
+  const auto& m = small().model;
+  auto s = samples_of(small().mats[5], 12, 13);
+  s[0].rgb = {s[0].rgb[0] * 3, s[0].rgb[1] * 3, s[0].rgb[2] * 3};  // an outlier
+  auto weighted = s;
+  for (auto& x : weighted) x.sigma = brdf::Rgb{0.001, 0.001, 0.001};
+  weighted[0].sigma = brdf::Rgb{100, 100, 100};  // ... that we declare unreliable
+  const brdf::ReconstructionOptions o{brdf::Pipeline::best, 8, 0.01};
+  const auto plain = brdf::reconstruct(m, s, o);
+  const auto w = brdf::reconstruct(m, weighted, o);
+  // Declared unreliable, the outlier is fitted less closely, and the others more closely.
+  CHECK(std::abs(w.residuals()(0, 0)) > std::abs(plain.residuals()(0, 0)));
+  CHECK(w.residuals().bottomRows(11).norm() < plain.residuals().bottomRows(11).norm());
+  const auto sig = plain.mapped_sigma(s[3].direction);
+  for (double v : sig) {
+    CHECK(std::isfinite(v));
+    CHECK(v > 0.0);
+  }
+}
+
+TEST_CASE("The optimiser keeps to the mask", "[directions]") {
+  const auto& m = small().model;
+  std::vector<std::uint8_t> mask(merl::kCells, 0);
+  for (std::size_t l = 0; l < merl::kCells; ++l) mask[l] = merl::cell_of(l).phi_d == 90 ? 1 : 0;  // one plane
+  brdf::OptimizerOptions o;
+  o.n = 6;
+  o.restarts = 3;
+  o.mask = &mask;
+  for (auto obj : {brdf::Objective::condition_number, brdf::Objective::replay}) {
+    o.objective = obj;
+    const auto s = brdf::optimize_directions(m, o);
+    REQUIRE(s.rows.size() == 6);
+    for (auto r : s.rows) CHECK(merl::cell_of(m.cells()[r]).phi_d == 90);
+    std::set<std::int32_t> distinct(s.rows.begin(), s.rows.end());
+    CHECK(distinct.size() == 6);  // never merged
+  }
+  std::vector<std::uint8_t> tiny(merl::kCells, 0);
+  tiny[merl::linear_index({10, 10, 10})] = 1;
+  o.mask = &tiny;
+  CHECK_THROWS_AS(brdf::optimize_directions(m, o), brdf::InputError);
+  std::vector<std::uint8_t> wrong(100, 1);
+  o.mask = &wrong;
+  CHECK_THROWS_AS(brdf::optimize_directions(m, o), brdf::InputError);
+}
