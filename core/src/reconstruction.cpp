@@ -138,6 +138,9 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
     r.noise_var_(c) = unit_var;
     r.cov_[c] = unit_var * m_inv;
   }
+  r.coef_interleaved_.resize(static_cast<std::size_t>(3 * k));
+  for (int j = 0; j < k; ++j)
+    for (int c = 0; c < 3; ++c) r.coef_interleaved_[static_cast<std::size_t>(3 * j + c)] = static_cast<float>(r.coef_(j, c));
   return r;
 }
 
@@ -193,30 +196,49 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
   return reconstruct_rows(model, rows, y, all_sigma ? &weights : nullptr, s);
 }
 
+namespace {
+
+// Mapped value and interpolated reference / cosine weight at a blend, in one pass over the corner rows.
+struct PointValue {
+  Rgb x{0, 0, 0};
+  double reference = 0, cos_weight = 0;
+};
+
+PointValue point_value(const Model& model, const RowBlend& blend, const float* coef3, int k) {
+  PointValue v;
+  for (int i = 0; i < blend.count; ++i) {
+    const std::size_t r = static_cast<std::size_t>(blend.rows[i]);
+    const float* q = model.q_row(r);
+    float d0 = 0, d1 = 0, d2 = 0;
+    for (int j = 0; j < k; ++j) {
+      d0 += q[j] * coef3[3 * j];
+      d1 += q[j] * coef3[3 * j + 1];
+      d2 += q[j] * coef3[3 * j + 2];
+    }
+    const double w = blend.weights[i], mu = model.mean()[r];
+    v.x[0] += w * (d0 + mu);
+    v.x[1] += w * (d1 + mu);
+    v.x[2] += w * (d2 + mu);
+    v.reference += w * model.reference()[r];
+    v.cos_weight += w * model.cos_weight()[r];
+  }
+  return v;
+}
+
+}  // namespace
+
 Rgb Reconstruction::mapped(const HalfDiff& hd) const {
   const auto blend = blend_rows(*model_, hd);
   if (!blend) return {std::nan(""), std::nan(""), std::nan("")};
-  const int k = settings_.components;
-  Rgb x{0, 0, 0};
-  for (int i = 0; i < blend->count; ++i) {
-    const std::size_t r = static_cast<std::size_t>(blend->rows[i]);
-    const float* q = model_->q_row(r);
-    for (int c = 0; c < 3; ++c) {
-      double dot = 0;
-      for (int j = 0; j < k; ++j) dot += q[j] * coef_(j, c);
-      x[c] += blend->weights[i] * (dot + model_->mean()[r]);
-    }
-  }
-  return x;
+  return point_value(*model_, *blend, coef_interleaved_.data(), settings_.components).x;
 }
 
 Rgb Reconstruction::eval(const HalfDiff& hd) const {
   const auto blend = blend_rows(*model_, hd);
   if (!blend) return {0, 0, 0};
-  const ModelPoint p = model_point(*model_, *blend, 0);
-  const Rgb x = mapped(hd);
+  const PointValue p = point_value(*model_, *blend, coef_interleaved_.data(), settings_.components);
   Rgb f;
-  for (int c = 0; c < 3; ++c) f[c] = unmap_log_relative(x[c], p.reference, p.cos_weight, model_->mapping().eps);
+  for (int c = 0; c < 3; ++c) f[c] = unmap_log_relative(p.x[c], p.reference, p.cos_weight, model_->mapping().eps);
   return f;
 }
 
@@ -243,19 +265,40 @@ void Reconstruction::mapped_volume(int channel, float* out) const {
   x += Eigen::Map<const Eigen::VectorXf>(model_->mean().data(), p);
 }
 
-MerlTable Reconstruction::to_merl_table() const {
-  MerlTable t;  // every cell -1 until set
-  const std::size_t p = model_->cell_count();
-  std::vector<float> x(p);
+void Reconstruction::volume(float* out) const {
+  const Eigen::Index p = static_cast<Eigen::Index>(model_->cell_count()), K = model_->components();
+  const int k = settings_.components;
   const float eps = static_cast<float>(model_->mapping().eps);
-  const Eigen::Map<const Eigen::ArrayXf> ref(model_->reference().data(), static_cast<Eigen::Index>(p));
-  const Eigen::Map<const Eigen::ArrayXf> cw(model_->cos_weight().data(), static_cast<Eigen::Index>(p));
-  for (int c = 0; c < 3; ++c) {
-    mapped_volume(c, x.data());
-    Eigen::Map<Eigen::ArrayXf> xa(x.data(), static_cast<Eigen::Index>(p));
-    xa = ((xa.exp() * (ref * cw + eps) - eps) / cw).max(0.0f);  // inverse of eq. 1, clamped at 0
-    for (std::size_t r = 0; r < p; ++r) t.set_fr(c, model_->cells()[r], x[r]);
+  const Eigen::Matrix<float, Eigen::Dynamic, 3> c = coef_.cast<float>();
+  constexpr Eigen::Index kBlock = 16384;
+  const long blocks = static_cast<long>((p + kBlock - 1) / kBlock);
+#pragma omp parallel
+  {
+    Eigen::Matrix<float, Eigen::Dynamic, 3> x(kBlock, 3);
+#pragma omp for schedule(static)
+    for (long b = 0; b < blocks; ++b) {
+      const Eigen::Index r0 = b * kBlock, rows = std::min(kBlock, p - r0);
+      const Eigen::Map<const RowMatrixXf, 0, Eigen::OuterStride<>> q(model_->q_row(static_cast<std::size_t>(r0)), rows,
+                                                                      k, Eigen::OuterStride<>(K));
+      x.topRows(rows).noalias() = q * c;
+      const Eigen::Map<const Eigen::ArrayXf> mu(model_->mean().data() + r0, rows);
+      const Eigen::Map<const Eigen::ArrayXf> ref(model_->reference().data() + r0, rows);
+      const Eigen::Map<const Eigen::ArrayXf> cw(model_->cos_weight().data() + r0, rows);
+      for (int ch = 0; ch < 3; ++ch) {
+        Eigen::Map<Eigen::ArrayXf> o(out + ch * p + r0, rows);
+        o = (((x.col(ch).head(rows).array() + mu).exp() * (ref * cw + eps) - eps) / cw).max(0.0f);  // eq. 1 inverted
+      }
+    }
   }
+}
+
+MerlTable Reconstruction::to_merl_table() const {
+  MerlTable t;  // every cell -1 (below the horizon) until set
+  const std::size_t p = model_->cell_count();
+  std::vector<float> f(3 * p);
+  volume(f.data());
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t r = 0; r < p; ++r) t.set_fr(c, model_->cells()[r], f[c * p + r]);
   return t;
 }
 

@@ -69,6 +69,8 @@ class Reconstruction {
   MerlTable to_merl_table() const;
   // Mapped values at every model row for one channel (p floats).
   void mapped_volume(int channel, float* out) const;
+  // f_r at every model row, channel-major (3 x p floats): one pass over Q, in parallel.
+  void volume(float* out) const;
 
   // Albedo at incidence theta_i: integral of f_r cos theta_o over the outgoing hemisphere.
   Rgb albedo(double theta_i_rad) const;
@@ -84,6 +86,7 @@ class Reconstruction {
   const Model* model_ = nullptr;
   RidgeSettings settings_;
   Eigen::MatrixXd coef_;                    // k x 3
+  std::vector<float> coef_interleaved_;     // k x 3 row-major, for the per-direction path
   std::array<Eigen::MatrixXd, 3> cov_;      // k x k per channel, posterior covariance of c
   Eigen::MatrixXd residuals_;
   Eigen::Vector3d noise_var_ = Eigen::Vector3d::Zero();
