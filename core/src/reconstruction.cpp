@@ -320,3 +320,19 @@ Rgb Reconstruction::albedo(double theta_i_rad) const {
 }
 
 }  // namespace brdf
+
+namespace brdf {
+
+SplitReconstruction reconstruct_soft_specular(const Model& joint, const Model& soft, const Model& specular,
+                                              std::span<const Sample> samples, const ReconstructionOptions& o) {
+  if (soft.info().role != "soft" || specular.info().role != "specular")
+    throw InputError("soft/specular models have roles \"" + soft.info().role + "\" and \"" + specular.info().role +
+                     "\", expected \"soft\" and \"specular\"");
+  const Reconstruction first = reconstruct(joint, samples, o);
+  const SoftSpecularRule& rule = joint.info().split_rule;
+  const double ratio = rule.ratio(first.eval(rule.in_peak), first.eval(rule.out_of_peak));
+  const bool spec = rule.is_specular(ratio);
+  return {reconstruct(spec ? specular : soft, samples, o), spec ? "specular" : "soft", ratio};
+}
+
+}  // namespace brdf

@@ -48,5 +48,31 @@ expect 2 "cut.model.*truncated" -- "$bin" info "$tmp/cut.model"
 if cmp -s "$tmp/b7.model" "$tmp/b7b.model"; then echo "ok:   deterministic model file"; else
   echo "FAIL: the same training gave different model files"; fails=$((fails + 1)); fi
 
+# Directions, reconstruction and evaluation on the small model.
+expect 0 "condition number" -- "$bin" directions --model "$tmp/b7.model" -n 4 --restarts 2 --out "$tmp/d4.json"
+grep -q '"components_used"' "$tmp/d4.json" || { echo "FAIL: DIRS.json lacks components_used"; fails=$((fails + 1)); }
+expect 2 "-n" -- "$bin" directions --model "$tmp/b7.model" -n 0 --out "$tmp/d0.json"
+cat >"$tmp/samples.json" <<'JSON'
+{"samples": [
+ {"theta_h_deg": 1.0, "theta_d_deg": 10.0, "phi_d_deg": 90.0, "rgb": [2.0, 1.5, 1.0], "sigma": [0.1, 0.1, 0.1]},
+ {"theta_h_deg": 30.0, "theta_d_deg": 20.0, "phi_d_deg": 45.0, "rgb": [0.1, 0.08, 0.05], "sigma": [0.01, 0.01, 0.01]},
+ {"theta_h_deg": 5.5, "theta_d_deg": 60.2, "phi_d_deg": 170.0, "rgb": [0.5, 0.4, 0.3], "sigma": [0.05, 0.05, 0.05]},
+ {"theta_h_deg": 60.0, "theta_d_deg": 5.0, "phi_d_deg": 10.0, "rgb": [0.09, 0.07, 0.05], "sigma": [0.01, 0.01, 0.01]}
+]}
+JSON
+expect 0 "albedo" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/samples.json" --out "$tmp/r.binary" --json "$tmp/r.json"
+size=$(stat -c %s "$tmp/r.binary" 2>/dev/null || echo 0)
+[ "$size" -eq 34992012 ] && echo "ok:   reconstruction is a full MERL file" || { echo "FAIL: r.binary has $size bytes"; fails=$((fails + 1)); }
+sed 's/"theta_h_deg": 60.0, "theta_d_deg": 5.0/"theta_h_deg": 80.0, "theta_d_deg": 80.0/' "$tmp/samples.json" >"$tmp/below.json"
+expect 2 "sample 3.*horizon" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/below.json" --out "$tmp/x.binary"
+echo '{"samples": [{"theta_h_deg": 1, "theta_d_deg": 10, "phi_d_deg": 90}]}' >"$tmp/norgb.json"
+expect 2 "/samples/0.*rgb" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/norgb.json" --out "$tmp/x.binary"
+echo '{"samples": [{"theta_h_deg": 100, "theta_d_deg": 10, "phi_d_deg": 90, "rgb": [1,1,1]}]}' >"$tmp/range.json"
+expect 2 "/samples/0/theta_h_deg = 100" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/range.json" --out "$tmp/x.binary"
+expect 2 "Table 1 has sets" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --directions table1 -n 3
+expect 0 "table1 +5" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --directions table1 -n 5 --json "$tmp/rep.json"
+grep -q '"mean_mapped_rmse"' "$tmp/rep.json" || { echo "FAIL: REPORT.json lacks mean_mapped_rmse"; fails=$((fails + 1)); }
+expect 0 "file +4" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --directions "$tmp/d4.json"
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -206,3 +206,18 @@ TEST_CASE("MERL 90: optimisation is deterministic whatever the thread count", "[
   CHECK(swap.evaluations >= one.evaluations / 3);
   CHECK(swap.objective > one.objective);
 }
+
+TEST_CASE("MERL 90: Sec. 8 chooses the soft model for a fabric and the specular one for a phenolic", "[merl90][sec8]") {
+  const auto soft = brdf::Model::open(fixture_path(".soft.model"));
+  const auto spec = brdf::Model::open(fixture_path(".specular.model"));
+  const auto dirs = brdf::table1_directions(20);
+  for (const auto& [name, role] : {std::pair{"white-fabric", "soft"}, std::pair{"specular-violet-phenolic", "specular"}}) {
+    const auto m = brdf::NbrdfMaterial::load(std::string(GANTRY_SHARED_DATA_DIR) + "/nbrdf/merl/" + name + ".json");
+    std::vector<brdf::Sample> samples;
+    for (const auto& d : dirs) samples.push_back({d, m.eval(d), std::nullopt});
+    const auto r = brdf::reconstruct_soft_specular(merl90(), soft, spec, samples, {});
+    CAPTURE(name, r.peak_ratio);
+    CHECK(r.role == role);
+    CHECK(&r.reconstruction.model() == (std::string(role) == "soft" ? &soft : &spec));
+  }
+}

@@ -6,6 +6,8 @@
 #include "brdf/merl_binary.h"
 #include "commands.h"
 #include "dirs_file.h"
+#include "model_paths.h"
+#include <optional>
 
 namespace brdf::cli {
 namespace {
@@ -14,6 +16,7 @@ struct ReconstructArgs {
   std::string model, samples, out, reconstruction = "best", json;
   int components = 0;
   double eta = 0;
+  bool soft_specular = false;
 };
 
 int run_reconstruct(const ReconstructArgs& a) {
@@ -25,7 +28,21 @@ int run_reconstruct(const ReconstructArgs& a) {
   o.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
   if (a.components > 0) o.components = a.components;
   if (a.eta > 0) o.eta = a.eta;
-  const Reconstruction r = reconstruct(model, samples, o);
+  std::optional<Model> soft, specular;
+  std::string role = model.info().role;
+  double ratio = 0;
+  std::optional<Reconstruction> chosen;
+  if (a.soft_specular) {
+    soft.emplace(Model::open(sibling_model(a.model, "soft")));
+    specular.emplace(Model::open(sibling_model(a.model, "specular")));
+    auto split = reconstruct_soft_specular(model, *soft, *specular, samples, o);
+    role = split.role;
+    ratio = split.peak_ratio;
+    chosen.emplace(std::move(split.reconstruction));
+  } else {
+    chosen.emplace(reconstruct(model, samples, o));
+  }
+  const Reconstruction& r = *chosen;
   write_merl_binary(a.out, r.to_merl_table());
 
   constexpr double deg = std::numbers::pi / 180.0;
@@ -34,9 +51,13 @@ int run_reconstruct(const ReconstructArgs& a) {
                          {"components", r.settings().components},
                          {"eta", r.settings().eta},
                          {"samples", samples.size()},
+                         {"model_role", role},
+                         {"used_model_checksum", r.model().checksum_hex()},
                          {"out", a.out}};
   std::printf("reconstructed %s from %zu samples (%s: k = %d, eta = %g), model %s\n", a.out.c_str(), samples.size(),
               a.reconstruction.c_str(), r.settings().components, r.settings().eta, model.checksum_hex().c_str());
+  if (a.soft_specular)
+    std::printf("  Sec. 8: peak ratio %.4g on the joint reconstruction -> %s model\n", ratio, role.c_str());
   std::printf("  sample  residual (mapped, r g b)      sigma of the fit (mapped)\n");
   nlohmann::json per_sample = nlohmann::json::array();
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -73,6 +94,8 @@ Action add_reconstruct(CLI::App& app) {
   app.add_option("--components", a->components, "Override k");
   app.add_option("--eta", a->eta, "Override eta");
   app.add_option("--json", a->json, "Write a summary: settings, residuals, uncertainty, albedo");
+  app.add_flag("--soft-specular", a->soft_specular,
+               "Sec. 8: choose between MODEL's .soft and .specular siblings (from train --split soft-specular)");
   return [a] { return run_reconstruct(*a); };
 }
 

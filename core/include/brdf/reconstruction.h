@@ -104,3 +104,19 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
 Eigen::MatrixXd mapped_targets(const Model& model, std::span<const RowBlend> rows, std::span<const Rgb> rgb);
 
 }  // namespace brdf
+
+namespace brdf {
+
+// Paper Sec. 8: reconstruct with the joint model, apply its soft/specular rule to the reconstruction
+// (the ratio of f_r at the rule's in-peak and out-of-peak directions), and reconstruct again with the
+// soft or the specular model. The three models must come from one `brdf train --split soft-specular`.
+struct SplitReconstruction {
+  Reconstruction reconstruction;  // with the chosen model
+  std::string role;               // "soft" or "specular"
+  double peak_ratio = 0;          // the rule's ratio on the joint reconstruction
+};
+
+SplitReconstruction reconstruct_soft_specular(const Model& joint, const Model& soft, const Model& specular,
+                                              std::span<const Sample> samples, const ReconstructionOptions& o);
+
+}  // namespace brdf
