@@ -33,6 +33,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(PNG REQUIRED)
 
 # Where tests and benchmarks find the measured data (never copied into the repository).
 set(GANTRY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "The shared measured data")

@@ -1,4 +1,5 @@
-# The reflectance core: pure maths and data. Eigen, nlohmann-json (file formats) and OpenMP only.
+# The reflectance core: pure maths and data. Eigen, OpenMP, and the file formats' libraries
+# (nlohmann-json, libpng) only.
 add_library(brdf_core STATIC
   src/rusinkiewicz.cpp
   src/merl_grid.cpp
@@ -18,6 +19,8 @@ add_library(brdf_core STATIC
   src/directions.cpp
   src/evaluation.cpp
   src/replay_objective.cpp
+  src/render.cpp
+  src/sphere_mode.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
   src/analytic/lobes.cpp
@@ -25,4 +28,4 @@ add_library(brdf_core STATIC
   src/analytic/generator.cpp
 )
 target_include_directories(brdf_core PUBLIC include)
-target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json PNG::PNG)

@@ -74,5 +74,14 @@ expect 0 "table1 +5" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binar
 grep -q '"mean_mapped_rmse"' "$tmp/rep.json" || { echo "FAIL: REPORT.json lacks mean_mapped_rmse"; fails=$((fails + 1)); }
 expect 0 "file +4" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --directions "$tmp/d4.json"
 
+# Sphere mode and renderings.
+expect 0 "sphere mode, n = 2 images" -- "$bin" directions --model "$tmp/b7.model" --mode sphere -n 2 --out "$tmp/s2.json"
+grep -q '"mode": "sphere"' "$tmp/s2.json" || { echo "FAIL: sphere DIRS.json lacks its mode"; fails=$((fails + 1)); }
+expect 0 "theta_d:" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --mode sphere --directions "$tmp/s2.json"
+expect 2 "sphere-mode set" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/r.binary" --directions table2 -n 2
+expect 0 "rendered r beside" -- "$bin" render --brdf "$tmp/r.binary" --reference "$tmp/r.binary" --out "$tmp/r.png" --size 64
+head -c 8 "$tmp/r.png" | od -An -c | grep -q "P   N   G" && echo "ok:   PNG written" || { echo "FAIL: no PNG"; fails=$((fails + 1)); }
+expect 2 "no such material" -- "$bin" render --brdf "$tmp/missing.binary" --out "$tmp/m.png"
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -221,3 +221,28 @@ TEST_CASE("MERL 90: Sec. 8 chooses the soft model for a fabric and the specular 
     CHECK(&r.reconstruction.model() == (std::string(role) == "soft" ? &soft : &spec));
   }
 }
+
+#include "brdf/sphere_mode.h"
+
+TEST_CASE("MERL 90: sphere mode (Sec. 9): optimised slices beat Table 2 at n = 2 and 5", "[merl90][sphere]") {
+  const auto g = brdf::slice_grams(merl90());
+  // Slice Grams sum to Q^T Q = S^2.
+  Eigen::MatrixXd total = Eigen::MatrixXd::Zero(merl90().components(), merl90().components());
+  for (const auto& s : g.gram) total += s;
+  for (int i = 0; i < 5; ++i) CHECK(std::sqrt(total(i, i)) == Approx(merl90().sigma()[i]).epsilon(1e-4));
+  std::vector<std::vector<Eigen::MatrixXd>> b;
+  for (const auto& t : paper10_tests()) b.push_back(brdf::slice_projections(merl90(), t));
+  const auto s = brdf::choose_slice_settings(merl90(), brdf::Pipeline::paper);
+  auto error = [&](const std::vector<int>& slices) {
+    double e = 0;
+    for (std::size_t t = 0; t < b.size(); ++t) e += brdf::evaluate_slices(merl90(), g, b[t], paper10_tests()[t], slices, s).sum();
+    return e / (3.0 * b.size());
+  };
+  const std::map<int, std::vector<int>> table2 = {{2, {4, 70}}, {5, {4, 10, 31, 68, 75}}};
+  for (const auto& [n, t2] : table2) {
+    const auto opt = brdf::optimize_slices(merl90(), g, n, brdf::SliceObjective::replay, s);
+    CAPTURE(n, error(t2), error(opt.slices));
+    CHECK(static_cast<int>(opt.slices.size()) == n);
+    CHECK(error(opt.slices) < error(t2));
+  }
+}

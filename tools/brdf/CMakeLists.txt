@@ -6,6 +6,7 @@ add_executable(brdf
   cmd_directions.cpp
   cmd_reconstruct.cpp
   cmd_eval.cpp
+  cmd_render.cpp
   holdout_sets.cpp
   dirs_file.cpp
   direction_source.cpp

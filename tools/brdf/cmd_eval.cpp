@@ -3,7 +3,9 @@
 
 #include "brdf/error.h"
 #include "brdf/evaluation.h"
+#include "brdf/direction_sets.h"
 #include "brdf/material_source.h"
+#include "brdf/sphere_mode.h"
 #include "commands.h"
 #include "direction_source.h"
 #include "dirs_file.h"
@@ -15,7 +17,7 @@ namespace {
 using Json = nlohmann::json;
 
 struct EvalArgs {
-  std::string model, directions, ns, reconstruction = "best", json, mask, objective = "replay";
+  std::string model, directions, ns, reconstruction = "best", json, mask, objective = "replay", mode = "point";
   std::vector<std::string> test;
   int restarts = 50, candidates = 500, random_draws = 20, components = 0;
   double eta = 0;
@@ -39,6 +41,47 @@ std::vector<int> parse_ns(const std::string& s) {
   return out;
 }
 
+// Sphere mode (Sec. 9): sets of theta_d slices: table2, optimized, or a sphere-mode DIRS.json.
+void eval_sphere(const Model& model, const EvalArgs& a, Pipeline pipeline, const std::vector<int>& ns,
+                 const std::vector<TestMaterial>& tests, Json& report) {
+  const SliceGrams g = slice_grams(model);
+  std::vector<std::vector<Eigen::MatrixXd>> b;
+  for (const auto& t : tests) b.push_back(slice_projections(model, t));
+  for (int n : ns) {
+    std::vector<int> slices;
+    if (a.directions == "table2") {
+      for (double td : table2_theta_d_rad(n)) slices.push_back(merl::lookup({0, td, 0}).theta_d);
+      if (slices.empty()) throw InputError("--directions table2: Table 2 has sets for n = 1, 2, 5, not " + std::to_string(n));
+    } else if (a.directions == "optimized") {
+      slices = optimize_slices(model, g, n, a.objective == "condition" ? SliceObjective::condition_number : SliceObjective::replay,
+                               {model.components(), 40.0})
+                   .slices;
+    } else {
+      const DirsFile f = read_dirs(a.directions);
+      if (f.mode != "sphere") throw InputError(a.directions + ": not a sphere-mode set");
+      if (static_cast<int>(f.slices.size()) != n)
+        throw InputError(a.directions + ": holds " + std::to_string(f.slices.size()) + " slices, asked for n = " + std::to_string(n));
+      slices = f.slices;
+    }
+    const RidgeSettings s = choose_slice_settings(model, pipeline);
+    double mean = 0;
+    Json per = Json::object();
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      const Eigen::Vector3d e = evaluate_slices(model, g, b[t], tests[t], slices, s);
+      mean += e.sum();
+      per[tests[t].name] = {e(0), e(1), e(2)};
+    }
+    mean /= 3.0 * tests.size();
+    Json dirs = Json::array();
+    for (int j : slices) dirs.push_back({{"theta_d_deg", j}});
+    report["results"].push_back({{"method", a.directions}, {"mode", "sphere"}, {"n", n}, {"mean_mapped_rmse", mean},
+                                 {"per_material", per}, {"directions", dirs}, {"components", s.components}, {"eta", s.eta}});
+    std::printf("%-10s %4d %10.4f %6d %10.4g   theta_d:", a.directions.c_str(), n, mean, s.components, s.eta);
+    for (int j : slices) std::printf(" %d", j);
+    std::printf("\n");
+  }
+}
+
 int run_eval(const EvalArgs& a) {
   const Model model = Model::open(a.model);
   ReconstructionOptions ro;
@@ -50,12 +93,15 @@ int run_eval(const EvalArgs& a) {
 
   std::vector<int> ns;
   const int file_n = file_direction_count(a.directions);
+  if (a.mode != "point" && a.mode != "sphere") throw InputError("--mode \"" + a.mode + "\": expected point or sphere");
   if (!a.ns.empty())
     ns = parse_ns(a.ns);
   else if (file_n > 0)
     ns = {file_n};
   else if (a.directions == "industry")
     ns = {5};
+  else if (a.mode == "sphere")
+    ns = {1, 2, 5};
   else
     ns = {1, 2, 5, 10, 20};
 
@@ -92,6 +138,14 @@ int run_eval(const EvalArgs& a) {
     proj += projection_rmse(model, t).sum();
   }
   report["projection_bound"] = proj / (3.0 * tests.size());
+  report["mode"] = a.mode;
+  if (a.mode == "sphere") {
+    std::printf("%-10s %4s %10s %6s %10s\n", "method", "n", "RMSE", "k", "eta");
+    eval_sphere(model, a, ro.pipeline, ns, tests, report);
+    std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
+    if (!a.json.empty()) write_json(a.json, report);
+    return 0;
+  }
   std::printf("%-10s %4s %10s %6s %10s %12s\n", "method", "n", "RMSE", "k", "eta", "kappa");
   const std::string method = file_n > 0 ? "file" : a.directions;
   for (int n : ns) {
@@ -150,6 +204,8 @@ Action add_eval(CLI::App& app) {
   app.add_option("--mask", a->mask, "MASK.bin: only these cells may be chosen (optimized, random)");
   app.add_option("--objective", a->objective,
                  "optimized: replay (expected error over the training set) or condition (the paper's kappa)")
+      ->capture_default_str();
+  app.add_option("--mode", a->mode, "point, or sphere (theta_d slices; sets table2, optimized, DIRS.json)")
       ->capture_default_str();
   app.add_option("--json", a->json, "Write REPORT.json");
   return [a] { return run_eval(*a); };

@@ -14,5 +14,6 @@ Action add_info(CLI::App& app);
 Action add_directions(CLI::App& app);
 Action add_reconstruct(CLI::App& app);
 Action add_eval(CLI::App& app);
+Action add_render(CLI::App& app);
 
 }  // namespace brdf::cli

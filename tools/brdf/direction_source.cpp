@@ -41,8 +41,9 @@ DirectionDraw from_rows(const Model& model, const std::vector<std::int32_t>& row
 }  // namespace
 
 int file_direction_count(const std::string& set) {
-  if (set == "table1" || set == "industry" || set == "random" || set == "optimized") return 0;
-  return static_cast<int>(read_dirs(set).directions.size());
+  if (set == "table1" || set == "table2" || set == "industry" || set == "random" || set == "optimized") return 0;
+  const DirsFile f = read_dirs(set);
+  return static_cast<int>(f.directions.size() + f.slices.size());
 }
 
 std::vector<DirectionDraw> resolve_directions(const Model& model, const DirectionRequest& req, int n) {
@@ -51,6 +52,7 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
     if (dirs.empty()) throw InputError("--directions table1: Table 1 has sets for n = 1, 2, 5, 10, 20, not " + std::to_string(n));
     return {from_directions(model, dirs, "table1")};
   }
+  if (req.set == "table2") throw InputError("--directions table2 is a sphere-mode set: add --mode sphere");
   if (req.set == "industry") {
     if (n != 5) throw InputError("--directions industry: the Westlund-Meyer set has n = 5, not " + std::to_string(n));
     return {from_directions(model, industry_directions(), "industry")};
@@ -84,6 +86,7 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
   if (!std::filesystem::exists(req.set))
     throw InputError("--directions \"" + req.set + "\": not table1, industry, random, optimized or an existing DIRS.json");
   const DirsFile f = read_dirs(req.set);
+  if (f.mode != "point") throw InputError(req.set + ": a sphere-mode set; evaluate it with --mode sphere");
   if (static_cast<int>(f.directions.size()) != n)
     throw InputError(req.set + ": holds " + std::to_string(f.directions.size()) + " directions, asked for n = " + std::to_string(n));
   return {from_directions(model, f.directions, req.set)};

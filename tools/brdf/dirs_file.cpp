@@ -40,19 +40,24 @@ DirsFile read_dirs(const std::filesystem::path& path) {
   const Json j = parse_file(path);
   DirsFile d;
   d.mode = j.value("mode", "point");
-  if (d.mode != "point") throw InputError(path.string() + ": /mode = \"" + d.mode + "\": only point-mode sets are read");
+  if (d.mode != "point" && d.mode != "sphere")
+    throw InputError(path.string() + ": /mode = \"" + d.mode + "\": expected \"point\" or \"sphere\"");
   if (!j.contains("directions") || !j.at("directions").is_array() || j.at("directions").empty())
     throw InputError(path.string() + ": /directions: expected a non-empty array");
   const Json& dirs = j.at("directions");
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
+  for (std::size_t i = 0; d.mode == "sphere" && i < dirs.size(); ++i) {
+    const double td = number(path, dirs[i], "/directions/" + std::to_string(i), "theta_d_deg", 0, 89.999);
+    d.slices.push_back(merl::lookup({0, td * kDeg, 0}).theta_d);
+  }
+  for (std::size_t i = 0; d.mode == "point" && i < dirs.size(); ++i) {
     const std::string ptr = "/directions/" + std::to_string(i);
     d.directions.push_back({number(path, dirs[i], ptr, "theta_h_deg", 0, 90) * kDeg,
                             number(path, dirs[i], ptr, "theta_d_deg", 0, 90) * kDeg,
                             number(path, dirs[i], ptr, "phi_d_deg", -360, 360) * kDeg});
   }
-  if (j.contains("n") && j.at("n") != Json(d.directions.size()))
+  if (j.contains("n") && j.at("n") != Json(dirs.size()))
     throw InputError(path.string() + ": /n = " + j.at("n").dump() + " but /directions has " +
-                     std::to_string(d.directions.size()) + " entries");
+                     std::to_string(dirs.size()) + " entries");
   d.condition_number = j.value("condition_number", 0.0);
   d.components_used = j.value("components_used", 0);
   d.model_checksum = j.value("model_checksum", "");

@@ -13,7 +13,8 @@ namespace brdf::cli {
 
 struct DirsFile {
   std::string mode = "point";
-  std::vector<HalfDiff> directions;
+  std::vector<HalfDiff> directions;  // point mode
+  std::vector<int> slices;           // sphere mode: theta_d bins
   double condition_number = 0;
   int components_used = 0;
   std::string model_checksum;

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add("directions", "Optimise sampling directions on a model (condition number, Sec. 4)", brdf::cli::add_directions);
   add("reconstruct", "Reconstruct a full MERL BRDF from measured samples (eq. 12)", brdf::cli::add_reconstruct);
   add("eval", "Accuracy of a direction set and reconstruction on test materials", brdf::cli::add_eval);
+  add("render", "Render a material on a sphere with the paper's two lights (PNG)", brdf::cli::add_render);
 
   try {
     app.parse(argc, argv);

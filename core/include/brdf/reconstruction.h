@@ -120,3 +120,19 @@ SplitReconstruction reconstruct_soft_specular(const Model& joint, const Model& s
                                               std::span<const Sample> samples, const ReconstructionOptions& o);
 
 }  // namespace brdf
+
+namespace brdf {
+
+// A reconstruction seen as a material (lazy: evaluated per direction), for rendering and reports.
+class ReconstructedMaterial final : public Material {
+ public:
+  ReconstructedMaterial(std::string name, const Reconstruction& r) : name_(std::move(name)), r_(r) {}
+  const std::string& name() const override { return name_; }
+  Rgb eval(const HalfDiff& hd) const override { return r_.eval(hd); }
+
+ private:
+  std::string name_;
+  const Reconstruction& r_;
+};
+
+}  // namespace brdf
