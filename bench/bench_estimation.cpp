@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   for (auto& s : sels)
     for (int i = 0; i < 20; ++i) s.push_back(static_cast<std::int32_t>(rng.below(model.cell_count())));
   volatile double sink = 0;
+  // Warm-up: touch the rows used (the model is memory-mapped; the first touches are page faults).
+  for (const auto& s : sels) sink = sink + brdf::condition_number(model, s, 20);
   std::printf("condition number, 20 x 20:       %.2f us\n",
               per_call_us([&](int i) { sink = sink + brdf::condition_number(model, sels[i % 64], 20); }, 20000));
   std::printf("replay objective, n = 20, k = 20: %.2f us\n",

@@ -26,6 +26,7 @@ add_library(brdf_core STATIC
   src/analytic/lobes.cpp
   src/analytic/material.cpp
   src/analytic/generator.cpp
+  src/analytic/ward.cpp
 )
 target_include_directories(brdf_core PUBLIC include)
 target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json PNG::PNG)

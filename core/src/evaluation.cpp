@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "brdf/analytic/ward.h"
 #include "brdf/error.h"
+#include "brdf/mapping.h"
 #include "brdf/training.h"
 
 namespace brdf {
@@ -86,6 +88,31 @@ Eigen::Vector3d evaluate_rows(const Model& model, const TestMaterial& t, std::sp
                               const RidgeSettings& s) {
   const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, t, rows), nullptr, s);
   return mapped_rmse(model, t, r.coefficients());
+}
+
+Eigen::Vector3d material_rmse(const Model& model, const TestMaterial& t, const Material& estimate) {
+  const Eigen::MatrixXf x = map_material(estimate, model.cells(), model.reference(), model.cos_weight(), model.mapping());
+  Eigen::Vector3d out;
+  for (int c = 0; c < 3; ++c)
+    out(c) = std::sqrt((x.col(c) - t.mapped.col(c)).cast<double>().squaredNorm() / static_cast<double>(model.cell_count()));
+  return out;
+}
+
+Eigen::Vector3d evaluate_ward(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows) {
+  std::vector<HalfDiff> dirs;
+  std::array<std::vector<double>, 3> values;
+  const double eps = model.mapping().eps;
+  for (const auto& b : rows) {
+    const std::size_t r = static_cast<std::size_t>(b.rows[0]);
+    dirs.push_back(merl::cell_angles(merl::cell_of(model.cells()[r])));
+    for (int c = 0; c < 3; ++c)
+      values[c].push_back(unmap_log_relative(t.mapped(static_cast<Eigen::Index>(r), c), model.reference()[r],
+                                             model.cos_weight()[r], eps));
+  }
+  const analytic::WardMaterial ward(t.name + "-ward", {analytic::fit_ward(dirs, values[0], eps),
+                                                       analytic::fit_ward(dirs, values[1], eps),
+                                                       analytic::fit_ward(dirs, values[2], eps)});
+  return material_rmse(model, t, ward);
 }
 
 }  // namespace brdf

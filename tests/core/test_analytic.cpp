@@ -122,3 +122,25 @@ TEST_CASE("Generated materials: deterministic, reciprocal, energy-conserving and
   CHECK(specular >= 6);
   CHECK(specular <= 22);
 }
+
+#include "brdf/analytic/ward.h"
+
+TEST_CASE("A Ward fit recovers Ward parameters from its own samples", "[analytic][ward]") {
+  const WardParams truth{0.3, 0.08, 0.12};
+  brdf::Rng rng(4);
+  std::vector<brdf::HalfDiff> dirs;
+  std::vector<double> values;
+  while (dirs.size() < 25) {
+    const brdf::HalfDiff hd{rng.uniform(0, 1.2), rng.uniform(0, 1.2), rng.uniform(0, 3.1)};
+    const auto c = brdf::normal_cosines(hd);
+    if (c.cos_light < 0.1 || c.cos_view < 0.1) continue;
+    dirs.push_back(hd);
+    values.push_back(ward_eval(truth, hd));
+  }
+  const WardParams fit = fit_ward(dirs, values);
+  CHECK(fit.rho_d == Approx(truth.rho_d).epsilon(0.05));
+  CHECK(fit.rho_s == Approx(truth.rho_s).epsilon(0.1));
+  CHECK(fit.alpha == Approx(truth.alpha).epsilon(0.1));
+  CHECK(ward_eval(fit, {0.0, 0.0, 0.0}) > 0.0);
+  CHECK(ward_eval(fit, {1.5, 1.5, 0.0}) == 0.0);  // below the horizon
+}

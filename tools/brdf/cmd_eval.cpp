@@ -85,8 +85,9 @@ void eval_sphere(const Model& model, const EvalArgs& a, Pipeline pipeline, const
 int run_eval(const EvalArgs& a) {
   const Model model = Model::open(a.model);
   ReconstructionOptions ro;
-  if (a.reconstruction != "paper" && a.reconstruction != "best")
-    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper or best");
+  if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ward")
+    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best or ward");
+  const bool ward = a.reconstruction == "ward";
   ro.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
   if (a.components > 0) ro.components = a.components;
   if (a.eta > 0) ro.eta = a.eta;
@@ -140,6 +141,7 @@ int run_eval(const EvalArgs& a) {
   report["projection_bound"] = proj / (3.0 * tests.size());
   report["mode"] = a.mode;
   if (a.mode == "sphere") {
+    if (ward) throw InputError("--reconstruction ward is for point mode");
     std::printf("%-10s %4s %10s %6s %10s\n", "method", "n", "RMSE", "k", "eta");
     eval_sphere(model, a, ro.pipeline, ns, tests, report);
     std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
@@ -156,7 +158,8 @@ int run_eval(const EvalArgs& a) {
     for (const auto& d : draws) {
       s = choose_settings(model, d.rows, ro);
       kappa += d.condition_number / draws.size();
-      for (std::size_t t = 0; t < tests.size(); ++t) per[t] += evaluate_rows(model, tests[t], d.rows, s) / draws.size();
+      for (std::size_t t = 0; t < tests.size(); ++t)
+        per[t] += (ward ? evaluate_ward(model, tests[t], d.rows) : evaluate_rows(model, tests[t], d.rows, s)) / draws.size();
     }
     double mean = 0;
     Json per_material = Json::object();
@@ -171,15 +174,17 @@ int run_eval(const EvalArgs& a) {
       Json dirs = Json::array();
       for (const auto& c : draws[0].cells) dirs.push_back(direction_json(c));
       r["directions"] = dirs;
-      r["components"] = s.components;
-      r["eta"] = s.eta;
+      if (!ward) {
+        r["components"] = s.components;
+        r["eta"] = s.eta;
+      }
     } else {
       r["draws"] = draws.size();
     }
     report["results"].push_back(r);
     std::printf("%-10s %4d %10.4f %6s %10s %12.4g\n", method.c_str(), n, mean,
-                draws.size() == 1 ? std::to_string(s.components).c_str() : "-",
-                draws.size() == 1 ? std::to_string(s.eta).substr(0, 8).c_str() : "-", kappa);
+                draws.size() == 1 && !ward ? std::to_string(s.components).c_str() : "-",
+                draws.size() == 1 && !ward ? std::to_string(s.eta).substr(0, 8).c_str() : "-", kappa);
   }
   std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
   if (!a.json.empty()) write_json(a.json, report);
@@ -194,7 +199,7 @@ Action add_eval(CLI::App& app) {
   app.add_option("--test", a->test, "Test materials: MERL .binary, NBRDF .json, or folders")->required();
   app.add_option("--directions", a->directions, "table1, industry, random, optimized, or a DIRS.json file")->required();
   app.add_option("-n", a->ns, "Comma-separated sample counts (default 1,2,5,10,20; industry 5; a file its own n)");
-  app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40) or best")->capture_default_str();
+  app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40), best, or ward (an isotropic Ward fit per channel)")->capture_default_str();
   app.add_option("--components", a->components, "Override k, the number of components used");
   app.add_option("--eta", a->eta, "Override the ridge parameter eta");
   app.add_option("--restarts", a->restarts, "Optimiser restarts (optimized)")->capture_default_str();

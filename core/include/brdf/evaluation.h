@@ -38,4 +38,12 @@ Eigen::MatrixXd material_targets(const Model& model, const TestMaterial& t, std:
 Eigen::Vector3d evaluate_rows(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows,
                               const RidgeSettings& s);
 
+// Mapped RMSE per channel of any estimate (decoded at the model's cells and mapped with the model's
+// reference) against the material.
+Eigen::Vector3d material_rmse(const Model& model, const TestMaterial& t, const Material& estimate);
+
+// The paper's parametric baseline: an isotropic Ward model fitted per channel to the material's values
+// at `rows` (analytic/ward.h); mapped RMSE per channel.
+Eigen::Vector3d evaluate_ward(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows);
+
 }  // namespace brdf
