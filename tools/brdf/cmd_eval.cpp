@@ -10,6 +10,7 @@
 #include "direction_source.h"
 #include "dirs_file.h"
 #include "holdout_sets.h"
+#include "pipeline_args.h"
 
 namespace brdf::cli {
 namespace {
@@ -84,13 +85,10 @@ void eval_sphere(const Model& model, const EvalArgs& a, Pipeline pipeline, const
 
 int run_eval(const EvalArgs& a) {
   const Model model = Model::open(a.model);
-  ReconstructionOptions ro;
   if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ward")
     throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best or ward");
-  const bool ward = a.reconstruction == "ward";
-  ro.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
-  if (a.components > 0) ro.components = a.components;
-  if (a.eta > 0) ro.eta = a.eta;
+  const bool ward = a.reconstruction == "ward";  // the parametric baseline instead of eq. 12
+  const ReconstructionOptions ro = reconstruction_options(ward ? "best" : a.reconstruction, a.components, a.eta);
 
   std::vector<int> ns;
   const int file_n = file_direction_count(a.directions);

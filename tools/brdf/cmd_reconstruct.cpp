@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "dirs_file.h"
 #include "model_paths.h"
+#include "pipeline_args.h"
 #include <optional>
 
 namespace brdf::cli {
@@ -22,12 +23,7 @@ struct ReconstructArgs {
 int run_reconstruct(const ReconstructArgs& a) {
   const Model model = Model::open(a.model);
   const auto samples = read_samples(a.samples);
-  ReconstructionOptions o;
-  if (a.reconstruction != "paper" && a.reconstruction != "best")
-    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper or best");
-  o.pipeline = a.reconstruction == "paper" ? Pipeline::paper : Pipeline::best;
-  if (a.components > 0) o.components = a.components;
-  if (a.eta > 0) o.eta = a.eta;
+  const ReconstructionOptions o = reconstruction_options(a.reconstruction, a.components, a.eta);
   std::optional<Model> soft, specular;
   std::string role = model.info().role;
   double ratio = 0;
