@@ -21,6 +21,7 @@ add_library(brdf_core STATIC
   src/replay_objective.cpp
   src/render.cpp
   src/sphere_mode.cpp
+  src/stress.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
   src/analytic/lobes.cpp

@@ -83,5 +83,9 @@ expect 0 "rendered r beside" -- "$bin" render --brdf "$tmp/r.binary" --reference
 head -c 8 "$tmp/r.png" | od -An -c | grep -q "P   N   G" && echo "ok:   PNG written" || { echo "FAIL: no PNG"; fails=$((fails + 1)); }
 expect 2 "no such material" -- "$bin" render --brdf "$tmp/missing.binary" --out "$tmp/m.png"
 
+# Numerical stress: every case finite or the expected error.
+expect 0 "ok +a NaN sample" -- "$bin" stress --model "$tmp/b7.model" -n 5 --observations 3 --json "$tmp/stress.json"
+grep -q '"ok": false' "$tmp/stress.json" && { echo "FAIL: a stress case failed"; fails=$((fails + 1)); }
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

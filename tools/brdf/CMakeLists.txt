@@ -7,6 +7,7 @@ add_executable(brdf
   cmd_reconstruct.cpp
   cmd_eval.cpp
   cmd_render.cpp
+  cmd_stress.cpp
   holdout_sets.cpp
   dirs_file.cpp
   direction_source.cpp

@@ -15,5 +15,6 @@ Action add_directions(CLI::App& app);
 Action add_reconstruct(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_render(CLI::App& app);
+Action add_stress(CLI::App& app);
 
 }  // namespace brdf::cli

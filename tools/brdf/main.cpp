@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add("reconstruct", "Reconstruct a full MERL BRDF from measured samples (eq. 12)", brdf::cli::add_reconstruct);
   add("eval", "Accuracy of a direction set and reconstruction on test materials", brdf::cli::add_eval);
   add("render", "Render a material on a sphere with the paper's two lights (PNG)", brdf::cli::add_render);
+  add("stress", "Numerical stress test of the reconstruction on a model", brdf::cli::add_stress);
 
   try {
     app.parse(argc, argv);
