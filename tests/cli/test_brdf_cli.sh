@@ -87,5 +87,11 @@ expect 2 "no such material" -- "$bin" render --brdf "$tmp/missing.binary" --out 
 expect 0 "ok +a NaN sample" -- "$bin" stress --model "$tmp/b7.model" -n 5 --observations 3 --json "$tmp/stress.json"
 grep -q '"ok": false' "$tmp/stress.json" && { echo "FAIL: a stress case failed"; fails=$((fails + 1)); }
 
+# Cross-validation over a small set of built-in materials written as MERL files.
+mkdir -p "$tmp/cv"
+for i in 1 2 3 4 5 6; do cp "$tmp/r.binary" "$tmp/cv/m$i.binary"; done
+expect 0 "cross-validated mean mapped RMSE" -- "$bin" crossval --materials "$tmp/cv" --folds 3 -n 4 --directions random --scratch "$tmp"
+expect 2 "--folds 1 outside" -- "$bin" crossval --materials "$tmp/cv" --folds 1 --scratch "$tmp"
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -8,6 +8,7 @@ add_executable(brdf
   cmd_eval.cpp
   cmd_render.cpp
   cmd_stress.cpp
+  cmd_crossval.cpp
   holdout_sets.cpp
   dirs_file.cpp
   direction_source.cpp

@@ -16,5 +16,6 @@ Action add_reconstruct(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_render(CLI::App& app);
 Action add_stress(CLI::App& app);
+Action add_crossval(CLI::App& app);
 
 }  // namespace brdf::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add("eval", "Accuracy of a direction set and reconstruction on test materials", brdf::cli::add_eval);
   add("render", "Render a material on a sphere with the paper's two lights (PNG)", brdf::cli::add_render);
   add("stress", "Numerical stress test of the reconstruction on a model", brdf::cli::add_stress);
+  add("crossval", "k-fold cross-validation of directions and reconstruction over a material set", brdf::cli::add_crossval);
 
   try {
     app.parse(argc, argv);
