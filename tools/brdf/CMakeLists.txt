@@ -12,5 +12,6 @@ add_executable(brdf
   holdout_sets.cpp
   dirs_file.cpp
   direction_source.cpp
+  eval_runner.cpp
 )
 target_link_libraries(brdf PRIVATE brdf_core CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "direction_source.h"
 #include "dirs_file.h"
 #include "holdout_sets.h"
+#include "eval_runner.h"
 #include "pipeline_args.h"
 
 namespace brdf::cli {
@@ -40,47 +41,6 @@ std::vector<int> parse_ns(const std::string& s) {
   }
   if (out.empty()) throw InputError("-n: no value");
   return out;
-}
-
-// Sphere mode (Sec. 9): sets of theta_d slices: table2, optimized, or a sphere-mode DIRS.json.
-void eval_sphere(const Model& model, const EvalArgs& a, Pipeline pipeline, const std::vector<int>& ns,
-                 const std::vector<TestMaterial>& tests, Json& report) {
-  const SliceGrams g = slice_grams(model);
-  std::vector<std::vector<Eigen::MatrixXd>> b;
-  for (const auto& t : tests) b.push_back(slice_projections(model, t));
-  for (int n : ns) {
-    std::vector<int> slices;
-    if (a.directions == "table2") {
-      for (double td : table2_theta_d_rad(n)) slices.push_back(merl::lookup({0, td, 0}).theta_d);
-      if (slices.empty()) throw InputError("--directions table2: Table 2 has sets for n = 1, 2, 5, not " + std::to_string(n));
-    } else if (a.directions == "optimized") {
-      slices = optimize_slices(model, g, n, a.objective == "condition" ? SliceObjective::condition_number : SliceObjective::replay,
-                               {model.components(), 40.0})
-                   .slices;
-    } else {
-      const DirsFile f = read_dirs(a.directions);
-      if (f.mode != "sphere") throw InputError(a.directions + ": not a sphere-mode set");
-      if (static_cast<int>(f.slices.size()) != n)
-        throw InputError(a.directions + ": holds " + std::to_string(f.slices.size()) + " slices, asked for n = " + std::to_string(n));
-      slices = f.slices;
-    }
-    const RidgeSettings s = choose_slice_settings(model, pipeline);
-    double mean = 0;
-    Json per = Json::object();
-    for (std::size_t t = 0; t < tests.size(); ++t) {
-      const Eigen::Vector3d e = evaluate_slices(model, g, b[t], tests[t], slices, s);
-      mean += e.sum();
-      per[tests[t].name] = {e(0), e(1), e(2)};
-    }
-    mean /= 3.0 * tests.size();
-    Json dirs = Json::array();
-    for (int j : slices) dirs.push_back({{"theta_d_deg", j}});
-    report["results"].push_back({{"method", a.directions}, {"mode", "sphere"}, {"n", n}, {"mean_mapped_rmse", mean},
-                                 {"per_material", per}, {"directions", dirs}, {"components", s.components}, {"eta", s.eta}});
-    std::printf("%-10s %4d %10.4f %6d %10.4g   theta_d:", a.directions.c_str(), n, mean, s.components, s.eta);
-    for (int j : slices) std::printf(" %d", j);
-    std::printf("\n");
-  }
 }
 
 int run_eval(const EvalArgs& a) {
@@ -141,7 +101,13 @@ int run_eval(const EvalArgs& a) {
   if (a.mode == "sphere") {
     if (ward) throw InputError("--reconstruction ward is for point mode");
     std::printf("%-10s %4s %10s %6s %10s\n", "method", "n", "RMSE", "k", "eta");
-    eval_sphere(model, a, ro.pipeline, ns, tests, report);
+    for (const Json& r : evaluate_sphere_sets(model, a.directions, a.objective, ro.pipeline, ns, tests)) {
+      report["results"].push_back(r);
+      std::printf("%-10s %4d %10.4f %6d %10.4g   theta_d:", a.directions.c_str(), r["n"].get<int>(),
+                  r["mean_mapped_rmse"].get<double>(), r["components"].get<int>(), r["eta"].get<double>());
+      for (const auto& d : r["directions"]) std::printf(" %g", d["theta_d_deg"].get<double>());
+      std::printf("\n");
+    }
     std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
     if (!a.json.empty()) write_json(a.json, report);
     return 0;
@@ -149,40 +115,12 @@ int run_eval(const EvalArgs& a) {
   std::printf("%-10s %4s %10s %6s %10s %12s\n", "method", "n", "RMSE", "k", "eta", "kappa");
   const std::string method = file_n > 0 ? "file" : a.directions;
   for (int n : ns) {
-    const auto draws = resolve_directions(model, req, n);
-    std::vector<Eigen::Vector3d> per(tests.size(), Eigen::Vector3d::Zero());
-    double kappa = 0;
-    RidgeSettings s;
-    for (const auto& d : draws) {
-      s = choose_settings(model, d.rows, ro);
-      kappa += d.condition_number / draws.size();
-      for (std::size_t t = 0; t < tests.size(); ++t)
-        per[t] += (ward ? evaluate_ward(model, tests[t], d.rows) : evaluate_rows(model, tests[t], d.rows, s)) / draws.size();
-    }
-    double mean = 0;
-    Json per_material = Json::object();
-    for (std::size_t t = 0; t < tests.size(); ++t) {
-      mean += per[t].sum();
-      per_material[tests[t].name] = {per[t](0), per[t](1), per[t](2)};
-    }
-    mean /= 3.0 * tests.size();
-    Json r{{"method", method}, {"n", n}, {"mean_mapped_rmse", mean}, {"per_material", per_material},
-           {"condition_number", kappa}};
-    if (draws.size() == 1) {
-      Json dirs = Json::array();
-      for (const auto& c : draws[0].cells) dirs.push_back(direction_json(c));
-      r["directions"] = dirs;
-      if (!ward) {
-        r["components"] = s.components;
-        r["eta"] = s.eta;
-      }
-    } else {
-      r["draws"] = draws.size();
-    }
+    const Json r = evaluate_point_set(model, tests, req, ro, ward, n, method);
     report["results"].push_back(r);
-    std::printf("%-10s %4d %10.4f %6s %10s %12.4g\n", method.c_str(), n, mean,
-                draws.size() == 1 && !ward ? std::to_string(s.components).c_str() : "-",
-                draws.size() == 1 && !ward ? std::to_string(s.eta).substr(0, 8).c_str() : "-", kappa);
+    std::printf("%-10s %4d %10.4f %6s %10s %12.4g\n", method.c_str(), n, r["mean_mapped_rmse"].get<double>(),
+                r.contains("components") ? std::to_string(r["components"].get<int>()).c_str() : "-",
+                r.contains("eta") ? std::to_string(r["eta"].get<double>()).substr(0, 8).c_str() : "-",
+                r["condition_number"].get<double>());
   }
   std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
   if (!a.json.empty()) write_json(a.json, report);

@@ -1,0 +1,25 @@
+#pragma once
+// One evaluation of a direction set and reconstruction on prepared test materials, as a REPORT.json
+// result; shared by `brdf eval` and `brdf report`.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brdf/evaluation.h"
+#include "direction_source.h"
+
+namespace brdf::cli {
+
+// Point mode. ward: the Ward fit instead of eq. 12. For a set of one draw the result lists the
+// directions, k and eta; random sets give the mean over the draws.
+nlohmann::json evaluate_point_set(const Model& model, const std::vector<TestMaterial>& tests,
+                                  const DirectionRequest& req, const ReconstructionOptions& ro, bool ward, int n,
+                                  const std::string& method);
+
+// Sphere mode (Sec. 9): set = table2, optimized (objective "replay" or "condition") or a sphere DIRS.json.
+std::vector<nlohmann::json> evaluate_sphere_sets(const Model& model, const std::string& set, const std::string& objective,
+                                                 Pipeline pipeline, const std::vector<int>& ns,
+                                                 const std::vector<TestMaterial>& tests);
+
+}  // namespace brdf::cli
