@@ -93,5 +93,11 @@ for i in 1 2 3 4 5 6; do cp "$tmp/r.binary" "$tmp/cv/m$i.binary"; done
 expect 0 "cross-validated mean mapped RMSE" -- "$bin" crossval --materials "$tmp/cv" --folds 3 -n 4 --directions random --scratch "$tmp"
 expect 2 "--folds 1 outside" -- "$bin" crossval --materials "$tmp/cv" --folds 1 --scratch "$tmp"
 
+# The whole report, reduced: every file it promises.
+expect 0 "report written" -- "$bin" report --model "$tmp/b7.model" --test "$tmp/r.binary" --out "$tmp/report" --max-n 5 --restarts 1
+for f in accuracy.md report.json error_vs_n.png error_vs_time.png render-r-n5.png; do
+  [ -s "$tmp/report/$f" ] || { echo "FAIL: report lacks $f"; fails=$((fails + 1)); }
+done
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

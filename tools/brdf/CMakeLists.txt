@@ -9,6 +9,7 @@ add_executable(brdf
   cmd_render.cpp
   cmd_stress.cpp
   cmd_crossval.cpp
+  cmd_report.cpp
   holdout_sets.cpp
   dirs_file.cpp
   direction_source.cpp

@@ -17,5 +17,6 @@ Action add_eval(CLI::App& app);
 Action add_render(CLI::App& app);
 Action add_stress(CLI::App& app);
 Action add_crossval(CLI::App& app);
+Action add_report(CLI::App& app);
 
 }  // namespace brdf::cli

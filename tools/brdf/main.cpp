@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add("render", "Render a material on a sphere with the paper's two lights (PNG)", brdf::cli::add_render);
   add("stress", "Numerical stress test of the reconstruction on a model", brdf::cli::add_stress);
   add("crossval", "k-fold cross-validation of directions and reconstruction over a material set", brdf::cli::add_crossval);
+  add("report", "The whole accuracy report: every method, plots, renderings, accuracy.md (slow)", brdf::cli::add_report);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,185 @@
+// brdf report: the whole accuracy report in one run (slow by design): every direction set and
+// reconstruction for n = 1..N, the run time of the optimiser against the error it reaches, sphere mode,
+// renderings of reconstruction beside reference, PNG plots (gnuplot) and accuracy.md.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "brdf/error.h"
+#include "brdf/material_source.h"
+#include "brdf/render.h"
+#include "commands.h"
+#include "dirs_file.h"
+#include "eval_runner.h"
+#include "pipeline_args.h"
+
+namespace brdf::cli {
+namespace {
+
+using Json = nlohmann::json;
+
+struct ReportArgs {
+  std::string model, out;
+  std::vector<std::string> test;
+  int max_n = 20, restarts = 50;
+  std::uint64_t seed = 1;
+};
+
+struct Method {
+  std::string label, set, reconstruction;
+};
+
+bool have_gnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
+
+int run_report(const ReportArgs& a) {
+  if (!have_gnuplot()) throw std::runtime_error("gnuplot not found (Debian package gnuplot-nox; scripts/setup installs it)");
+  const std::filesystem::path out = a.out;
+  std::filesystem::create_directories(out);
+  const Model model = Model::open(a.model);
+  std::vector<std::filesystem::path> paths(a.test.begin(), a.test.end());
+  const auto owned = open_materials(paths);
+  std::vector<const Material*> mats;
+  for (const auto& m : owned) mats.push_back(m.get());
+  const auto tests = prepare_test_materials(model, mats);
+  double proj = 0;
+  for (const auto& t : tests) proj += projection_rmse(model, t).sum();
+  proj /= 3.0 * tests.size();
+
+  const std::vector<Method> methods = {
+      {"optimised, best", "optimized", "best"}, {"optimised, paper", "optimized", "paper"},
+      {"Table 1, best", "table1", "best"},      {"Table 1, paper", "table1", "paper"},
+      {"random, best", "random", "best"},       {"random, paper", "random", "paper"},
+      {"industry, best", "industry", "best"},   {"industry, paper", "industry", "paper"},
+      {"Ward, optimised", "optimized", "ward"}, {"Ward, Table 1", "table1", "ward"}};
+  Json report{{"model", a.model}, {"model_checksum", model.checksum_hex()}, {"seed", a.seed}, {"restarts", a.restarts},
+              {"projection_bound", proj}, {"results", Json::array()}};
+  for (const auto& t : tests) report["test_materials"].push_back(t.name);
+  std::map<std::string, std::map<int, double>> table;
+  for (const Method& m : methods) {
+    DirectionRequest req;
+    req.set = m.set;
+    req.restarts = a.restarts;
+    req.seed = a.seed;
+    const bool ward = m.reconstruction == "ward";
+    const auto ro = reconstruction_options(ward ? "best" : m.reconstruction, 0, 0);
+    for (int n = 1; n <= a.max_n; ++n) {
+      if (m.set == "table1" && n != 1 && n != 2 && n != 5 && n != 10 && n != 20) continue;
+      if (m.set == "industry" && n != 5) continue;
+      spdlog::info("{}: n = {}", m.label, n);
+      Json r = evaluate_point_set(model, tests, req, ro, ward, n, m.set);
+      r["label"] = m.label;
+      r["reconstruction"] = m.reconstruction;
+      table[m.label][n] = r["mean_mapped_rmse"].get<double>();
+      report["results"].push_back(r);
+    }
+  }
+
+  // Run time against error: the optimiser with more restarts, n = 20 (or max_n), best reconstruction.
+  const int nt = std::min(20, a.max_n);
+  Json timing = Json::array();
+  for (int restarts : {1, 2, 5, 10, 25, 50}) {
+    DirectionRequest req;
+    req.set = "optimized";
+    req.restarts = restarts;
+    req.seed = a.seed;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Json r = evaluate_point_set(model, tests, req, reconstruction_options("best", 0, 0), false, nt, "optimized");
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    timing.push_back({{"restarts", restarts}, {"seconds", secs}, {"mean_mapped_rmse", r["mean_mapped_rmse"]}});
+  }
+  report["run_time_vs_error"] = {{"n", nt}, {"points", timing}};
+
+  // Sphere mode.
+  for (const std::string set : {"table2", "optimized"})
+    for (Json& r : evaluate_sphere_sets(model, set, "replay", Pipeline::paper, {1, 2, 5}, tests))
+      report["sphere"].push_back(r);
+
+  // Renderings: optimised directions, best reconstruction, beside the reference.
+  for (int n : {5, 10, 20}) {
+    if (n > a.max_n) continue;
+    DirectionRequest req;
+    req.set = "optimized";
+    req.restarts = a.restarts;
+    req.seed = a.seed;
+    const auto draw = resolve_directions(model, req, n).front();
+    const RidgeSettings s = choose_settings(model, draw.rows, reconstruction_options("best", 0, 0));
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      const Reconstruction r = reconstruct_rows(model, draw.rows, material_targets(model, tests[t], draw.rows), nullptr, s);
+      const ReconstructedMaterial rec(tests[t].name + "-n" + std::to_string(n), r);
+      const RenderOptions ro{192, 2.0};
+      write_png(out / ("render-" + tests[t].name + "-n" + std::to_string(n) + ".png"),
+                side_by_side({render_sphere(rec, ro), render_sphere(*mats[t], ro)}));
+    }
+  }
+
+  // Plots.
+  {
+    std::ofstream dat(out / "error_vs_n.dat");
+    for (const auto& [label, byn] : table) {
+      dat << "\"" << label << "\"\n";
+      for (const auto& [n, e] : byn) dat << n << " " << e << "\n";
+      dat << "\n\n";
+    }
+    std::ofstream tdat(out / "error_vs_time.dat");
+    for (const auto& p : timing) tdat << p["seconds"].get<double>() << " " << p["mean_mapped_rmse"].get<double>() << " "
+                                      << p["restarts"].get<int>() << "\n";
+    std::ofstream gp(out / "plots.gp");
+    gp << "set terminal pngcairo size 900,600\nset grid\nset key outside right\n"
+       << "set output 'error_vs_n.png'\nset xlabel 'samples n'\nset ylabel 'mapped RMSE (mean over materials x channels)'\n"
+       << "set logscale y\nplot for [i=0:" << table.size() - 1
+       << "] 'error_vs_n.dat' index i using 1:2 with linespoints title columnheader(1)\n"
+       << "unset logscale y\nset output 'error_vs_time.png'\nset xlabel 'optimiser run time [s] (n = " << nt
+       << ", 1 to 50 restarts)'\nset ylabel 'mapped RMSE'\n"
+       << "plot 'error_vs_time.dat' using 1:2 with linespoints title 'optimised, best', '' using 1:2:3 with labels offset 0,1 notitle\n";
+  }
+  const std::string cmd = "cd '" + out.string() + "' && gnuplot plots.gp";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + (out / "plots.gp").string());
+
+  // accuracy.md
+  std::ofstream md(out / "accuracy.md");
+  md << "# Accuracy report\n\nModel `" << a.model << "` (checksum " << model.checksum_hex() << "), " << tests.size()
+     << " test materials, seed " << a.seed << ", " << a.restarts << " restarts. Mapped RMSE over every model cell, mean over "
+     << "materials x channels. Projection onto all components: " << proj << ".\n\n| n |";
+  for (const Method& m : methods) md << " " << m.label << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < methods.size(); ++i) md << "---|";
+  md << "\n";
+  for (int n = 1; n <= a.max_n; ++n) {
+    md << "| " << n << " |";
+    for (const Method& m : methods) {
+      const auto& byn = table[m.label];
+      if (byn.count(n)) md << " " << std::to_string(byn.at(n)).substr(0, 6);
+      md << " |";
+    }
+    md << "\n";
+  }
+  md << "\n![error against n](error_vs_n.png)\n\n## Optimiser run time against error (n = " << nt << ")\n\n| restarts | seconds | RMSE |\n|---|---|---|\n";
+  for (const auto& p : timing)
+    md << "| " << p["restarts"] << " | " << p["seconds"].get<double>() << " | " << p["mean_mapped_rmse"].get<double>() << " |\n";
+  md << "\n![error against run time](error_vs_time.png)\n\n## Sphere mode\n\n| set | n | RMSE |\n|---|---|---|\n";
+  for (const auto& r : report["sphere"]) md << "| " << r["method"].get<std::string>() << " | " << r["n"] << " | " << r["mean_mapped_rmse"] << " |\n";
+  md << "\n## Renderings\n\nOptimised directions, best reconstruction (left) beside the reference (right): `render-MATERIAL-nN.png`.\n";
+  write_json(out / "report.json", report);
+  std::printf("report written to %s (accuracy.md, report.json, error_vs_n.png, error_vs_time.png, renderings)\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Action add_report(CLI::App& app) {
+  auto a = std::make_shared<ReportArgs>();
+  app.add_option("--model", a->model, "The model file")->required();
+  app.add_option("--test", a->test, "Test materials")->required();
+  app.add_option("--out", a->out, "Folder for the report")->required();
+  app.add_option("--max-n", a->max_n, "Largest sample count")->capture_default_str()->check(CLI::Range(1, 50));
+  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
+  app.add_option("--seed", a->seed, "Seed")->capture_default_str();
+  return [a] { return run_report(*a); };
+}
+
+}  // namespace brdf::cli
