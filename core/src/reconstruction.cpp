@@ -144,6 +144,19 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
   return r;
 }
 
+Reconstruction reconstruction_from_coefficients(const Model& model, const RidgeSettings& s, const Eigen::MatrixXd& coef) {
+  Reconstruction r;
+  r.model_ = &model;
+  r.settings_ = s;
+  r.coef_ = coef;
+  const int k = static_cast<int>(coef.rows());
+  for (int c = 0; c < 3; ++c) r.cov_[c] = Eigen::MatrixXd::Zero(k, k);
+  r.coef_interleaved_.resize(static_cast<std::size_t>(3 * k));
+  for (int j = 0; j < k; ++j)
+    for (int c = 0; c < 3; ++c) r.coef_interleaved_[static_cast<std::size_t>(3 * j + c)] = static_cast<float>(coef(j, c));
+  return r;
+}
+
 Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, const ReconstructionOptions& o) {
   if (samples.empty()) throw InputError("no samples to reconstruct from");
   std::vector<RowBlend> rows;

@@ -116,14 +116,19 @@ std::vector<Eigen::MatrixXd> slice_projections(const Model& model, const TestMat
   return b;
 }
 
-Eigen::Vector3d evaluate_slices(const Model& model, const SliceGrams& g, const std::vector<Eigen::MatrixXd>& b,
-                                const TestMaterial& t, const std::vector<int>& slices, const RidgeSettings& s) {
+Eigen::MatrixXd slice_coefficients(const Model& model, const SliceGrams& g, const std::vector<Eigen::MatrixXd>& b,
+                                   const std::vector<int>& slices, const RidgeSettings& s) {
   const Eigen::Index k = std::min<Eigen::Index>(s.components, model.components());
   Eigen::MatrixXd gkk = summed(g, slices).topLeftCorner(k, k);
   gkk.diagonal().array() += s.eta;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(k, 3);
   for (int j : slices) rhs += b[static_cast<std::size_t>(j)].topRows(k);
-  return mapped_rmse(model, t, gkk.llt().solve(rhs));
+  return gkk.llt().solve(rhs);
+}
+
+Eigen::Vector3d evaluate_slices(const Model& model, const SliceGrams& g, const std::vector<Eigen::MatrixXd>& b,
+                                const TestMaterial& t, const std::vector<int>& slices, const RidgeSettings& s) {
+  return mapped_rmse(model, t, slice_coefficients(model, g, b, slices, s));
 }
 
 }  // namespace brdf

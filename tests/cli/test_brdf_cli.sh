@@ -95,7 +95,7 @@ expect 2 "--folds 1 outside" -- "$bin" crossval --materials "$tmp/cv" --folds 1 
 
 # The whole report, reduced: every file it promises.
 expect 0 "report written" -- "$bin" report --model "$tmp/b7.model" --test "$tmp/r.binary" --out "$tmp/report" --max-n 5 --restarts 1
-for f in accuracy.md report.json error_vs_n.png error_vs_time.png render-r-n5.png; do
+for f in accuracy.md report.json error_vs_n.png error_vs_time.png render-r-n5.png render-sphere-r-n2.png; do
   [ -s "$tmp/report/$f" ] || { echo "FAIL: report lacks $f"; fails=$((fails + 1)); }
 done
 

@@ -13,6 +13,7 @@
 #include "brdf/error.h"
 #include "brdf/material_source.h"
 #include "brdf/render.h"
+#include "brdf/sphere_mode.h"
 #include "commands.h"
 #include "dirs_file.h"
 #include "eval_runner.h"
@@ -94,10 +95,25 @@ int run_report(const ReportArgs& a) {
   }
   report["run_time_vs_error"] = {{"n", nt}, {"points", timing}};
 
-  // Sphere mode.
+  // Sphere mode, with renderings of the reconstruction from the optimised slices.
   for (const std::string set : {"table2", "optimized"})
-    for (Json& r : evaluate_sphere_sets(model, set, "replay", Pipeline::paper, {1, 2, 5}, tests))
+    for (Json& r : evaluate_sphere_sets(model, set, "replay", Pipeline::paper, {1, 2, 5}, tests)) {
+      if (set == "optimized") {
+        static const SliceGrams g = slice_grams(model);
+        std::vector<int> slices;
+        for (const auto& d : r["directions"]) slices.push_back(d["theta_d_deg"].get<int>());
+        const RidgeSettings s = choose_slice_settings(model, Pipeline::paper);
+        for (std::size_t t = 0; t < tests.size(); ++t) {
+          const Reconstruction rec = reconstruction_from_coefficients(
+              model, s, slice_coefficients(model, g, slice_projections(model, tests[t]), slices, s));
+          const ReconstructedMaterial m(tests[t].name, rec);
+          const RenderOptions ro{192, 2.0};
+          write_png(out / ("render-sphere-" + tests[t].name + "-n" + std::to_string(slices.size()) + ".png"),
+                    side_by_side({render_sphere(m, ro), render_sphere(*mats[t], ro)}));
+        }
+      }
       report["sphere"].push_back(r);
+    }
 
   // Renderings: optimised directions, best reconstruction, beside the reference.
   for (int n : {5, 10, 20}) {
@@ -163,7 +179,9 @@ int run_report(const ReportArgs& a) {
     md << "| " << p["restarts"] << " | " << p["seconds"].get<double>() << " | " << p["mean_mapped_rmse"].get<double>() << " |\n";
   md << "\n![error against run time](error_vs_time.png)\n\n## Sphere mode\n\n| set | n | RMSE |\n|---|---|---|\n";
   for (const auto& r : report["sphere"]) md << "| " << r["method"].get<std::string>() << " | " << r["n"] << " | " << r["mean_mapped_rmse"] << " |\n";
-  md << "\n## Renderings\n\nOptimised directions, best reconstruction (left) beside the reference (right): `render-MATERIAL-nN.png`.\n";
+  md << "\n## Renderings\n\nOptimised directions, best reconstruction (left) beside the reference (right): "
+     << "`render-MATERIAL-nN.png` (point mode, n = 5, 10, 20) and `render-sphere-MATERIAL-nN.png` (sphere mode, "
+     << "optimised slices, n = 1, 2, 5).\n";
   write_json(out / "report.json", report);
   std::printf("report written to %s (accuracy.md, report.json, error_vs_n.png, error_vs_time.png, renderings)\n", out.c_str());
   return 0;

@@ -83,6 +83,7 @@ class Reconstruction {
  private:
   friend Reconstruction reconstruct_rows(const Model&, std::span<const RowBlend>, const Eigen::MatrixXd&,
                                          const Eigen::MatrixXd*, const RidgeSettings&);
+  friend Reconstruction reconstruction_from_coefficients(const Model&, const RidgeSettings&, const Eigen::MatrixXd&);
   const Model* model_ = nullptr;
   RidgeSettings settings_;
   Eigen::MatrixXd coef_;                    // k x 3
@@ -95,6 +96,10 @@ class Reconstruction {
 // Core solver: mapped, mean-subtracted targets y (n x 3) at `rows`, optional weights (n x 3).
 Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
                                 const Eigen::MatrixXd* weights, const RidgeSettings& s);
+
+// A reconstruction with given coefficients (k x 3), e.g. from whole sphere-mode slices; no residuals
+// and no uncertainty.
+Reconstruction reconstruction_from_coefficients(const Model& model, const RidgeSettings& s, const Eigen::MatrixXd& coef);
 
 // From measured samples at any directions. Throws InputError naming the sample for a direction below
 // the horizon or outside the model, a non-finite or negative value, or a non-positive sigma.

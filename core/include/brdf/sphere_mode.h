@@ -46,6 +46,10 @@ RidgeSettings choose_slice_settings(const Model& model, Pipeline p);
 // Per material and slice: b_j = A_j^T (x_j - mu_j), K x 3.
 std::vector<Eigen::MatrixXd> slice_projections(const Model& model, const TestMaterial& t);
 
+// Coefficients (k x 3) of the reconstruction from whole slices.
+Eigen::MatrixXd slice_coefficients(const Model& model, const SliceGrams& g, const std::vector<Eigen::MatrixXd>& b,
+                                   const std::vector<int>& slices, const RidgeSettings& s);
+
 // Mapped RMSE per channel of the reconstruction from whole slices.
 Eigen::Vector3d evaluate_slices(const Model& model, const SliceGrams& g, const std::vector<Eigen::MatrixXd>& b,
                                 const TestMaterial& t, const std::vector<int>& slices, const RidgeSettings& s);
