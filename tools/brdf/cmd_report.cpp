@@ -169,7 +169,11 @@ int run_report(const ReportArgs& a) {
     md << "| " << n << " |";
     for (const Method& m : methods) {
       const auto& byn = table[m.label];
-      if (byn.count(n)) md << " " << std::to_string(byn.at(n)).substr(0, 6);
+      if (byn.count(n)) {
+        char b[32];
+        std::snprintf(b, sizeof b, " %.4f", byn.at(n));
+        md << b;
+      }
       md << " |";
     }
     md << "\n";
