@@ -36,8 +36,7 @@ int run_crossval(const CrossvalArgs& a) {
   const auto owned = open_materials(paths);
   if (a.folds < 2 || a.folds > static_cast<int>(owned.size()))
     throw InputError("--folds " + std::to_string(a.folds) + " outside [2, " + std::to_string(owned.size()) + "]");
-  std::vector<int> ns;
-  for (const auto& t : split_commas(a.ns)) ns.push_back(std::stoi(t));
+  const std::vector<int> ns = parse_ns(a.ns);
   const ReconstructionOptions ro = reconstruction_options(a.reconstruction, 0, 0);
   const std::filesystem::path scratch = a.scratch.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(a.scratch);
   const auto model_path = scratch / ("brdf-crossval-" + std::to_string(::getpid()) + ".model");

@@ -26,23 +26,6 @@ struct EvalArgs {
   std::uint64_t seed = 1;
 };
 
-std::vector<int> parse_ns(const std::string& s) {
-  std::vector<int> out;
-  for (const auto& t : split_commas(s)) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.size() || v < 1 || v > 1000) throw InputError("-n: \"" + t + "\" is not an integer in [1, 1000]");
-    out.push_back(v);
-  }
-  if (out.empty()) throw InputError("-n: no value");
-  return out;
-}
-
 int run_eval(const EvalArgs& a) {
   const Model model = Model::open(a.model);
   if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ward")

@@ -1,5 +1,7 @@
 #include "holdout_sets.h"
 
+#include "brdf/error.h"
+
 namespace brdf::cli {
 
 const std::vector<std::string>& paper10() {
@@ -27,6 +29,23 @@ std::vector<std::string> split_commas(const std::string& s) {
 std::vector<std::string> holdout_names(const std::string& value) {
   if (value == "paper10") return paper10();
   return split_commas(value);
+}
+
+std::vector<int> parse_ns(const std::string& s) {
+  std::vector<int> out;
+  for (const auto& t : split_commas(s)) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || v < 1 || v > 1000) throw InputError("-n: \"" + t + "\" is not an integer in [1, 1000]");
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError("-n: no value");
+  return out;
 }
 
 }  // namespace brdf::cli

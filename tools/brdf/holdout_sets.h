@@ -13,4 +13,7 @@ std::vector<std::string> holdout_names(const std::string& value);
 
 std::vector<std::string> split_commas(const std::string& s);
 
+// A `-n` value: comma-separated integers in [1, 1000]. Throws InputError naming the bad entry.
+std::vector<int> parse_ns(const std::string& s);
+
 }  // namespace brdf::cli
