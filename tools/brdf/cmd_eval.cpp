@@ -3,9 +3,7 @@
 
 #include "brdf/error.h"
 #include "brdf/evaluation.h"
-#include "brdf/direction_sets.h"
 #include "brdf/material_source.h"
-#include "brdf/sphere_mode.h"
 #include "commands.h"
 #include "direction_source.h"
 #include "dirs_file.h"
@@ -84,7 +82,8 @@ int run_eval(const EvalArgs& a) {
   if (a.mode == "sphere") {
     if (ward) throw InputError("--reconstruction ward is for point mode");
     std::printf("%-10s %4s %10s %6s %10s\n", "method", "n", "RMSE", "k", "eta");
-    for (const Json& r : evaluate_sphere_sets(model, a.directions, a.objective, ro.pipeline, ns, tests)) {
+    const SphereData data = prepare_sphere_data(model, tests);
+    for (const Json& r : evaluate_sphere_sets(model, data, a.directions, a.objective, ro.pipeline, ns, tests)) {
       report["results"].push_back(r);
       std::printf("%-10s %4d %10.4f %6d %10.4g   theta_d:", a.directions.c_str(), r["n"].get<int>(),
                   r["mean_mapped_rmse"].get<double>(), r["components"].get<int>(), r["eta"].get<double>());

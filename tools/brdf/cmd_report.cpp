@@ -13,7 +13,6 @@
 #include "brdf/error.h"
 #include "brdf/material_source.h"
 #include "brdf/render.h"
-#include "brdf/sphere_mode.h"
 #include "commands.h"
 #include "dirs_file.h"
 #include "eval_runner.h"
@@ -96,16 +95,16 @@ int run_report(const ReportArgs& a) {
   report["run_time_vs_error"] = {{"n", nt}, {"points", timing}};
 
   // Sphere mode, with renderings of the reconstruction from the optimised slices.
+  const SphereData sphere = prepare_sphere_data(model, tests);
   for (const std::string set : {"table2", "optimized"})
-    for (Json& r : evaluate_sphere_sets(model, set, "replay", Pipeline::paper, {1, 2, 5}, tests)) {
+    for (Json& r : evaluate_sphere_sets(model, sphere, set, "replay", Pipeline::paper, {1, 2, 5}, tests)) {
       if (set == "optimized") {
-        static const SliceGrams g = slice_grams(model);
         std::vector<int> slices;
         for (const auto& d : r["directions"]) slices.push_back(d["theta_d_deg"].get<int>());
         const RidgeSettings s = choose_slice_settings(model, Pipeline::paper);
         for (std::size_t t = 0; t < tests.size(); ++t) {
           const Reconstruction rec = reconstruction_from_coefficients(
-              model, s, slice_coefficients(model, g, slice_projections(model, tests[t]), slices, s));
+              model, s, slice_coefficients(model, sphere.grams, sphere.projections[t], slices, s));
           const ReconstructedMaterial m(tests[t].name, rec);
           const RenderOptions ro{192, 2.0};
           write_png(out / ("render-sphere-" + tests[t].name + "-n" + std::to_string(slices.size()) + ".png"),
@@ -115,17 +114,17 @@ int run_report(const ReportArgs& a) {
       report["sphere"].push_back(r);
     }
 
-  // Renderings: optimised directions, best reconstruction, beside the reference.
+  // Renderings: the optimised directions found above, best reconstruction, beside the reference.
   for (int n : {5, 10, 20}) {
     if (n > a.max_n) continue;
-    DirectionRequest req;
-    req.set = "optimized";
-    req.restarts = a.restarts;
-    req.seed = a.seed;
-    const auto draw = resolve_directions(model, req, n).front();
-    const RidgeSettings s = choose_settings(model, draw.rows, reconstruction_options("best", 0, 0));
+    std::vector<RowBlend> rows;
+    for (const Json& r : report["results"])
+      if (r["label"] == "optimised, best" && r["n"] == n)
+        for (const Json& d : r["directions"])
+          rows.push_back(*cell_row(model, {d["cell"][0].get<int>(), d["cell"][1].get<int>(), d["cell"][2].get<int>()}));
+    const RidgeSettings s = choose_settings(model, rows, reconstruction_options("best", 0, 0));
     for (std::size_t t = 0; t < tests.size(); ++t) {
-      const Reconstruction r = reconstruct_rows(model, draw.rows, material_targets(model, tests[t], draw.rows), nullptr, s);
+      const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, tests[t], rows), nullptr, s);
       const ReconstructedMaterial rec(tests[t].name + "-n" + std::to_string(n), r);
       const RenderOptions ro{192, 2.0};
       write_png(out / ("render-" + tests[t].name + "-n" + std::to_string(n) + ".png"),

@@ -2,7 +2,6 @@
 
 #include "brdf/direction_sets.h"
 #include "brdf/error.h"
-#include "brdf/sphere_mode.h"
 #include "dirs_file.h"
 
 namespace brdf::cli {
@@ -44,11 +43,17 @@ Json evaluate_point_set(const Model& model, const std::vector<TestMaterial>& tes
   return r;
 }
 
-std::vector<Json> evaluate_sphere_sets(const Model& model, const std::string& set, const std::string& objective,
-                                       Pipeline pipeline, const std::vector<int>& ns, const std::vector<TestMaterial>& tests) {
-  const SliceGrams g = slice_grams(model);
-  std::vector<std::vector<Eigen::MatrixXd>> b;
-  for (const auto& t : tests) b.push_back(slice_projections(model, t));
+SphereData prepare_sphere_data(const Model& model, const std::vector<TestMaterial>& tests) {
+  SphereData d{slice_grams(model), {}};
+  for (const auto& t : tests) d.projections.push_back(slice_projections(model, t));
+  return d;
+}
+
+std::vector<Json> evaluate_sphere_sets(const Model& model, const SphereData& data, const std::string& set,
+                                       const std::string& objective, Pipeline pipeline, const std::vector<int>& ns,
+                                       const std::vector<TestMaterial>& tests) {
+  const SliceGrams& g = data.grams;
+  const auto& b = data.projections;
   std::vector<Json> out;
   for (int n : ns) {
     std::vector<int> slices;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brdf/evaluation.h"
+#include "brdf/sphere_mode.h"
 #include "direction_source.h"
 
 namespace brdf::cli {
@@ -17,9 +18,16 @@ nlohmann::json evaluate_point_set(const Model& model, const std::vector<TestMate
                                   const DirectionRequest& req, const ReconstructionOptions& ro, bool ward, int n,
                                   const std::string& method);
 
+// What sphere mode needs of a model and its test materials, computed once (slice Grams take ~5 s).
+struct SphereData {
+  SliceGrams grams;
+  std::vector<std::vector<Eigen::MatrixXd>> projections;  // per test material, per slice
+};
+SphereData prepare_sphere_data(const Model& model, const std::vector<TestMaterial>& tests);
+
 // Sphere mode (Sec. 9): set = table2, optimized (objective "replay" or "condition") or a sphere DIRS.json.
-std::vector<nlohmann::json> evaluate_sphere_sets(const Model& model, const std::string& set, const std::string& objective,
-                                                 Pipeline pipeline, const std::vector<int>& ns,
-                                                 const std::vector<TestMaterial>& tests);
+std::vector<nlohmann::json> evaluate_sphere_sets(const Model& model, const SphereData& data, const std::string& set,
+                                                 const std::string& objective, Pipeline pipeline,
+                                                 const std::vector<int>& ns, const std::vector<TestMaterial>& tests);
 
 }  // namespace brdf::cli
