@@ -38,9 +38,20 @@ find_package(PNG REQUIRED)
 # Where tests and benchmarks find the measured data (never copied into the repository).
 set(GANTRY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "The shared measured data")
 
+# The built-in default model: trained by the build on the project's own analytic database.
+set(GANTRY_DEFAULT_MODEL "${CMAKE_BINARY_DIR}/default.model")
+
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(daemon)
 add_subdirectory(bench)
+
+add_custom_command(OUTPUT ${GANTRY_DEFAULT_MODEL}
+  COMMAND brdf train --builtin 100 --out ${GANTRY_DEFAULT_MODEL}
+  DEPENDS brdf
+  COMMENT "Training the built-in default model (100 analytic materials)")
+add_custom_target(default_model ALL DEPENDS ${GANTRY_DEFAULT_MODEL})
 
 include(CTest)
 if(BUILD_TESTING)

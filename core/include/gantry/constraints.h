@@ -1,0 +1,42 @@
+#pragma once
+// What the gantry may do (Klipper's check_move): elevation limits towards grazing, the minimum angle
+// between light and camera (the camera shadows the light and the arms collide near retro-reflection),
+// azimuth cable wrap (the axes' soft limits), forbidden zones, and the footprints: the lit cone must
+// contain the whole region of interest, which must image inside the sensor with at least
+// camera.min_roi_pixels pixels (the latter binds at grazing view).
+#include <string>
+
+#include "gantry/kinematics.h"
+
+namespace gantry {
+
+struct Check {
+  bool ok = true;
+  std::string reason;  // what is violated, with the value and the bound
+  explicit operator bool() const { return ok; }
+};
+
+class Constraints {
+ public:
+  explicit Constraints(const Kinematics& k);
+
+  // Checks that depend only on the arm directions (zenith, footprints, separation).
+  Check check_directions(const ArmDirections& a) const;
+  // The full check before a move: soft limits of every axis, then FK and the direction checks, then
+  // forbidden zones.
+  Check check_axes(const AxisValues& axes) const;
+  // Soft limits only.
+  Check check_limits(const AxisValues& axes) const;
+
+  // Zenith limits with the footprint conditions folded in [rad].
+  double light_zenith_limit_rad() const { return light_limit_rad_; }
+  double camera_zenith_limit_rad() const { return camera_limit_rad_; }
+  const Kinematics& kinematics() const { return *k_; }
+
+ private:
+  Check check_zones(const ArmDirections& a) const;
+  const Kinematics* k_;
+  double light_limit_rad_ = 0, camera_limit_rad_ = 0;
+};
+
+}  // namespace gantry

@@ -1,0 +1,72 @@
+#pragma once
+// Results of hardware calls: either success or a Fault saying what failed, on which device, and
+// whether retrying can help. Drivers never throw for a device fault; they return it.
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace gantry::hw {
+
+enum class FaultKind {
+  timeout,           // no answer or not done in time
+  disconnected,      // the link is gone; connect() again
+  alarm,             // the device reports an alarm (drive fault, limit switch, following error, lamp)
+  invalid_argument,  // the request is outside what the device accepts (value and bound in the message)
+  not_ready,         // e.g. not homed, not connected, acquisition not started
+  corrupt_data,      // a frame or reply failed its checks
+  failed,            // anything else the device reports
+};
+
+const char* fault_name(FaultKind k);
+
+struct Fault {
+  FaultKind kind = FaultKind::failed;
+  std::string device;
+  std::string message;
+  std::string describe() const { return device + ": " + fault_name(kind) + ": " + message; }
+};
+
+class [[nodiscard]] Status {
+ public:
+  Status() = default;
+  Status(Fault f) : fault_(std::move(f)) {}  // NOLINT: implicit so drivers can `return Fault{...}`
+  bool ok() const { return !fault_; }
+  explicit operator bool() const { return ok(); }
+  const Fault& fault() const { return *fault_; }
+
+ private:
+  std::optional<Fault> fault_;
+};
+
+template <class T>
+class [[nodiscard]] Result {
+ public:
+  Result(T v) : v_(std::move(v)) {}      // NOLINT
+  Result(Fault f) : v_(std::move(f)) {}  // NOLINT
+  bool ok() const { return v_.index() == 0; }
+  explicit operator bool() const { return ok(); }
+  const T& value() const& { return std::get<0>(v_); }
+  T&& value() && { return std::get<0>(std::move(v_)); }
+  const T* operator->() const { return &std::get<0>(v_); }
+  const Fault& fault() const { return std::get<1>(v_); }
+  Status status() const { return ok() ? Status{} : Status{fault()}; }
+
+ private:
+  std::variant<T, Fault> v_;
+};
+
+inline const char* fault_name(FaultKind k) {
+  switch (k) {
+    case FaultKind::timeout: return "timeout";
+    case FaultKind::disconnected: return "disconnected";
+    case FaultKind::alarm: return "alarm";
+    case FaultKind::invalid_argument: return "invalid argument";
+    case FaultKind::not_ready: return "not ready";
+    case FaultKind::corrupt_data: return "corrupt data";
+    case FaultKind::failed: return "failed";
+  }
+  return "?";
+}
+
+}  // namespace gantry::hw

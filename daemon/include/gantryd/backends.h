@@ -1,0 +1,44 @@
+#pragma once
+// Builds the devices a gantry description names. The one table from backend names to factories is
+// daemon/src/backends.cpp; only it names concrete device classes. The simulated backend ("sim") goes
+// through the same path as real hardware.
+#include <memory>
+#include <vector>
+
+#include "brdf/material.h"
+#include "gantry/config.h"
+#include "gantry/geometry.h"
+#include "gantry/hw/axis.h"
+#include "gantry/hw/camera.h"
+#include "gantry/hw/clock.h"
+#include "gantry/hw/light.h"
+
+namespace gantry::sim {
+class SimWorld;
+}
+
+namespace gantry::daemon {
+
+struct BackendOptions {
+  // For "sim" devices: the material on the simulated sample (its ground truth).
+  std::shared_ptr<const brdf::Material> sim_material;
+  // For "sim" devices: the geometry the simulated world uses for its physics, when it should differ
+  // from the configured one (tests that a miswired gantry is caught).
+  std::unique_ptr<Geometry> sim_physics;
+};
+
+struct Devices {
+  std::vector<std::unique_ptr<hw::Axis>> axes;  // /axes order
+  std::unique_ptr<hw::Camera> camera;
+  std::unique_ptr<hw::Light> light;
+  std::shared_ptr<hw::Clock> clock;
+  std::shared_ptr<sim::SimWorld> sim_world;      // set when the devices are simulated
+};
+
+// Throws ConfigError naming the backend's pointer for an unknown backend name, and when simulated
+// and real devices are mixed (the simulation runs on its own clock).
+Devices make_devices(const GantryConfig& config, BackendOptions options);
+
+std::vector<std::string> backend_names();
+
+}  // namespace gantry::daemon

@@ -1,0 +1,77 @@
+#pragma once
+// From frames to calibrated BRDF samples (docs/measurement.md).
+//
+// Signal of pixel j, merged over the exposure brackets b where it is not saturated (HDR):
+//   S_j = sum_b (DN_jb - D_j(t_b)) / sum_b (g_b t_b)              [DN per microsecond at unit gain]
+// with the dark frame D_j(t) = B_j + C_j t fitted per pixel from dark frames at two exposures (light
+// off). Per channel: the mean over the ROI pixels of that channel, and its standard error.
+// White-tile calibration at a known geometry gives per channel
+//   K_c = S_tile,c / (f_tile,c(theta_o) cos theta_i)
+// and a sample measured at light zenith theta_i then has f_r,c = S_c / (K_c cos theta_i), with
+// sigma_f / f = sqrt((sigma_S / S)^2 + (sigma_K / K)^2). Both use the read-back pose.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gantry/camera_model.h"
+#include "gantry/config.h"
+#include "gantry/hw/camera.h"
+#include "gantry/hw/clock.h"
+#include "gantry/kinematics.h"
+
+namespace gantry::daemon {
+
+struct ChannelSignal {
+  std::array<double, 3> mean{};    // DN/us at 0 dB, dark subtracted
+  std::array<double, 3> sigma{};   // standard error of the mean
+  std::array<int, 3> pixels{};     // ROI pixels used per channel
+  std::vector<double> exposures_us;
+  double exposure_time_s = 0;
+  int saturated_excluded = 0;      // ROI pixels saturated in every bracket
+  bool underexposed = false;       // still below low_fraction at the longest exposure
+};
+
+struct Calibration {
+  std::array<double, 3> k{};        // K_c
+  std::array<double, 3> k_sigma{};
+  double time_s = 0;                // gantry clock when measured
+  double light_on_since_s = 0;      // light switch-on it belongs to
+  double light_zenith_deg = 0, camera_zenith_deg = 0;
+};
+
+class Measurer {
+ public:
+  Measurer(const GantryConfig& config, const Kinematics& kinematics, hw::Camera& camera, hw::Clock& clock);
+
+  hw::Status configure();  // pixel format and gain
+  // Dark frames over the whole sensor at two exposures; the light must be off.
+  hw::Status measure_dark();
+  bool has_dark() const { return !dark_offset_.empty(); }
+  // Brackets exposures until the ROI (seen from the read-back pose `axes`) is well exposed, merges.
+  hw::Result<ChannelSignal> measure(const AxisValues& axes);
+  int frames_retried() const { return frames_retried_; }
+
+ private:
+  hw::Result<hw::Frame> capture(double exposure_us);
+  const GantryConfig& g_;
+  const Kinematics& k_;
+  hw::Camera& camera_;
+  hw::Clock& clock_;
+  std::vector<float> dark_offset_, dark_rate_;  // B_j [DN], C_j [DN/us], whole sensor
+  Region region_{};
+  double exposure_us_ = 0;
+  int frames_retried_ = 0;
+};
+
+// f_r and 1-sigma per channel from a signal, the calibration and the read-back light zenith.
+struct Reflectance {
+  std::array<double, 3> f{};
+  std::array<double, 3> sigma{};
+};
+Reflectance to_reflectance(const ChannelSignal& s, const Calibration& c, double light_zenith_rad);
+
+// The calibration from a white-tile signal at read-back zeniths.
+Calibration calibrate(const ChannelSignal& tile, const TileConfig& t, double light_zenith_rad, double view_zenith_rad);
+
+}  // namespace gantry::daemon

@@ -1,0 +1,44 @@
+#pragma once
+// Drives the axes to poses: checks every target against the constraints first, moves only the axes
+// not already in place, homes only axes that are not homed, waits with a timeout derived from the
+// motion model, and recovers from faults (reconnect, reset alarm, re-home, stop after a timeout) up to
+// measurement.move_retries times before reporting what failed.
+#include <string>
+#include <vector>
+
+#include "gantry/constraints.h"
+#include "gantry/hw/axis.h"
+#include "gantry/hw/clock.h"
+
+namespace gantry::daemon {
+
+struct MotionReport {
+  int axes_moved = 0;
+  int retries = 0;
+  std::vector<std::string> recovered;  // faults recovered from, as text
+};
+
+class MotionController {
+ public:
+  MotionController(const Constraints& constraints, std::vector<hw::Axis*> axes, hw::Clock& clock);
+
+  hw::Status connect();
+  // Homes the axes that are not homed (all together), then waits.
+  hw::Status home(MotionReport* report = nullptr);
+  // Moves to `target` (axis units, /axes order). Refuses a target the constraints reject, with the reason.
+  hw::Status move_to(const AxisValues& target, MotionReport* report = nullptr);
+  // Encoder read-back of every axis.
+  hw::Result<AxisValues> positions();
+  hw::Status stop_all();
+  int homing_runs() const { return homing_runs_; }
+
+ private:
+  hw::Status recover(hw::Axis& axis, const hw::Fault& f, MotionReport* report);
+  hw::Status home_axes(const std::vector<hw::Axis*>& axes);
+  const Constraints* c_;
+  std::vector<hw::Axis*> axes_;
+  hw::Clock* clock_;
+  int homing_runs_ = 0;
+};
+
+}  // namespace gantry::daemon

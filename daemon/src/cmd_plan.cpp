@@ -1,0 +1,71 @@
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "brdf/error.h"
+#include "brdf/merl_grid.h"
+#include "commands.h"
+#include "direction_source.h"
+#include "dirs_file.h"
+#include "gantry/reachability.h"
+#include "gantryd/dry_run.h"
+#include "gantryd/plan_json.h"
+
+namespace gantry::daemon::cli {
+
+Action add_plan(CLI::App& app) {
+  struct Args {
+    std::string config, model, set, json;
+    int n = 0;
+    std::uint64_t seed = 1;
+    int restarts = 50;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--config", a->config, "Gantry description (JSON)")->required();
+  app.add_option("--model", a->model, "Model (default: the built-in model)");
+  app.add_option("--directions", a->set, "optimized | table1 | industry | random | DIRS.json")->required();
+  app.add_option("-n", a->n, "Number of directions (default 20; a DIRS.json gives its own)");
+  app.add_option("--seed", a->seed, "Optimiser / random seed")->capture_default_str();
+  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
+  app.add_option("--json", a->json, "PLAN.json to write")->required();
+  return [a] {
+    const GantryConfig cfg = load_gantry_config(a->config);
+    const Kinematics kin(cfg);
+    const Constraints constraints(kin);
+    const PosePlanner planner(constraints, {24, cfg.measurement.planning_exposure_s});
+    const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
+    if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
+    const brdf::Model model = brdf::Model::open(model_path);
+    int n = a->n;
+    if (n == 0) n = brdf::cli::file_direction_count(a->set);
+    if (n == 0) n = 20;
+    if (n < 1 || n > 200) throw brdf::InputError("-n " + std::to_string(n) + " outside [1, 200]");
+    std::vector<std::uint8_t> mask;
+    brdf::cli::DirectionRequest req;
+    req.set = a->set;
+    req.seed = a->seed;
+    req.restarts = a->restarts;
+    if (a->set == "optimized") {
+      mask = reachable_mask(planner);
+      req.mask = &mask;
+    }
+    const auto draw = brdf::cli::resolve_directions(model, req, n).front();
+    std::vector<brdf::HalfDiff> dirs;
+    for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
+    const Plan plan = planner.plan(dirs, kin.home());
+    if (!plan.unreachable.empty() && mask.empty()) mask = reachable_mask(planner);
+    nlohmann::json j = plan_json(cfg, plan, model, dirs, mask);
+    j["directions"] = {{"set", a->set}, {"n", n}, {"condition_number", draw.condition_number}};
+    brdf::cli::write_json(a->json, j);
+    std::printf("%s: %zu poses, %zu unreachable; planned %.1f s, table order %.1f s (%.0f %% faster)\n",
+                cfg.name.c_str(), plan.poses.size(), plan.unreachable.size(), plan.planned_time_s,
+                plan.table_order_time_s,
+                plan.table_order_time_s > 0 ? 100 * (1 - plan.planned_time_s / plan.table_order_time_s) : 0.0);
+    for (const auto& u : plan.unreachable)
+      std::printf("  unreachable: direction %d (%.2f, %.2f, %.2f deg): %s\n", u.index, u.direction.theta_h_rad * 180 / std::numbers::pi,
+                  u.direction.theta_d_rad * 180 / std::numbers::pi, u.direction.phi_d_rad * 180 / std::numbers::pi, u.reason.c_str());
+    return 0;
+  };
+}
+
+}  // namespace gantry::daemon::cli

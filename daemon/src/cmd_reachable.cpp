@@ -1,0 +1,36 @@
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "brdf/merl_grid.h"
+#include "commands.h"
+#include "gantry/reachability.h"
+
+namespace gantry::daemon::cli {
+
+Action add_reachable(CLI::App& app) {
+  struct Args {
+    std::string config, out;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--config", a->config, "Gantry description (JSON)")->required();
+  app.add_option("--out", a->out, "MASK.bin to write (1,458,000 bytes, 1 = measurable)")->required();
+  return [a] {
+    const GantryConfig cfg = load_gantry_config(a->config);
+    const Kinematics kin(cfg);
+    const Constraints constraints(kin);
+    const PosePlanner planner(constraints, {24, 0});
+    const auto mask = reachable_mask(planner);
+    std::ofstream f(a->out, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(mask.data()), static_cast<std::streamsize>(mask.size()));
+    if (!f) throw std::runtime_error(a->out + ": cannot write");
+    long n = 0;
+    for (auto m : mask) n += m;
+    std::printf("%s: %ld of %zu horizon-valid cells reachable (%.1f %%) -> %s\n", cfg.name.c_str(), n,
+                brdf::merl::horizon_valid_cells().size(), 100.0 * n / brdf::merl::horizon_valid_cells().size(),
+                a->out.c_str());
+    return 0;
+  };
+}
+
+}  // namespace gantry::daemon::cli

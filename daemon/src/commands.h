@@ -1,0 +1,15 @@
+#pragma once
+// gantryd subcommands (docs/cli.md). Each registers its options and returns the action to run.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace gantry::daemon::cli {
+
+using Action = std::function<int()>;
+
+Action add_plan(CLI::App& app);
+Action add_reachable(CLI::App& app);
+Action add_dry_run(CLI::App& app);
+
+}  // namespace gantry::daemon::cli

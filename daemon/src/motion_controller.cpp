@@ -1,0 +1,150 @@
+#include "gantryd/motion_controller.h"
+
+#include <cmath>
+
+#include "gantry/motion.h"
+
+namespace gantry::daemon {
+
+MotionController::MotionController(const Constraints& c, std::vector<hw::Axis*> axes, hw::Clock& clock)
+    : c_(&c), axes_(std::move(axes)), clock_(&clock) {}
+
+hw::Status MotionController::connect() {
+  for (auto* a : axes_)
+    if (auto s = a->connect(); !s) return s;
+  return {};
+}
+
+hw::Status MotionController::home_axes(const std::vector<hw::Axis*>& axes) {
+  if (axes.empty()) return {};
+  ++homing_runs_;
+  double longest = 0;
+  for (auto* a : axes) {
+    if (auto s = a->start_homing(); !s) return s;
+    const auto& cfg = a->config();
+    // Worst case: from one end of the travel at half speed.
+    longest = std::max(longest, trapezoid_time_s(cfg.max - cfg.min, cfg.max_velocity * 0.5, cfg.acceleration));
+  }
+  for (auto* a : axes)
+    if (auto s = a->wait_idle(longest * 2 + c_->kinematics().config().measurement.move_timeout_margin_s); !s) return s;
+  return {};
+}
+
+hw::Status MotionController::home(MotionReport* report) {
+  std::vector<hw::Axis*> need;
+  for (auto* a : axes_) {
+    auto st = a->state();
+    if (!st && st.fault().kind == hw::FaultKind::disconnected) {
+      if (auto s = a->connect(); !s) return s;
+      st = a->state();
+    }
+    if (!st) return st.status();
+    if (st->alarm) {
+      if (auto s = a->reset_alarm(); !s) return s;
+      if (report) report->recovered.push_back(a->config().name + ": alarm reset before homing (" + st->alarm_text + ")");
+    }
+    if (!st->homed) need.push_back(a);
+  }
+  return home_axes(need);
+}
+
+hw::Result<AxisValues> MotionController::positions() {
+  AxisValues v;
+  for (auto* a : axes_) {
+    auto st = a->state();
+    if (!st) return st.fault();
+    v.push_back(st->position);
+  }
+  return v;
+}
+
+hw::Status MotionController::stop_all() {
+  hw::Status first;
+  for (auto* a : axes_) {
+    auto s = a->stop();
+    if (!s && first.ok()) first = s;
+  }
+  return first;
+}
+
+hw::Status MotionController::recover(hw::Axis& a, const hw::Fault& f, MotionReport* report) {
+  if (report) {
+    ++report->retries;
+    report->recovered.push_back(f.describe());
+  }
+  switch (f.kind) {
+    case hw::FaultKind::disconnected:
+      return a.connect();
+    case hw::FaultKind::timeout:
+      if (auto s = a.stop(); !s) return s;
+      [[fallthrough]];
+    case hw::FaultKind::alarm:
+    case hw::FaultKind::not_ready: {
+      if (auto s = a.reset_alarm(); !s) return s;
+      auto st = a.state();
+      if (!st) return st.status();
+      if (!st->homed) return home_axes({&a});
+      return {};
+    }
+    default:
+      return f;  // invalid arguments and the rest are not retried
+  }
+}
+
+hw::Status MotionController::move_to(const AxisValues& target, MotionReport* report) {
+  if (const Check c = c_->check_axes(target); !c)
+    return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + c.reason};
+  const GantryConfig& g = c_->kinematics().config();
+  const int retries = g.measurement.move_retries;
+  hw::Fault last;
+  for (int attempt = 0; attempt <= retries; ++attempt) {
+    auto pos = positions();
+    if (!pos) {
+      last = pos.fault();
+      hw::Axis* failing = nullptr;
+      for (auto* a : axes_)
+        if (last.device == a->config().name) failing = a;
+      if (!failing) return last;
+      if (auto s = recover(*failing, last, report); !s) return s;
+      continue;
+    }
+    // Only the axes not already in position move.
+    std::vector<std::size_t> moving;
+    double planned = 0;
+    bool failed = false;
+    for (std::size_t i = 0; i < axes_.size() && !failed; ++i) {
+      const auto& cfg = g.axes[i];
+      if (std::abs(pos.value()[i] - target[i]) <= cfg.tolerance) continue;
+      if (auto s = axes_[i]->start_move(target[i]); !s) {
+        last = s.fault();
+        if (auto r = recover(*axes_[i], last, report); !r) return r;
+        failed = true;
+        break;
+      }
+      moving.push_back(i);
+      planned = std::max(planned, trapezoid_time_s(target[i] - pos.value()[i], cfg.max_velocity, cfg.acceleration));
+    }
+    if (failed) {
+      stop_all().ok();
+      continue;
+    }
+    const double timeout = planned * 2 + g.measurement.move_timeout_margin_s;
+    for (const std::size_t i : moving) {
+      if (auto s = axes_[i]->wait_idle(timeout); !s) {
+        last = s.fault();
+        failed = true;
+        stop_all().ok();
+        if (auto r = recover(*axes_[i], last, report); !r) return r;
+        break;
+      }
+    }
+    if (failed) continue;
+    if (report) report->axes_moved += static_cast<int>(moving.size());
+    if (!moving.empty()) clock_->wait_s(g.measurement.settle_s);
+    return {};
+  }
+  last.message += " (after " + std::to_string(retries) + " retries)";
+  return last;
+}
+
+}  // namespace gantry::daemon

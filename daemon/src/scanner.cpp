@@ -1,0 +1,175 @@
+#include "gantryd/scanner.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "gantry/motion.h"
+
+namespace gantry::daemon {
+namespace {
+
+std::vector<hw::Axis*> raw(const std::vector<std::unique_ptr<hw::Axis>>& v) {
+  std::vector<hw::Axis*> r;
+  for (const auto& a : v) r.push_back(a.get());
+  return r;
+}
+
+double zenith(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.normalized().z(), -1.0, 1.0)); }
+
+}  // namespace
+
+brdf::HalfDiff measured_direction(const Kinematics& k, const AxisValues& axes) {
+  const ArmDirections a = k.forward(axes);
+  return brdf::from_light_view(a.light, a.camera).hd;
+}
+
+Scanner::Scanner(const PosePlanner& planner, Devices& devices)
+    : planner_(planner),
+      k_(planner.constraints().kinematics()),
+      g_(k_.config()),
+      d_(devices),
+      motion_(planner.constraints(), raw(devices.axes), *devices.clock),
+      measurer_(k_.config(), k_, *devices.camera, *devices.clock) {}
+
+hw::Result<hw::LightState> Scanner::light_state() {
+  auto st = d_.light->state();
+  if (!st && st.fault().kind == hw::FaultKind::disconnected) {
+    if (auto s = d_.light->connect(); !s) return s.fault();
+    st = d_.light->state();
+  }
+  if (st && !st->lamp_ok) return hw::Fault{hw::FaultKind::alarm, "light", "lamp failure: " + st->fault_text};
+  return st;
+}
+
+hw::Status Scanner::prepare(ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  if (auto s = motion_.connect(); !s) return s;
+  if (auto s = d_.light->connect(); !s) return s;
+  if (auto s = measurer_.configure(); !s) return s;
+  double t = clock.now_s();
+  const int runs = motion_.homing_runs();
+  if (auto s = motion_.home(&r.motion); !s) return s;
+  r.homing_runs = motion_.homing_runs() - runs;
+  r.homing_s = clock.now_s() - t;
+  if (!measurer_.has_dark()) {
+    t = clock.now_s();
+    auto st = light_state();
+    if (!st) return st.status();
+    if (st->on) {
+      if (auto s = d_.light->set_on(false); !s) return s;
+      calibration_.reset();
+    }
+    if (auto s = measurer_.measure_dark(); !s) return s;
+    r.dark_s = clock.now_s() - t;
+  }
+  auto st = light_state();
+  if (!st) return st.status();
+  if (!st->on) {
+    if (auto s = d_.light->set_on(true); !s) return s;
+    st = light_state();
+    if (!st) return st.status();
+  }
+  if (st->on_time_s < g_.light.warmup_s) {
+    r.warmup_s = g_.light.warmup_s - st->on_time_s;
+    clock.wait_s(r.warmup_s);
+  }
+  return {};
+}
+
+hw::Status Scanner::ensure_calibration(ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  auto st = light_state();
+  if (!st) return st.status();
+  const double on_since = clock.now_s() - st->on_time_s;
+  if (calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
+      std::abs(calibration_->light_on_since_s - on_since) < 1e-6)
+    return {};
+  const double t0 = clock.now_s();
+  // The calibration geometry, rotated about the normal to the quickest reachable pose.
+  const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
+                        direction_from_angles(g_.tile.camera_zenith_rad, std::numbers::pi)};
+  auto cands = planner_.candidates_for(a, true);
+  if (cands.empty())
+    return hw::Fault{hw::FaultKind::invalid_argument, "planner",
+                     "the white-tile calibration geometry (/white_tile light_zenith_deg, camera_zenith_deg) is unreachable"};
+  auto here = motion_.positions();
+  if (!here) return here.status();
+  const int tile = g_.axis_index(g_.tile.axis);
+  const PoseCandidate* best = nullptr;
+  double best_t = std::numeric_limits<double>::infinity();
+  for (auto& c : cands) {
+    c.axes[tile] = g_.tile.in_position;
+    const double t = move_time_s(g_, here.value(), c.axes);
+    if (t < best_t) {
+      best_t = t;
+      best = &c;
+    }
+  }
+  if (auto s = motion_.move_to(best->axes, &r.motion); !s) return s;
+  auto back = motion_.positions();
+  if (!back) return back.status();
+  auto sig = measurer_.measure(back.value());
+  if (!sig) return sig.status();
+  r.exposure_s += sig->exposure_time_s;
+  const ArmDirections reached = k_.forward(back.value());
+  Calibration c = calibrate(sig.value(), g_.tile, zenith(reached.light), zenith(reached.camera));
+  c.time_s = clock.now_s();
+  c.light_on_since_s = on_since;
+  calibration_ = c;
+  r.calibration = c;
+  ++r.calibrations_done;
+  // Slide the tile out again before the sample is measured.
+  AxisValues out = back.value();
+  out[tile] = g_.tile.out_position;
+  if (auto s = motion_.move_to(out, &r.motion); !s) return s;
+  r.calibration_s += clock.now_s() - t0;
+  return {};
+}
+
+ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSample&)>& on_sample) {
+  ScanResult r;
+  hw::Clock& clock = *d_.clock;
+  const double start = clock.now_s();
+  auto fail = [&](const hw::Status& s, const std::string& what) {
+    r.error = what + ": " + s.fault().describe();
+    r.total_s = clock.now_s() - start;
+    r.frames_retried = measurer_.frames_retried();
+    return r;
+  };
+  if (auto s = prepare(r); !s) return fail(s, "preparing the scan");
+  for (const PlannedPose& p : plan.poses) {
+    if (auto s = ensure_calibration(r); !s) return fail(s, "white-tile calibration");
+    if (auto st = light_state(); !st) return fail(st.status(), "before sample " + std::to_string(r.samples.size()));
+    const double t0 = clock.now_s();
+    if (auto s = motion_.move_to(p.pose.axes, &r.motion); !s)
+      return fail(s, "moving to sample " + std::to_string(r.samples.size()));
+    ScanSample smp;
+    smp.move_time_s = clock.now_s() - t0;
+    r.move_s += smp.move_time_s;
+    auto back = motion_.positions();
+    if (!back) return fail(back.status(), "reading back the axes");
+    auto sig = measurer_.measure(back.value());
+    if (!sig) return fail(sig.status(), "measuring sample " + std::to_string(r.samples.size()));
+    r.exposure_s += sig->exposure_time_s;
+    const ArmDirections reached = k_.forward(back.value());
+    smp.index = p.index;
+    smp.planned = p.direction;
+    smp.measured = brdf::from_light_view(reached.light, reached.camera).hd;
+    smp.planned_axes = p.pose.axes;
+    smp.read_back = back.value();
+    smp.swapped = p.pose.swapped;
+    smp.signal = sig.value();
+    smp.value = to_reflectance(smp.signal, *calibration_, zenith(reached.light));
+    r.samples.push_back(smp);
+    if (on_sample) on_sample(r.samples.back());
+  }
+  if (auto s = park(); !s) return fail(s, "returning home");
+  r.total_s = clock.now_s() - start;
+  r.frames_retried = measurer_.frames_retried();
+  return r;
+}
+
+hw::Status Scanner::park() { return motion_.move_to(k_.home()); }
+
+}  // namespace gantry::daemon

@@ -1,0 +1,45 @@
+#pragma once
+// Fault injection for the simulated gantry, from /simulation/faults in the config:
+//   {"device": "light_az", "kind": "stall", "at": 3}        the 3rd start_move of axis light_az stalls
+//   {"device": "camera", "kind": "dropped_frame", "probability": 0.05}   each grab, seeded
+// Operations counted per device: start_move (axes), trigger (camera), state() (light).
+// Kinds: axes: stall (stops part-way with a following-error alarm and loses its home), timeout (never
+// arrives, reports moving until stopped), alarm (the drive refuses the move with an alarm), disconnect
+// (every call fails until connect()); camera: dropped_frame, corrupt_frame, disconnect; light: failure
+// (the lamp dies for good), disconnect.
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "brdf/rng.h"
+#include "gantry/config.h"
+
+namespace gantry::sim {
+
+struct FaultSpec {
+  std::string device;
+  std::string kind;
+  long at = 0;               // 1-based operation count, 0 = not by count
+  double probability = 0;    // per operation, when at == 0
+};
+
+class FaultPlan {
+ public:
+  FaultPlan() : rng_(1) {}
+  // Reads /simulation/faults (may be absent); validates device names and kinds.
+  FaultPlan(const GantryConfig& config, std::uint64_t seed);
+  // Counts one operation of `device` and returns the fault kind that fires on it ("" for none).
+  std::string next(const std::string& device);
+  void add(FaultSpec f);  // for tests building plans in code
+  long injected() const { return injected_; }
+
+ private:
+  std::mutex mutex_;
+  std::vector<FaultSpec> specs_;
+  std::vector<std::pair<std::string, long>> counts_;
+  brdf::Rng rng_;
+  long injected_ = 0;
+};
+
+}  // namespace gantry::sim

@@ -1,0 +1,96 @@
+#pragma once
+// The simulated gantry's physical world: a virtual clock, the axes' true positions, the light's output
+// and the radiance that reaches each sensor pixel. Devices (sim_axis.h, sim_camera.h, sim_light.h)
+// register with it; the camera images the flat sample (or the white tile when the tile slide is in)
+// from the pose forward kinematics gives for the axes' true positions.
+//
+// Radiance of the pixel seeing sample point p (docs/simulation.md):
+//   L(p) = 1/(K M) sum_k sum_m f_r(w_i(p, s_k), w_o(p, a_m)) E_k(p),   E_k = I (w_i . n) / |s_k - p|^2,
+// with s_k K points on the emitting disc (finite solid angle of the light), a_m M points on the lens
+// aperture (finite solid angle of the camera), and I set so that E = 1 at the sample centre under
+// normal incidence (radiance per unit light output).
+#include <array>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "brdf/material.h"
+#include "gantry/camera_model.h"
+#include "gantry/config.h"
+#include "gantry/hw/clock.h"
+#include "gantry/kinematics.h"
+#include "sim/faults.h"
+
+namespace gantry::sim {
+
+class SimAxis;
+
+class SimClock final : public hw::Clock {
+ public:
+  explicit SimClock(double time_scale) : scale_(time_scale) {}
+  double now_s() const override;
+  void wait_s(double duration_s) override;
+
+ private:
+  double scale_;
+  mutable std::mutex mutex_;
+  double t_s_ = 0;
+};
+
+// Simulation-wide settings from /simulation (docs/gantry-config.md).
+struct SimSettings {
+  double time_scale = 0;   // real seconds per simulated second (0 = instant)
+  std::uint64_t seed = 1;
+  int light_samples = 4;   // points on the emitting disc
+  int aperture_samples = 2;
+};
+
+SimSettings parse_sim_settings(const GantryConfig& config);
+
+class SimWorld {
+ public:
+  // `physics` overrides the configured geometry for the world's own FK (tests of miswiring).
+  SimWorld(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth,
+           std::unique_ptr<Geometry> physics = nullptr);
+  ~SimWorld();
+
+  const GantryConfig& config() const { return config_; }
+  const SimSettings& settings() const { return settings_; }
+  SimClock& clock() { return clock_; }
+  FaultPlan& faults() { return faults_; }
+
+  void set_material(std::shared_ptr<const brdf::Material> truth);
+  const brdf::Material& material() const { return *truth_; }
+
+  void attach(SimAxis* axis);
+  void detach(SimAxis* axis);
+  // The light's relative output now (0 when off or failed), set by the simulated light.
+  void set_light_output(std::function<double()> output) { light_output_ = std::move(output); }
+  double light_output() const { return light_output_ ? light_output_() : 0.0; }
+
+  // True axis positions (not the encoder read-back), in /axes order.
+  AxisValues true_positions() const;
+  bool tile_in_view() const;
+  // Radiance per unit light output at each pixel of region r, RGB, for the current true pose.
+  // Cached: the same pose and region give the stored image.
+  const std::vector<std::array<float, 3>>& radiance(const Region& r);
+
+ private:
+  const GantryConfig& config_;
+  SimSettings settings_;
+  SimClock clock_;
+  FaultPlan faults_;
+  std::shared_ptr<const brdf::Material> truth_;
+  Kinematics physics_;
+  std::map<std::string, SimAxis*> axes_;
+  std::function<double()> light_output_;
+  std::mutex cache_mutex_;
+  AxisValues cache_pose_;
+  Region cache_region_;
+  const brdf::Material* cache_material_ = nullptr;
+  std::vector<std::array<float, 3>> cache_;
+};
+
+}  // namespace gantry::sim

@@ -1,0 +1,207 @@
+#include "sim/sim_axis.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "gantry/motion.h"
+
+namespace gantry::sim {
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+double gaussian(brdf::Rng& rng) {
+  const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
+}
+
+constexpr double kStallFraction = 0.4;    // where a stalled move stops
+constexpr double kHomingSpeedFraction = 0.5;
+
+}  // namespace
+
+SimAxis::SimAxis(std::shared_ptr<SimWorld> world, const AxisConfig& config)
+    : world_(std::move(world)), config_(config), rng_(world_->settings().seed * 1000003ull + std::hash<std::string>{}(config.name)) {
+  const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
+  b.only_keys({"type", "positioning_error_sd", "encoder_resolution", "hard_limit_margin", "initial_position"});
+  error_sd_ = b.at_least("positioning_error_sd", b.number("positioning_error_sd", 0), 0);
+  resolution_ = b.at_least("encoder_resolution", b.number("encoder_resolution", 0), 0);
+  hard_margin_ = b.above("hard_limit_margin", b.number("hard_limit_margin", 2), 0);
+  const double initial = b.number("initial_position", config.home_position);
+  if (initial < config.min - hard_margin_ || initial > config.max + hard_margin_)
+    b.fail("initial_position", "must lie within the hard limits");
+  from_ = to_ = target_ = initial;
+  world_->attach(this);
+}
+
+SimAxis::~SimAxis() { world_->detach(this); }
+
+double SimAxis::end_time() const { return t0_ + duration_; }
+
+double SimAxis::position_at(double t) const {
+  if (duration_ <= 0) return to_;
+  double tt = t - t0_;
+  if (pending_ == Fault::stall) tt = std::min(tt, kStallFraction * duration_);
+  if (pending_ == Fault::timeout) tt = std::min(tt, 0.5 * duration_);
+  const double d = std::abs(to_ - from_);
+  if (d == 0) return to_;
+  const double v = homing_ ? config_.max_velocity * kHomingSpeedFraction : config_.max_velocity;
+  const double s = trapezoid_position(d, v, config_.acceleration, tt) / d;
+  return from_ + (to_ - from_) * s;
+}
+
+double SimAxis::true_position() const {
+  std::lock_guard lock(mutex_);
+  return position_at(world_->clock().now_s());
+}
+
+hw::Status SimAxis::check_link() const {
+  if (!connected_) return fault(hw::FaultKind::disconnected, "not connected");
+  return {};
+}
+
+// Latches the outcome of a finished move: stall alarm, hard limits, homing complete.
+void SimAxis::settle_if_done() {
+  const double now = world_->clock().now_s();
+  if (duration_ <= 0) return;
+  if (pending_ == Fault::stall && now >= t0_ + kStallFraction * duration_) {
+    const double p = position_at(now);
+    from_ = to_ = p;
+    duration_ = 0;
+    pending_ = Fault::none;
+    alarm_ = true;
+    homed_ = false;
+    homing_ = false;
+    alarm_text_ = fmt("following error: stalled at %.3f, %.3f from target", p, std::abs(target_ - p));
+    return;
+  }
+  if (pending_ == Fault::none && now >= end_time()) {
+    duration_ = 0;
+    if (homing_) {
+      homing_ = false;
+      homed_ = true;
+    }
+    if (to_ < config_.min - hard_margin_ || to_ > config_.max + hard_margin_) {
+      alarm_ = true;
+      alarm_text_ = fmt("hard limit switch at %.3f", to_);
+    }
+  }
+}
+
+void SimAxis::begin(double target, double error) {
+  const double now = world_->clock().now_s();
+  const double p = position_at(now);
+  from_ = p;
+  target_ = target;
+  to_ = target + error;
+  t0_ = now;
+  const double v = homing_ ? config_.max_velocity * kHomingSpeedFraction : config_.max_velocity;
+  duration_ = trapezoid_time_s(to_ - from_, v, config_.acceleration);
+  if (duration_ == 0) duration_ = 1e-9;
+}
+
+hw::Status SimAxis::connect() {
+  std::lock_guard lock(mutex_);
+  connected_ = true;
+  return {};
+}
+
+hw::Status SimAxis::start_homing() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s;
+  settle_if_done();
+  if (alarm_) return fault(hw::FaultKind::alarm, "in alarm (" + alarm_text_ + "); reset it first");
+  homing_ = true;
+  homed_ = false;
+  pending_ = Fault::none;
+  begin(config_.home_position, 0.0);  // the end switch defines the home position exactly
+  return {};
+}
+
+hw::Status SimAxis::start_move(double position) {
+  std::lock_guard lock(mutex_);
+  const std::string injected = world_->faults().next(config_.name);
+  if (injected == "disconnect") connected_ = false;
+  if (auto s = check_link(); !s) return s;
+  settle_if_done();
+  if (alarm_) return fault(hw::FaultKind::alarm, "in alarm (" + alarm_text_ + "); reset it first");
+  if (!homed_) return fault(hw::FaultKind::not_ready, "not homed");
+  if (duration_ > 0) return fault(hw::FaultKind::not_ready, "still moving");
+  if (!std::isfinite(position) || position < config_.min || position > config_.max)
+    return fault(hw::FaultKind::invalid_argument,
+                 fmt("target %.4f outside the soft limits [%g, %g]", position, config_.min, config_.max));
+  if (injected == "alarm") {
+    alarm_ = true;
+    alarm_text_ = "drive fault (injected)";
+    return fault(hw::FaultKind::alarm, "drive fault (injected)");
+  }
+  pending_ = injected == "stall" ? Fault::stall : injected == "timeout" ? Fault::timeout : Fault::none;
+  double err = error_sd_ > 0 ? error_sd_ * gaussian(rng_) : 0.0;
+  if (std::abs(position - from_) <= 0) err = 0;
+  begin(position, err);
+  return {};
+}
+
+hw::Status SimAxis::wait_idle(double timeout_s) {
+  double wait = 0;
+  {
+    std::lock_guard lock(mutex_);
+    if (auto s = check_link(); !s) return s;
+    settle_if_done();
+    if (alarm_) return fault(hw::FaultKind::alarm, alarm_text_);
+    if (duration_ <= 0) return {};
+    const double now = world_->clock().now_s();
+    double done = end_time();
+    if (pending_ == Fault::stall) done = t0_ + kStallFraction * duration_;
+    if (pending_ == Fault::timeout) done = 1e300;
+    wait = std::min(done - now, timeout_s);
+  }
+  world_->clock().wait_s(std::max(0.0, wait));
+  std::lock_guard lock(mutex_);
+  settle_if_done();
+  if (alarm_) return fault(hw::FaultKind::alarm, alarm_text_);
+  if (duration_ > 0) return fault(hw::FaultKind::timeout, fmt("not in position after %.2f s", timeout_s));
+  return {};
+}
+
+hw::Result<hw::AxisState> SimAxis::state() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s.fault();
+  settle_if_done();
+  hw::AxisState st;
+  const double p = position_at(world_->clock().now_s());
+  st.position = resolution_ > 0 ? std::round(p / resolution_) * resolution_ : p;
+  st.target = target_;
+  st.connected = connected_;
+  st.homed = homed_;
+  st.moving = duration_ > 0;
+  st.alarm = alarm_;
+  st.alarm_text = alarm_text_;
+  return st;
+}
+
+hw::Status SimAxis::stop() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s;
+  const double p = position_at(world_->clock().now_s());
+  from_ = to_ = target_ = p;
+  duration_ = 0;
+  if (homing_) homing_ = false;
+  pending_ = Fault::none;
+  return {};
+}
+
+hw::Status SimAxis::reset_alarm() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s;
+  settle_if_done();
+  alarm_ = false;
+  alarm_text_.clear();
+  return {};
+}
+
+}  // namespace gantry::sim

@@ -1,0 +1,195 @@
+#include "sim/sim_camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "brdf/rng.h"
+
+namespace gantry::sim {
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+struct Gaussian {
+  brdf::Rng rng;
+  bool has = false;
+  double spare = 0;
+  double operator()() {
+    if (has) {
+      has = false;
+      return spare;
+    }
+    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+    const double r = std::sqrt(-2 * std::log(u1));
+    spare = r * std::sin(2 * std::numbers::pi * u2);
+    has = true;
+    return r * std::cos(2 * std::numbers::pi * u2);
+  }
+};
+
+// Mono sensors see a luminance-weighted mix (Rec. 709 weights).
+constexpr double kMonoWeight[3] = {0.2126, 0.7152, 0.0722};
+
+}  // namespace
+
+SimCamera::SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config)
+    : world_(std::move(world)), config_(config) {
+  const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
+  b.only_keys({"type", "sensitivity_e_per_us", "full_well_e", "read_noise_e", "dark_current_e_per_s", "e_per_dn",
+               "black_level_dn", "readout_s"});
+  sensor_.sensitivity_e_per_us = b.above("sensitivity_e_per_us", b.number("sensitivity_e_per_us"), 0);
+  sensor_.full_well_e = b.above("full_well_e", b.number("full_well_e"), 0);
+  sensor_.read_noise_e = b.at_least("read_noise_e", b.number("read_noise_e", 0), 0);
+  sensor_.dark_current_e_per_s = b.at_least("dark_current_e_per_s", b.number("dark_current_e_per_s", 0), 0);
+  sensor_.e_per_dn = b.above("e_per_dn", b.number("e_per_dn"), 0);
+  sensor_.black_level_dn = b.at_least("black_level_dn", b.number("black_level_dn", 0), 0);
+  b.at_most("black_level_dn", sensor_.black_level_dn, (1 << config.bits) / 4.0);
+  sensor_.readout_s = b.at_least("readout_s", b.number("readout_s", 0.02), 0);
+  exposure_us_ = config.exposure_min_us;
+  region_ = {0, 0, config.width_px, config.height_px};
+  const bool bayer = config.sensor == SensorKind::bayer_rggb;
+  format_ = config.bits == 12 ? (bayer ? hw::PixelFormat::bayer_rg12 : hw::PixelFormat::mono12)
+                              : (bayer ? hw::PixelFormat::bayer_rg16 : hw::PixelFormat::mono16);
+}
+
+hw::Status SimCamera::check_link() const {
+  if (!connected_) return fault(hw::FaultKind::disconnected, "not connected");
+  return {};
+}
+
+hw::Status SimCamera::connect() {
+  connected_ = true;
+  return {};
+}
+
+hw::Result<hw::CameraLimits> SimCamera::limits() {
+  if (auto s = check_link(); !s) return s.fault();
+  hw::CameraLimits l;
+  l.width_px = config_.width_px;
+  l.height_px = config_.height_px;
+  l.exposure_min_us = config_.exposure_min_us;
+  l.exposure_max_us = config_.exposure_max_us;
+  l.gain_max_db = config_.gain_max_db;
+  l.formats = {format_};
+  return l;
+}
+
+hw::Status SimCamera::set_exposure_us(double e) {
+  if (auto s = check_link(); !s) return s;
+  if (!(e >= config_.exposure_min_us && e <= config_.exposure_max_us))
+    return fault(hw::FaultKind::invalid_argument,
+                 fmt("ExposureTime %.3f us outside [%g, %g]", e, config_.exposure_min_us, config_.exposure_max_us));
+  exposure_us_ = e;
+  return {};
+}
+
+hw::Status SimCamera::set_gain_db(double g) {
+  if (auto s = check_link(); !s) return s;
+  if (!(g >= 0 && g <= config_.gain_max_db))
+    return fault(hw::FaultKind::invalid_argument, fmt("Gain %.3f dB outside [0, %g]", g, config_.gain_max_db));
+  gain_db_ = g;
+  return {};
+}
+
+hw::Status SimCamera::set_region(const Region& r) {
+  if (auto s = check_link(); !s) return s;
+  const bool bayer = config_.sensor == SensorKind::bayer_rggb;
+  if (r.x < 0 || r.y < 0 || r.width < 1 || r.height < 1 || r.x + r.width > config_.width_px ||
+      r.y + r.height > config_.height_px)
+    return fault(hw::FaultKind::invalid_argument,
+                 "region " + std::to_string(r.width) + "x" + std::to_string(r.height) + "+" + std::to_string(r.x) + "+" +
+                     std::to_string(r.y) + " outside the sensor " + std::to_string(config_.width_px) + "x" +
+                     std::to_string(config_.height_px));
+  if (bayer && (r.x % 2 || r.y % 2 || r.width % 2 || r.height % 2))
+    return fault(hw::FaultKind::invalid_argument, "Bayer sensors take even region offsets and sizes");
+  region_ = r;
+  return {};
+}
+
+hw::Status SimCamera::set_pixel_format(hw::PixelFormat f) {
+  if (auto s = check_link(); !s) return s;
+  if (f != format_)
+    return fault(hw::FaultKind::invalid_argument, std::string("pixel format ") + hw::pixel_format_name(f) +
+                                                      " not supported (this sensor gives " +
+                                                      hw::pixel_format_name(format_) + ")");
+  return {};
+}
+
+hw::Frame SimCamera::expose() {
+  const auto& rad = world_->radiance(region_);
+  const double output = world_->light_output();
+  const double t_us = exposure_us_;
+  const double gain = std::pow(10.0, gain_db_ / 20.0);
+  const double max_dn = (1 << config_.bits) - 1;
+  const bool bayer = config_.sensor == SensorKind::bayer_rggb;
+  hw::Frame f;
+  f.id = next_id_++;
+  f.region = region_;
+  f.format = format_;
+  f.exposure_us = t_us;
+  f.gain_db = gain_db_;
+  f.pixels.resize(rad.size());
+  Gaussian g{brdf::Rng(world_->settings().seed * 0x9E3779B97F4A7C15ull + f.id * 0xD1B54A32D192ED03ull)};
+  for (int y = 0; y < region_.height; ++y)
+    for (int x = 0; x < region_.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * region_.width + x;
+      double L;
+      if (bayer) {
+        const int sx = (region_.x + x) & 1, sy = (region_.y + y) & 1;
+        L = rad[i][sx == 0 && sy == 0 ? 0 : (sx == 1 && sy == 1 ? 2 : 1)];
+      } else {
+        L = kMonoWeight[0] * rad[i][0] + kMonoWeight[1] * rad[i][1] + kMonoWeight[2] * rad[i][2];
+      }
+      const double mean_e = L * output * sensor_.sensitivity_e_per_us * t_us + sensor_.dark_current_e_per_s * t_us * 1e-6;
+      double e = mean_e + std::sqrt(std::max(mean_e, 0.0)) * g();  // shot noise (Gaussian limit of Poisson)
+      e = std::clamp(e, 0.0, sensor_.full_well_e);
+      e += sensor_.read_noise_e * g();
+      const double dn = sensor_.black_level_dn + e * gain / sensor_.e_per_dn;
+      f.pixels[i] = static_cast<std::uint16_t>(std::clamp(std::round(dn), 0.0, max_dn));
+    }
+  f.checksum = hw::frame_checksum(f.pixels);
+  return f;
+}
+
+hw::Status SimCamera::trigger() {
+  const std::string injected = world_->faults().next("camera");
+  if (injected == "disconnect") connected_ = false;
+  if (auto s = check_link(); !s) return s;
+  world_->clock().wait_s(exposure_us_ * 1e-6 + sensor_.readout_s);
+  hw::Frame f = expose();
+  f.timestamp_s = world_->clock().now_s();
+  ++stats_.frames;
+  if (injected == "dropped_frame") {
+    ++stats_.dropped;
+    pending_.reset();
+    return {};
+  }
+  if (injected == "corrupt_frame")
+    for (std::size_t i = 0; i < f.pixels.size(); i += 7) f.pixels[i] ^= 0x0A50;
+  pending_ = std::move(f);
+  return {};
+}
+
+hw::Result<hw::Frame> SimCamera::grab(double timeout_s) {
+  if (auto s = check_link(); !s) return s.fault();
+  if (!pending_) {
+    world_->clock().wait_s(timeout_s);
+    return fault(hw::FaultKind::timeout, fmt("no frame within %.2f s (%.0f dropped so far)", timeout_s,
+                                             static_cast<double>(stats_.dropped)));
+  }
+  hw::Frame f = std::move(*pending_);
+  pending_.reset();
+  return f;
+}
+
+hw::Result<hw::CameraStats> SimCamera::stats() {
+  if (auto s = check_link(); !s) return s.fault();
+  return stats_;
+}
+
+}  // namespace gantry::sim

@@ -1,0 +1,152 @@
+#include "sim/world.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "sim/sim_axis.h"
+
+namespace gantry::sim {
+
+double SimClock::now_s() const {
+  std::lock_guard lock(mutex_);
+  return t_s_;
+}
+
+void SimClock::wait_s(double d) {
+  if (!(d > 0)) return;
+  {
+    std::lock_guard lock(mutex_);
+    t_s_ += d;
+  }
+  if (scale_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(d * scale_));
+}
+
+SimSettings parse_sim_settings(const GantryConfig& config) {
+  SimSettings s;
+  if (!config.raw.contains("simulation")) return s;
+  const ConfigNode n(config.raw["simulation"], config.file, "/simulation");
+  n.only_keys({"time_scale", "seed", "light_samples", "aperture_samples", "faults"});
+  s.time_scale = n.at_most("time_scale", n.at_least("time_scale", n.number("time_scale", 0), 0), 10);
+  const double seed = n.number("seed", 1);
+  if (seed < 0 || seed != std::floor(seed)) n.fail("seed", "must be a whole number >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.light_samples = static_cast<int>(n.at_most("light_samples", n.at_least("light_samples", n.number("light_samples", 4), 1), 64));
+  s.aperture_samples =
+      static_cast<int>(n.at_most("aperture_samples", n.at_least("aperture_samples", n.number("aperture_samples", 2), 1), 64));
+  return s;
+}
+
+SimWorld::SimWorld(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth,
+                   std::unique_ptr<Geometry> physics)
+    : config_(config),
+      settings_(parse_sim_settings(config)),
+      clock_(settings_.time_scale),
+      faults_(config, settings_.seed),
+      truth_(std::move(truth)),
+      physics_(config, std::move(physics)) {}
+
+SimWorld::~SimWorld() = default;
+
+void SimWorld::set_material(std::shared_ptr<const brdf::Material> truth) {
+  std::lock_guard lock(cache_mutex_);
+  truth_ = std::move(truth);
+  cache_.clear();
+}
+
+void SimWorld::attach(SimAxis* axis) { axes_[axis->config().name] = axis; }
+void SimWorld::detach(SimAxis* axis) { axes_.erase(axis->config().name); }
+
+AxisValues SimWorld::true_positions() const {
+  AxisValues v;
+  for (const auto& a : config_.axes) {
+    const auto it = axes_.find(a.name);
+    if (it == axes_.end()) {
+      std::fprintf(stderr, "SimWorld: axis %s has no simulated device\n", a.name.c_str());
+      std::abort();
+    }
+    v.push_back(it->second->true_position());
+  }
+  return v;
+}
+
+bool SimWorld::tile_in_view() const {
+  const double p = true_positions()[config_.axis_index(config_.tile.axis)];
+  return std::abs(p - config_.tile.in_position) < std::abs(p - config_.tile.out_position);
+}
+
+namespace {
+
+// Points on a disc of radius r about c, perpendicular to unit n: the centre for one point, else a
+// ring at the radius that halves the disc's area, evenly spaced.
+std::vector<Eigen::Vector3d> disc_points(const Eigen::Vector3d& c, const Eigen::Vector3d& n, double r, int count) {
+  if (count == 1 || r <= 0) return {c};
+  Eigen::Vector3d e1 = n.cross(std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX()).normalized();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  std::vector<Eigen::Vector3d> p;
+  const double rr = r / std::sqrt(2.0);
+  for (int k = 0; k < count; ++k) {
+    const double a = 2 * std::numbers::pi * (k + 0.5) / count;
+    p.push_back(c + rr * (std::cos(a) * e1 + std::sin(a) * e2));
+  }
+  return p;
+}
+
+}  // namespace
+
+const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
+  std::lock_guard lock(cache_mutex_);
+  const AxisValues pose = true_positions();
+  const bool tile = tile_in_view();
+  const brdf::Material* material = tile ? nullptr : truth_.get();
+  if (!cache_.empty() && pose == cache_pose_ && r == cache_region_ && material == cache_material_) return cache_;
+  const ArmDirections arms = physics_.forward(pose);
+  const CameraConfig& cam = config_.camera;
+  const CameraPose cp = camera_pose(cam, arms.camera);
+  const double dl = config_.light.distance_mm;
+  const auto sources = disc_points(arms.light * dl, arms.light, config_.light.source_radius_mm, settings_.light_samples);
+  const double aperture_mm = cam.focal_length_mm / (2 * cam.f_number);
+  const auto apertures = disc_points(cp.position_mm, arms.camera, aperture_mm, settings_.aperture_samples);
+  const double weight = dl * dl / (sources.size() * apertures.size());
+  const double hw = config_.sample.width_mm / 2, hh = config_.sample.height_mm / 2;
+  const TileConfig& tc = config_.tile;
+  std::vector<std::array<float, 3>> out(static_cast<std::size_t>(r.width) * r.height);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int y = 0; y < r.height; ++y) {
+    for (int x = 0; x < r.width; ++x) {
+      std::array<double, 3> L{0, 0, 0};
+      const auto p = sample_point(cam, cp, r.x + x + 0.5, r.y + y + 0.5);
+      if (p && std::abs(p->x()) <= hw && std::abs(p->y()) <= hh) {
+        for (const auto& s : sources) {
+          const Eigen::Vector3d toward_light = s - *p;
+          const double d2 = toward_light.squaredNorm();
+          const Eigen::Vector3d wi = toward_light / std::sqrt(d2);
+          if (wi.z() <= 0) continue;
+          const double e = wi.z() / d2 * weight;
+          for (const auto& a : apertures) {
+            const Eigen::Vector3d wo = (a - *p).normalized();
+            if (wo.z() <= 0) continue;
+            if (!material) {
+              const double zo = std::acos(std::clamp(wo.z(), -1.0, 1.0));
+              for (int c = 0; c < 3; ++c) L[c] += tc.brdf(c, zo) * e;
+            } else {
+              const brdf::Rgb f = material->eval(brdf::from_light_view(wi, wo).hd);
+              for (int c = 0; c < 3; ++c) L[c] += std::max(0.0, f[c]) * e;
+            }
+          }
+        }
+      }
+      out[static_cast<std::size_t>(y) * r.width + x] = {static_cast<float>(L[0]), static_cast<float>(L[1]),
+                                                       static_cast<float>(L[2])};
+    }
+  }
+  cache_ = std::move(out);
+  cache_pose_ = pose;
+  cache_region_ = r;
+  cache_material_ = material;
+  return cache_;
+}
+
+}  // namespace gantry::sim
