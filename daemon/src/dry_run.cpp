@@ -124,6 +124,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
                        {"swapped", s.swapped},
                        {"rgb", s.value.f},
                        {"sigma", s.value.sigma},
+                       {"truth_rgb", truth->eval(s.measured)},
                        {"roi_pixels", s.signal.pixels},
                        {"exposures_us", s.signal.exposures_us},
                        {"exposure_time_s", s.signal.exposure_time_s},

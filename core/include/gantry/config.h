@@ -5,6 +5,7 @@
 // Parsing validates every field and throws ConfigError naming the JSON pointer, the value and the bound.
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ struct ForbiddenZone {
 struct ConstraintConfig {
   double max_zenith_rad = 0;        // light and camera no closer to grazing than this
   double min_separation_rad = 0;    // angle between light and camera directions
+  // theta_h below which a sample would average over the specular peak: by default the gantry's
+  // angular resolution (constraints.h); /constraints/min_theta_h_deg overrides it.
+  std::optional<double> min_theta_h_rad;
   std::vector<ForbiddenZone> forbidden;
 };
 

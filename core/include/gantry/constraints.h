@@ -3,7 +3,12 @@
 // between light and camera (the camera shadows the light and the arms collide near retro-reflection),
 // azimuth cable wrap (the axes' soft limits), forbidden zones, and the footprints: the lit cone must
 // contain the whole region of interest, which must image inside the sensor with at least
-// camera.min_roi_pixels pixels (the latter binds at grazing view).
+// camera.min_roi_pixels pixels (the latter binds at grazing view), and the angular resolution: a sample
+// averages over the light's and the camera's angular extent as seen from the ROI, so the half vector
+// spreads by about
+//   delta_h = 1/2 (atan((r_source + r_roi) / d_light) + atan((r_aperture + r_roi) / d_camera)),
+// r_aperture = f / (2 N); directions with theta_h below delta_h would average over the specular peak
+// and are refused (/constraints/min_theta_h_deg overrides the bound).
 #include <string>
 
 #include "gantry/kinematics.h"
@@ -31,12 +36,15 @@ class Constraints {
   // Zenith limits with the footprint conditions folded in [rad].
   double light_zenith_limit_rad() const { return light_limit_rad_; }
   double camera_zenith_limit_rad() const { return camera_limit_rad_; }
+  double min_theta_h_rad() const { return min_theta_h_rad_; }
+  // delta_h above, from the light, camera and sample configuration.
+  static double angular_resolution_rad(const GantryConfig& g);
   const Kinematics& kinematics() const { return *k_; }
 
  private:
   Check check_zones(const ArmDirections& a) const;
   const Kinematics* k_;
-  double light_limit_rad_ = 0, camera_limit_rad_ = 0;
+  double light_limit_rad_ = 0, camera_limit_rad_ = 0, min_theta_h_rad_ = 0;
 };
 
 }  // namespace gantry

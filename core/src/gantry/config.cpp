@@ -76,7 +76,7 @@ GeometryConfig parse_geometry(const ConfigNode& n, const std::vector<AxisConfig>
 }
 
 ConstraintConfig parse_constraints(const ConfigNode& n) {
-  n.only_keys({"max_zenith_deg", "min_separation_deg", "forbidden_zones"});
+  n.only_keys({"max_zenith_deg", "min_separation_deg", "min_theta_h_deg", "forbidden_zones"});
   ConstraintConfig c;
   const double z = n.number("max_zenith_deg");
   n.above("max_zenith_deg", z, 0);
@@ -86,6 +86,8 @@ ConstraintConfig parse_constraints(const ConfigNode& n) {
   n.at_least("min_separation_deg", s, 0);
   n.at_most("min_separation_deg", s, 180);
   c.min_separation_rad = s * kDeg;
+  if (n.has("min_theta_h_deg"))
+    c.min_theta_h_rad = n.at_most("min_theta_h_deg", n.at_least("min_theta_h_deg", n.number("min_theta_h_deg"), 0), 10) * kDeg;
   if (auto zones = n.optional_child("forbidden_zones")) {
     for (std::size_t i = 0; i < zones->size(); ++i) {
       const ConfigNode zn = zones->at(i);

@@ -18,7 +18,7 @@ std::string deg(double rad) {
   return b;
 }
 
-double zenith_of(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.z(), -1.0, 1.0)); }
+double zenith_of(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.normalized().z(), -1.0, 1.0)); }
 
 // The lit cone (apex at the source, axis towards the sample centre, half-angle beta) holds the ROI.
 bool light_covers_roi(const GantryConfig& g, double zenith_rad) {
@@ -60,7 +60,15 @@ Constraints::Constraints(const Kinematics& k) : k_(&k) {
                       std::to_string(static_cast<long>(roi_pixel_count(g.camera, g.sample, 0))) +
                       " pixels at normal view (or leaves the sensor)");
   light_limit_rad_ = zenith_limit(g.constraints.max_zenith_rad, [&](double z) { return light_covers_roi(g, z); });
+  min_theta_h_rad_ = g.constraints.min_theta_h_rad.value_or(angular_resolution_rad(g));
   camera_limit_rad_ = zenith_limit(g.constraints.max_zenith_rad, [&](double z) { return camera_sees_roi(g, z); });
+}
+
+double Constraints::angular_resolution_rad(const GantryConfig& g) {
+  const double aperture_mm = g.camera.focal_length_mm / (2 * g.camera.f_number);
+  const double r = g.sample.roi_radius_mm;
+  return 0.5 * (std::atan((g.light.source_radius_mm + r) / g.light.distance_mm) +
+                std::atan((aperture_mm + r) / g.camera.distance_mm));
 }
 
 Check Constraints::check_directions(const ArmDirections& a) const {
@@ -73,6 +81,10 @@ Check Constraints::check_directions(const ArmDirections& a) const {
   if (sep < k_->config().constraints.min_separation_rad - 1e-12)
     return {false, "light-camera separation " + deg(sep) + " below the minimum " +
                        deg(k_->config().constraints.min_separation_rad)};
+  const double theta_h = zenith_of(a.light + a.camera);
+  if (theta_h < min_theta_h_rad_ - 1e-12)
+    return {false, "theta_h " + deg(theta_h) + " below the angular resolution " + deg(min_theta_h_rad_) +
+                       " (the sample would average over the specular peak)"};
   return {};
 }
 
