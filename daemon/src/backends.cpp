@@ -86,6 +86,9 @@ std::vector<std::string> backend_names() {
 }
 
 Devices make_devices(const GantryConfig& g, BackendOptions options) {
+  for (const auto& a : g.axes) find_backend(kAxisBackends, g, a);
+  find_backend(kCameraBackends, g, g.camera);
+  find_backend(kLightBackends, g, g.light);
   int simulated = 0, total = 0;
   auto count = [&](const BackendConfig& b) {
     ++total;

@@ -96,16 +96,23 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
     return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + c.reason};
   const GantryConfig& g = c_->kinematics().config();
   const int retries = g.measurement.move_retries;
-  hw::Fault last;
-  for (int attempt = 0; attempt <= retries; ++attempt) {
+  // Each axis may fail `retries` times within one move before the move is given up.
+  std::vector<int> failures(axes_.size(), 0);
+  auto handle = [&](std::size_t i, const hw::Fault& f) -> hw::Status {
+    if (++failures[i] > retries) {
+      hw::Fault last = f;
+      last.message += " (after " + std::to_string(retries) + " retries)";
+      return last;
+    }
+    return recover(*axes_[i], f, report);
+  };
+  while (true) {
     auto pos = positions();
     if (!pos) {
-      last = pos.fault();
-      hw::Axis* failing = nullptr;
-      for (auto* a : axes_)
-        if (last.device == a->config().name) failing = a;
-      if (!failing) return last;
-      if (auto s = recover(*failing, last, report); !s) return s;
+      std::size_t i = 0;
+      while (i < axes_.size() && axes_[i]->config().name != pos.fault().device) ++i;
+      if (i == axes_.size()) return pos.fault();
+      if (auto s = handle(i, pos.fault()); !s) return s;
       continue;
     }
     // Only the axes not already in position move.
@@ -116,25 +123,21 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
       const auto& cfg = g.axes[i];
       if (std::abs(pos.value()[i] - target[i]) <= cfg.tolerance) continue;
       if (auto s = axes_[i]->start_move(target[i]); !s) {
-        last = s.fault();
-        if (auto r = recover(*axes_[i], last, report); !r) return r;
+        stop_all().ok();
+        if (auto r = handle(i, s.fault()); !r) return r;
         failed = true;
         break;
       }
       moving.push_back(i);
       planned = std::max(planned, trapezoid_time_s(target[i] - pos.value()[i], cfg.max_velocity, cfg.acceleration));
     }
-    if (failed) {
-      stop_all().ok();
-      continue;
-    }
+    if (failed) continue;
     const double timeout = planned * 2 + g.measurement.move_timeout_margin_s;
     for (const std::size_t i : moving) {
       if (auto s = axes_[i]->wait_idle(timeout); !s) {
-        last = s.fault();
-        failed = true;
         stop_all().ok();
-        if (auto r = recover(*axes_[i], last, report); !r) return r;
+        if (auto r = handle(i, s.fault()); !r) return r;
+        failed = true;
         break;
       }
     }
@@ -143,8 +146,6 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
     if (!moving.empty()) clock_->wait_s(g.measurement.settle_s);
     return {};
   }
-  last.message += " (after " + std::to_string(retries) + " retries)";
-  return last;
 }
 
 }  // namespace gantry::daemon

@@ -63,7 +63,11 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
     }
     unreachable.push_back(e);
   }
+  nlohmann::json unresolved = nlohmann::json::array();
+  for (const auto& u : plan.unresolved)
+    unresolved.push_back({{"index", u.index}, {"direction", direction_json(u.direction)}, {"reason", u.reason}});
   return {{"poses", poses},
+          {"unresolved", unresolved},
           {"planned_time_s", plan.planned_time_s},
           {"table_order_time_s", plan.table_order_time_s},
           {"unreachable", unreachable},

@@ -48,9 +48,7 @@ hw::Status Scanner::prepare(ScanResult& r) {
   if (auto s = d_.light->connect(); !s) return s;
   if (auto s = measurer_.configure(); !s) return s;
   double t = clock.now_s();
-  const int runs = motion_.homing_runs();
   if (auto s = motion_.home(&r.motion); !s) return s;
-  r.homing_runs = motion_.homing_runs() - runs;
   r.homing_s = clock.now_s() - t;
   if (!measurer_.has_dark()) {
     t = clock.now_s();
@@ -131,9 +129,11 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
   ScanResult r;
   hw::Clock& clock = *d_.clock;
   const double start = clock.now_s();
+  const int homing_runs = motion_.homing_runs();
   auto fail = [&](const hw::Status& s, const std::string& what) {
     r.error = what + ": " + s.fault().describe();
     r.total_s = clock.now_s() - start;
+    r.homing_runs = motion_.homing_runs() - homing_runs;
     r.frames_retried = measurer_.frames_retried();
     return r;
   };
@@ -166,6 +166,7 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
   }
   if (auto s = park(); !s) return fail(s, "returning home");
   r.total_s = clock.now_s() - start;
+  r.homing_runs = motion_.homing_runs() - homing_runs;
   r.frames_retried = measurer_.frames_retried();
   return r;
 }

@@ -21,6 +21,7 @@ double gaussian(brdf::Rng& rng) {
 
 constexpr double kStallFraction = 0.4;    // where a stalled move stops
 constexpr double kHomingSpeedFraction = 0.5;
+constexpr double kTimeEpsilon_s = 1e-9;  // the virtual clock adds durations in floating point
 
 }  // namespace
 
@@ -68,7 +69,7 @@ hw::Status SimAxis::check_link() const {
 void SimAxis::settle_if_done() {
   const double now = world_->clock().now_s();
   if (duration_ <= 0) return;
-  if (pending_ == Fault::stall && now >= t0_ + kStallFraction * duration_) {
+  if (pending_ == Fault::stall && now >= t0_ + kStallFraction * duration_ - kTimeEpsilon_s) {
     const double p = position_at(now);
     from_ = to_ = p;
     duration_ = 0;
@@ -79,7 +80,7 @@ void SimAxis::settle_if_done() {
     alarm_text_ = fmt("following error: stalled at %.3f, %.3f from target", p, std::abs(target_ - p));
     return;
   }
-  if (pending_ == Fault::none && now >= end_time()) {
+  if (pending_ == Fault::none && now >= end_time() - kTimeEpsilon_s) {
     duration_ = 0;
     if (homing_) {
       homing_ = false;

@@ -7,10 +7,12 @@
 // averages over the light's and the camera's angular extent as seen from the ROI, so the half vector
 // spreads by about
 //   delta_h = 1/2 (atan((r_source + r_roi) / d_light) + atan((r_aperture + r_roi) / d_camera)),
-// r_aperture = f / (2 N); directions with theta_h below delta_h would average over the specular peak
-// and are refused (/constraints/min_theta_h_deg overrides the bound).
+// r_aperture = f / (2 N). Directions with theta_h below delta_h average over the specular peak: they
+// are still reachable, but not measurable faithfully, so the reachable mask for the optimiser leaves
+// them out and plans flag them (/constraints/min_theta_h_deg overrides the bound).
 #include <string>
 
+#include "brdf/rusinkiewicz.h"
 #include "gantry/kinematics.h"
 
 namespace gantry {
@@ -30,6 +32,8 @@ class Constraints {
   // The full check before a move: soft limits of every axis, then FK and the direction checks, then
   // forbidden zones.
   Check check_axes(const AxisValues& axes) const;
+  // The angular-resolution bound on theta_h (not a reachability condition).
+  Check check_resolution(const brdf::HalfDiff& d) const;
   // Soft limits only.
   Check check_limits(const AxisValues& axes) const;
 

@@ -40,6 +40,7 @@ struct UnreachableDirection {
 struct Plan {
   std::vector<PlannedPose> poses;   // in visiting order
   std::vector<UnreachableDirection> unreachable;
+  std::vector<UnreachableDirection> unresolved;  // planned, but finer than the angular resolution
   double planned_time_s = 0;        // home -> poses -> home, with settle and exposure time
   double table_order_time_s = 0;    // the same poses visited in the input order
 };
@@ -58,6 +59,8 @@ class PosePlanner {
   std::vector<PoseCandidate> candidates(const brdf::HalfDiff& d, std::string* reason = nullptr) const;
   // Whether any pose reaches d (stops at the first).
   bool reachable(const brdf::HalfDiff& d) const;
+  // Reachable and resolved by the angular resolution: what the reachable mask holds.
+  bool measurable(const brdf::HalfDiff& d) const { return c_->check_resolution(d) && reachable(d); }
   // The poses placing light and camera along a given pair, or its rotations about the normal.
   std::vector<PoseCandidate> candidates_for(const ArmDirections& a, bool allow_rotation) const;
 

@@ -9,8 +9,8 @@
 
 namespace gantry {
 
-// 1,458,000 bytes in MERL order: 1 = a cell whose bin-start direction is above the horizon and has a
-// reachable pose. Parallel over cells.
+// 1,458,000 bytes in MERL order: 1 = a cell whose bin-start direction is above the horizon, has a
+// reachable pose and is not finer than the angular resolution (PosePlanner::measurable). Parallel.
 std::vector<std::uint8_t> reachable_mask(const PosePlanner& planner);
 
 // The reachable cell nearest to d, in (theta_h, theta_d, phi_d sin theta_d) degrees; nullopt if the

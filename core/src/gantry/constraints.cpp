@@ -81,10 +81,13 @@ Check Constraints::check_directions(const ArmDirections& a) const {
   if (sep < k_->config().constraints.min_separation_rad - 1e-12)
     return {false, "light-camera separation " + deg(sep) + " below the minimum " +
                        deg(k_->config().constraints.min_separation_rad)};
-  const double theta_h = zenith_of(a.light + a.camera);
-  if (theta_h < min_theta_h_rad_ - 1e-12)
-    return {false, "theta_h " + deg(theta_h) + " below the angular resolution " + deg(min_theta_h_rad_) +
-                       " (the sample would average over the specular peak)"};
+  return {};
+}
+
+Check Constraints::check_resolution(const brdf::HalfDiff& d) const {
+  if (d.theta_h_rad < min_theta_h_rad_ - 1e-12)
+    return {false, "theta_h " + deg(d.theta_h_rad) + " below the angular resolution " + deg(min_theta_h_rad_) +
+                       " (the sample averages over the specular peak)"};
   return {};
 }
 

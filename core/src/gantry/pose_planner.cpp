@@ -230,6 +230,8 @@ Plan PosePlanner::plan(std::span<const brdf::HalfDiff> directions, const AxisVal
       plan.unreachable.push_back({static_cast<int>(i), directions[i], reason});
       continue;
     }
+    if (const Check r = c_->check_resolution(directions[i]); !r)
+      plan.unresolved.push_back({static_cast<int>(i), directions[i], r.reason});
     layers.push_back(std::move(c));
     input_index.push_back(static_cast<int>(i));
   }

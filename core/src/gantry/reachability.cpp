@@ -13,7 +13,7 @@ std::vector<std::uint8_t> reachable_mask(const PosePlanner& planner) {
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(brdf::merl::kCells); ++i) {
     const auto cell = brdf::merl::cell_of(static_cast<std::uint32_t>(i));
     if (!brdf::merl::horizon_valid(cell)) continue;
-    mask[i] = planner.reachable(brdf::merl::cell_angles(cell)) ? 1 : 0;
+    mask[i] = planner.measurable(brdf::merl::cell_angles(cell)) ? 1 : 0;
   }
   return mask;
 }

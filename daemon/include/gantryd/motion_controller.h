@@ -2,7 +2,7 @@
 // Drives the axes to poses: checks every target against the constraints first, moves only the axes
 // not already in place, homes only axes that are not homed, waits with a timeout derived from the
 // motion model, and recovers from faults (reconnect, reset alarm, re-home, stop after a timeout) up to
-// measurement.move_retries times before reporting what failed.
+// measurement.move_retries times per axis and move before reporting what failed.
 #include <string>
 #include <vector>
 

@@ -34,7 +34,7 @@ struct ScanResult {
   std::optional<std::string> error;  // why the scan stopped early
   std::optional<Calibration> calibration;
   int calibrations_done = 0;         // in this scan (0 when the previous one was still valid)
-  int homing_runs = 0;
+  int homing_runs = 0;               // homing runs (initial, and after faults that lose the home)
   double homing_s = 0, warmup_s = 0, dark_s = 0, calibration_s = 0, move_s = 0, exposure_s = 0, total_s = 0;
   MotionReport motion;
   int frames_retried = 0;

@@ -1,0 +1,164 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "brdf/analytic/generator.h"
+#include "brdf/direction_sets.h"
+#include "gantry_test.h"
+#include "gantryd/backends.h"
+#include "gantryd/scanner.h"
+#include "sim/world.h"
+
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A scan of Table 1 (n directions) on the simulated gantry with an analytic material.
+struct ScanRig {
+  test::Rig rig;
+  std::shared_ptr<brdf::analytic::AnalyticMaterial> material;
+  gantry::daemon::Devices dev;
+  gantry::daemon::Scanner scanner;
+  gantry::Plan plan;
+  ScanRig(const nlohmann::json& j, int n, int material_index = 0)
+      : rig(j),
+        material(std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(material_index, 5))),
+        dev(gantry::daemon::make_devices(rig.config, {material, nullptr})),
+        scanner(*rig.planner, dev),
+        plan(rig.planner->plan(brdf::table1_directions(n), rig.kin->home())) {}
+};
+
+nlohmann::json with_faults(nlohmann::json faults) {
+  auto j = test::sim_json();
+  j["simulation"]["faults"] = std::move(faults);
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("scan: calibrated samples match the ground truth within their uncertainty", "[scan]") {
+  ScanRig s(test::sim_json(), 10);
+  const auto r = s.scanner.run(s.plan);
+  REQUIRE(!r.error);
+  REQUIRE(r.samples.size() == 10);
+  CHECK(r.calibrations_done == 1);
+  CHECK(r.homing_runs == 1);
+  for (const auto& smp : r.samples) {
+    // The recorded direction is the one reached: close to the plan, but not the plan itself.
+    CHECK(std::abs(smp.measured.theta_d_rad - smp.planned.theta_d_rad) < 0.002);
+    CHECK(smp.read_back != smp.planned_axes);
+    const brdf::Rgb truth = s.material->eval(smp.measured);
+    for (int c = 0; c < 3; ++c) {
+      INFO("sample " << smp.index << " channel " << c << ": " << smp.value.f[c] << " vs " << truth[c] << " +- "
+                     << smp.value.sigma[c]);
+      CHECK(smp.value.sigma[c] > 0);
+      CHECK(std::abs(smp.value.f[c] - truth[c]) < 5 * smp.value.sigma[c] + 0.01 * truth[c]);
+    }
+  }
+}
+
+TEST_CASE("scan: a second scan skips homing, dark frames and the still-valid calibration", "[scan]") {
+  ScanRig s(test::sim_json(), 5);
+  const auto first = s.scanner.run(s.plan);
+  REQUIRE(!first.error);
+  const auto second = s.scanner.run(s.plan);
+  REQUIRE(!second.error);
+  CHECK(second.homing_runs == 0);
+  CHECK(second.calibrations_done == 0);
+  CHECK(second.dark_s == 0);
+  CHECK(second.warmup_s == 0);
+  CHECK(second.homing_s == 0);
+  // Repeatable within the simulated noise.
+  for (std::size_t i = 0; i < first.samples.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double sd = std::hypot(first.samples[i].value.sigma[c], second.samples[i].value.sigma[c]);
+      CHECK(std::abs(first.samples[i].value.f[c] - second.samples[i].value.f[c]) < 5 * sd + 1e-3 * first.samples[i].value.f[c]);
+    }
+  // Only axes not in place move: the tour starts and ends at home, so a pose repeated costs nothing.
+  std::vector<gantry::hw::Axis*> axes;
+  for (auto& a : s.dev.axes) axes.push_back(a.get());
+  gantry::daemon::MotionController m(*s.rig.constraints, axes, *s.dev.clock);
+  gantry::daemon::MotionReport rep;
+  REQUIRE(m.move_to(s.plan.poses[0].pose.axes, &rep));
+  const int moved = rep.axes_moved;
+  REQUIRE(m.move_to(s.plan.poses[0].pose.axes, &rep));
+  CHECK(moved > 0);
+  CHECK(rep.axes_moved == moved);
+  // A calibration older than max_age_s is repeated.
+  s.dev.clock->wait_s(s.rig.config.tile.max_age_s + 1);
+  const auto third = s.scanner.run(s.plan);
+  REQUIRE(!third.error);
+  CHECK(third.calibrations_done == 1);
+}
+
+TEST_CASE("scan: the motion controller refuses a target the constraints reject", "[scan]") {
+  ScanRig s(test::sim_json(), 3);
+  std::vector<gantry::hw::Axis*> axes;
+  for (auto& a : s.dev.axes) axes.push_back(a.get());
+  gantry::daemon::MotionController m(*s.rig.constraints, axes, *s.dev.clock);
+  REQUIRE(m.connect());
+  REQUIRE(m.home());
+  auto bad = s.rig.kin->home();
+  bad[1] = 30;  // light 30 deg from the normal at azimuth 0
+  bad[2] = 0;
+  bad[3] = 33;  // camera at the same azimuth, 3 deg further
+  const auto st = m.move_to(bad);
+  REQUIRE(!st);
+  CHECK_THAT(st.fault().message, Contains("move refused: light-camera separation 3.00 deg below the minimum 7.50 deg"));
+}
+
+TEST_CASE("scan: injected faults are recovered from and reported", "[scan][faults]") {
+  const auto j = with_faults({{{"device", "light_az"}, {"kind", "stall"}, {"at", 3}},
+                              {{"device", "cam_el"}, {"kind", "timeout"}, {"at", 4}},
+                              {{"device", "cam_az"}, {"kind", "alarm"}, {"at", 2}},
+                              {{"device", "light_el"}, {"kind", "disconnect"}, {"at", 5}},
+                              {{"device", "camera"}, {"kind", "dropped_frame"}, {"at", 12}},
+                              {{"device", "camera"}, {"kind", "corrupt_frame"}, {"at", 15}}});
+  ScanRig s(j, 10);
+  const auto r = s.scanner.run(s.plan);
+  INFO(r.error.value_or(""));
+  REQUIRE(!r.error);
+  CHECK(r.samples.size() == 10);
+  CHECK(s.dev.sim_world->faults().injected() == 6);
+  std::string all;
+  for (const auto& t : r.motion.recovered) all += t + "\n";
+  CHECK_THAT(all, Contains("light_az: alarm: following error"));
+  CHECK_THAT(all, Contains("cam_el: timeout"));
+  CHECK_THAT(all, Contains("cam_az: alarm: drive fault"));
+  CHECK_THAT(all, Contains("light_el: disconnected"));
+  CHECK(r.frames_retried == 2);
+  // The stalled axis lost its home and was homed again.
+  CHECK(r.homing_runs >= 2);
+  // Values are still right.
+  for (const auto& smp : r.samples) {
+    const brdf::Rgb truth = s.material->eval(smp.measured);
+    CHECK(std::abs(smp.value.f[1] - truth[1]) < 5 * smp.value.sigma[1] + 0.01 * truth[1]);
+  }
+}
+
+TEST_CASE("scan: a fault that keeps coming ends the scan with what failed, keeping the samples", "[scan][faults]") {
+  SECTION("lamp failure") {
+    ScanRig s(with_faults({{{"device", "light"}, {"kind", "failure"}, {"at", 12}}}), 10);
+    std::vector<int> journal;
+    const auto r = s.scanner.run(s.plan, [&](const gantry::daemon::ScanSample& x) { journal.push_back(x.index); });
+    REQUIRE(r.error);
+    CHECK_THAT(*r.error, Contains("light: alarm: lamp failure"));
+    CHECK(!r.samples.empty());
+    CHECK(r.samples.size() < 10);
+    CHECK(journal.size() == r.samples.size());
+  }
+  SECTION("an axis that always stalls") {
+    ScanRig s(with_faults({{{"device", "cam_az"}, {"kind", "stall"}, {"probability", 1.0}}}), 5);
+    const auto r = s.scanner.run(s.plan);
+    REQUIRE(r.error);
+    CHECK_THAT(*r.error, Contains("cam_az: alarm: following error"));
+    CHECK_THAT(*r.error, Contains("after 2 retries"));
+  }
+  SECTION("a camera that drops every frame") {
+    ScanRig s(with_faults({{{"device", "camera"}, {"kind", "dropped_frame"}, {"probability", 1.0}}}), 5);
+    const auto r = s.scanner.run(s.plan);
+    REQUIRE(r.error);
+    CHECK_THAT(*r.error, Contains("camera: timeout: no frame within"));
+    CHECK_THAT(*r.error, Contains("after 3 retries"));
+  }
+}
