@@ -19,3 +19,12 @@ target_compile_definitions(test_merl90 PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXT
                                                GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
 add_test(NAME merl90 COMMAND test_merl90)
 set_tests_properties(merl90 PROPERTIES FIXTURES_REQUIRED merl90)
+
+# End-to-end dry runs with MERL materials on the 90-material model.
+add_executable(test_dry_run merl/test_dry_run.cpp)
+target_link_libraries(test_dry_run PRIVATE gantry_daemon Catch2::Catch2)
+target_compile_definitions(test_dry_run PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
+                                                GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}"
+                                                GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME dry_run COMMAND test_dry_run)
+set_tests_properties(dry_run PROPERTIES FIXTURES_REQUIRED merl90)

@@ -121,8 +121,10 @@ hw::Status SimCamera::set_pixel_format(hw::PixelFormat f) {
 }
 
 hw::Frame SimCamera::expose() {
-  const auto& rad = world_->radiance(region_);
   const double output = world_->light_output();
+  // With the light off (dark frames) no radiance reaches the sensor: skip the scene.
+  static const std::vector<std::array<float, 3>> kNone;
+  const auto& rad = output > 0 ? world_->radiance(region_) : kNone;
   const double t_us = exposure_us_;
   const double gain = std::pow(10.0, gain_db_ / 20.0);
   const double max_dn = (1 << config_.bits) - 1;
@@ -133,13 +135,15 @@ hw::Frame SimCamera::expose() {
   f.format = format_;
   f.exposure_us = t_us;
   f.gain_db = gain_db_;
-  f.pixels.resize(rad.size());
+  f.pixels.resize(static_cast<std::size_t>(region_.width) * region_.height);
   Gaussian g{brdf::Rng(world_->settings().seed * 0x9E3779B97F4A7C15ull + f.id * 0xD1B54A32D192ED03ull)};
   for (int y = 0; y < region_.height; ++y)
     for (int x = 0; x < region_.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * region_.width + x;
       double L;
-      if (bayer) {
+      if (rad.empty()) {
+        L = 0;
+      } else if (bayer) {
         const int sx = (region_.x + x) & 1, sy = (region_.y + y) & 1;
         L = rad[i][sx == 0 && sy == 0 ? 0 : (sx == 1 && sy == 1 ? 2 : 1)];
       } else {
