@@ -4,6 +4,7 @@ add_subdirectory(gantry)
 
 # Command-line contract.
 add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+add_test(NAME gantryd_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_gantryd_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
 
 # The shared 90-material MERL model (paper's hold-out), trained once through the CLI.
 set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)

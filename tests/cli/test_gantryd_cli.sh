@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Command-line contract of `gantryd` (../shared/docs/interfaces.md): plan, reachable and dry-run, their
+# files, exit codes 0 / 2 / 1 and messages naming the problem. Usage: test_gantryd_cli.sh BIN_DIR SOURCE_DIR
+set -u
+bin="$1/gantryd"
+src="$2"
+cfg="$src/config/sim.json"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [ "$rc" -ne "$code" ] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $code), output:"
+    echo "$out" | head -5
+    fails=$((fails + 1))
+  else
+    echo "ok:   $* -> $rc"
+  fi
+}
+# check PYTHON-EXPRESSION FILE: a JSON property that must hold.
+check() {
+  if python3 -c "import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if ($1) else 1)" "$2"; then
+    echo "ok:   $1"
+  else
+    echo "FAIL: $1 ($2)"
+    fails=$((fails + 1))
+  fi
+}
+
+expect 0 "plan" -- "$bin" --help
+expect 0 "--directions" -- "$bin" plan --help
+expect 0 "--material" -- "$bin" dry-run --help
+expect 2 "subcommand" -- "$bin"
+expect 2 "--config" -- "$bin" plan --directions table1 --json "$tmp/p.json"
+
+# Bad configs name the file, the JSON pointer, the value and the bound.
+python3 - "$cfg" "$tmp" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["axes"][1]["acceleration"] = 0
+json.dump(j, open(sys.argv[2] + "/bad-accel.json", "w"))
+j = json.load(open(sys.argv[1]))
+j["geometry"]["type"] = "hexapod"
+json.dump(j, open(sys.argv[2] + "/bad-geometry.json", "w"))
+j = json.load(open(sys.argv[1]))
+j["constraints"]["min_separation_deg"] = 13
+json.dump(j, open(sys.argv[2] + "/wide.json", "w"))
+PY
+expect 2 "bad-accel.json: /axes/1/acceleration = 0: must be above 0" -- "$bin" reachable --config "$tmp/bad-accel.json" --out "$tmp/m.bin"
+expect 2 "/geometry/type = \"hexapod\": unknown geometry" -- "$bin" plan --config "$tmp/bad-geometry.json" --directions table1 --json "$tmp/p.json"
+expect 2 "cannot open" -- "$bin" plan --config "$tmp/none.json" --directions table1 --json "$tmp/p.json"
+echo '{"name": ' >"$tmp/broken.json"
+expect 2 "broken.json: not valid JSON" -- "$bin" plan --config "$tmp/broken.json" --directions table1 --json "$tmp/p.json"
+expect 2 "no n = 7 variant|table1" -- "$bin" plan --config "$cfg" --directions table1 -n 7 --json "$tmp/p.json"
+expect 2 "no such file" -- "$bin" dry-run --config "$cfg" --material "$tmp/none.binary" --out "$tmp/d"
+expect 2 "analytic:INDEX" -- "$bin" dry-run --config "$cfg" --material analytic:x --out "$tmp/d"
+
+# reachable: MASK.bin of 1,458,000 bytes.
+expect 0 "reachable" -- "$bin" reachable --config "$cfg" --out "$tmp/mask.bin"
+size=$(stat -c %s "$tmp/mask.bin")
+[ "$size" -eq 1458000 ] && echo "ok:   mask size" || { echo "FAIL: mask size $size"; fails=$((fails + 1)); }
+
+# plan: PLAN.json with the contract's fields; Table 1 n = 20 at least 30 % faster than the table order.
+expect 0 "20 poses, 0 unreachable" -- "$bin" plan --config "$cfg" --directions table1 -n 20 --json "$tmp/plan.json"
+check "len(j['poses']) == 20 and j['unreachable'] == []" "$tmp/plan.json"
+check "j['planned_time_s'] <= 0.7 * j['table_order_time_s']" "$tmp/plan.json"
+check "set(j['poses'][0]['axes']) == {'light_az', 'light_el', 'cam_az', 'cam_el', 'tile_slide'}" "$tmp/plan.json"
+check "all(isinstance(p['swapped'], bool) and 'theta_d_deg' in p['direction'] for p in j['poses'])" "$tmp/plan.json"
+check "sorted(p['index'] for p in j['poses']) == list(range(20))" "$tmp/plan.json"
+# A wider separation: Table 1 n = 10's theta_d = 4 and 6 deg are unreachable, with substitutes.
+expect 0 "2 unreachable" -- "$bin" plan --config "$tmp/wide.json" --directions table1 -n 10 --json "$tmp/wide-plan.json"
+check "len(j['unreachable']) == 2 and all('below the minimum 13.00 deg' in u['reason'] for u in j['unreachable'])" "$tmp/wide-plan.json"
+check "all(u['nearest_reachable']['theta_d_deg'] >= 6.5 and u['condition_number_substituted'] > 0 for u in j['unreachable'])" "$tmp/wide-plan.json"
+
+# dry-run with the default analytic material and the built-in model.
+expect 0 "builtin-1001.*mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 10 --restarts 4 --out "$tmp/dry"
+check "j['status'] == 'complete' and len(j['samples']) == 10" "$tmp/dry/report.json"
+check "j['truth']['mapped_rmse'] <= 1.25 * j['truth']['mapped_rmse_noise_free'] + 0.01" "$tmp/dry/report.json"
+check "j['material']['spec'] == 'analytic:1001' and len(j['config']['hash']) == 16 and len(j['model']['checksum']) == 16" "$tmp/dry/report.json"
+for f in reconstruction.binary truth.png reconstruction.png comparison.png samples.json plan.json; do
+  [ -s "$tmp/dry/$f" ] && echo "ok:   $f" || { echo "FAIL: missing $f"; fails=$((fails + 1)); }
+done
+# The journal is a SAMPLES.json that `brdf reconstruct` takes.
+expect 0 "" -- "$1/brdf" reconstruct --model "$(dirname "$1")/default.model" --samples "$tmp/dry/samples.json" --out "$tmp/r.binary"
+
+# A scan that fails (lamp failure) exits 1 and keeps what it measured.
+python3 - "$cfg" "$tmp" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["simulation"]["faults"] = [{"device": "light", "kind": "failure", "at": 9}]
+json.dump(j, open(sys.argv[2] + "/lamp.json", "w"))
+PY
+expect 1 "lamp failure.*samples.json" -- "$bin" dry-run --config "$tmp/lamp.json" --samples 10 --restarts 4 --no-render --out "$tmp/lamp"
+check "j['status'] == 'failed' and 0 < len(j['samples']) < 10" "$tmp/lamp/report.json"
+check "len(j['samples']) > 0" "$tmp/lamp/samples.json"
+
+echo "$fails failure(s)"
+[ "$fails" -eq 0 ]
