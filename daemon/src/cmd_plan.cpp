@@ -9,6 +9,7 @@
 #include "dirs_file.h"
 #include "gantry/reachability.h"
 #include "gantryd/dry_run.h"
+#include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
 
 namespace gantry::daemon::cli {
@@ -29,10 +30,9 @@ Action add_plan(CLI::App& app) {
   app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
   app.add_option("--json", a->json, "PLAN.json to write")->required();
   return [a] {
-    const GantryConfig cfg = load_gantry_config(a->config);
-    const Kinematics kin(cfg);
-    const Constraints constraints(kin);
-    const PosePlanner planner(constraints, {24, cfg.measurement.planning_exposure_s});
+    const auto g = GantryModel::load(a->config);
+    const GantryConfig& cfg = g.config;
+    const PosePlanner& planner = *g.planner;
     const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);
@@ -52,7 +52,7 @@ Action add_plan(CLI::App& app) {
     const auto draw = brdf::cli::resolve_directions(model, req, n).front();
     std::vector<brdf::HalfDiff> dirs;
     for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
-    const Plan plan = planner.plan(dirs, kin.home());
+    const Plan plan = planner.plan(dirs, g.kinematics->home());
     if (!plan.unreachable.empty() && mask.empty()) mask = reachable_mask(planner);
     nlohmann::json j = plan_json(cfg, plan, model, dirs, mask);
     j["directions"] = {{"set", a->set}, {"n", n}, {"condition_number", draw.condition_number}};

@@ -5,6 +5,7 @@
 #include "brdf/merl_grid.h"
 #include "commands.h"
 #include "gantry/reachability.h"
+#include "gantryd/gantry_model.h"
 
 namespace gantry::daemon::cli {
 
@@ -16,11 +17,9 @@ Action add_reachable(CLI::App& app) {
   app.add_option("--config", a->config, "Gantry description (JSON)")->required();
   app.add_option("--out", a->out, "MASK.bin to write (1,458,000 bytes, 1 = measurable)")->required();
   return [a] {
-    const GantryConfig cfg = load_gantry_config(a->config);
-    const Kinematics kin(cfg);
-    const Constraints constraints(kin);
-    const PosePlanner planner(constraints, {24, 0});
-    const auto mask = reachable_mask(planner);
+    const auto g = GantryModel::load(a->config);
+    const GantryConfig& cfg = g.config;
+    const auto mask = reachable_mask(*g.planner);
     std::ofstream f(a->out, std::ios::binary);
     f.write(reinterpret_cast<const char*>(mask.data()), static_cast<std::streamsize>(mask.size()));
     if (!f) throw std::runtime_error(a->out + ": cannot write");

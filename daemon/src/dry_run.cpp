@@ -13,6 +13,7 @@
 #include "direction_source.h"
 #include "gantry/reachability.h"
 #include "gantryd/backends.h"
+#include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
 #include "gantryd/scanner.h"
 #include "gantryd/truth_material.h"
@@ -60,11 +61,12 @@ std::filesystem::path default_model_path() {
 
 DryRunResult dry_run(const DryRunOptions& o) {
   if (o.samples < 1 || o.samples > 200) throw brdf::InputError("--samples " + std::to_string(o.samples) + " outside [1, 200]");
-  GantryConfig cfg = load_gantry_config(o.config.string());
-  if (o.sim_seed) cfg.raw["simulation"]["seed"] = *o.sim_seed;
-  const Kinematics kin(cfg);
-  const Constraints constraints(kin);
-  const PosePlanner planner(constraints, {24, cfg.measurement.planning_exposure_s});
+  GantryConfig loaded = load_gantry_config(o.config.string());
+  if (o.sim_seed) loaded.raw["simulation"]["seed"] = *o.sim_seed;
+  const GantryModel g(std::move(loaded));
+  const GantryConfig& cfg = g.config;
+  const Kinematics& kin = *g.kinematics;
+  const PosePlanner& planner = *g.planner;
   if (!std::filesystem::exists(o.model))
     throw brdf::InputError("--model " + o.model.string() + ": no such file (the build trains build/default.model)");
   const brdf::Model model = brdf::Model::open(o.model);

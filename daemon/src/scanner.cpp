@@ -117,8 +117,9 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   calibration_ = c;
   r.calibration = c;
   ++r.calibrations_done;
-  // Slide the tile out again before the sample is measured.
-  AxisValues out = back.value();
+  // Slide the tile out again before the sample is measured (from the planned pose: read-back values
+  // may sit a positioning error outside a soft limit).
+  AxisValues out = best->axes;
   out[tile] = g_.tile.out_position;
   if (auto s = motion_.move_to(out, &r.motion); !s) return s;
   r.calibration_s += clock.now_s() - t0;

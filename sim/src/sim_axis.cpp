@@ -4,20 +4,11 @@
 #include <cstdio>
 
 #include "gantry/motion.h"
+#include "brdf/checksum.h"
+#include "sim_util.h"
 
 namespace gantry::sim {
 namespace {
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
-
-double gaussian(brdf::Rng& rng) {
-  const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
-}
 
 constexpr double kStallFraction = 0.4;    // where a stalled move stops
 constexpr double kHomingSpeedFraction = 0.5;
@@ -26,7 +17,7 @@ constexpr double kTimeEpsilon_s = 1e-9;  // the virtual clock adds durations in 
 }  // namespace
 
 SimAxis::SimAxis(std::shared_ptr<SimWorld> world, const AxisConfig& config)
-    : world_(std::move(world)), config_(config), rng_(world_->settings().seed * 1000003ull + std::hash<std::string>{}(config.name)) {
+    : world_(std::move(world)), config_(config), rng_(Gaussian(world_->settings().seed * 1000003ull + brdf::checksum64(config.name.data(), config.name.size()))) {
   const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
   b.only_keys({"type", "positioning_error_sd", "encoder_resolution", "hard_limit_margin", "initial_position"});
   error_sd_ = b.at_least("positioning_error_sd", b.number("positioning_error_sd", 0), 0);
@@ -141,7 +132,7 @@ hw::Status SimAxis::start_move(double position) {
     return fault(hw::FaultKind::alarm, "drive fault (injected)");
   }
   pending_ = injected == "stall" ? Fault::stall : injected == "timeout" ? Fault::timeout : Fault::none;
-  double err = error_sd_ > 0 ? error_sd_ * gaussian(rng_) : 0.0;
+  double err = error_sd_ > 0 ? error_sd_ * rng_() : 0.0;
   if (std::abs(position - from_) <= 0) err = 0;
   begin(position, err);
   return {};

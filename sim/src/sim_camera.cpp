@@ -4,33 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "brdf/rng.h"
+#include "sim_util.h"
 
 namespace gantry::sim {
 namespace {
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
-
-struct Gaussian {
-  brdf::Rng rng;
-  bool has = false;
-  double spare = 0;
-  double operator()() {
-    if (has) {
-      has = false;
-      return spare;
-    }
-    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
-    const double r = std::sqrt(-2 * std::log(u1));
-    spare = r * std::sin(2 * std::numbers::pi * u2);
-    has = true;
-    return r * std::cos(2 * std::numbers::pi * u2);
-  }
-};
 
 // Mono sensors see a luminance-weighted mix (Rec. 709 weights).
 constexpr double kMonoWeight[3] = {0.2126, 0.7152, 0.0722};
@@ -136,7 +113,7 @@ hw::Frame SimCamera::expose() {
   f.exposure_us = t_us;
   f.gain_db = gain_db_;
   f.pixels.resize(static_cast<std::size_t>(region_.width) * region_.height);
-  Gaussian g{brdf::Rng(world_->settings().seed * 0x9E3779B97F4A7C15ull + f.id * 0xD1B54A32D192ED03ull)};
+  Gaussian g(world_->settings().seed * 0x9E3779B97F4A7C15ull + f.id * 0xD1B54A32D192ED03ull);
   for (int y = 0; y < region_.height; ++y)
     for (int x = 0; x < region_.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * region_.width + x;

@@ -5,23 +5,7 @@ set -u
 bin="$1/brdf"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-
-# expect CODE PATTERN -- command...: runs it, checks the exit code and that stderr+stdout match PATTERN.
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$code" ] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $code), output:"
-    echo "$out" | head -5
-    fails=$((fails + 1))
-  else
-    echo "ok:   $* -> $rc"
-  fi
-}
+source "$(dirname "$0")/lib.sh"
 
 expect 0 "train" -- "$bin" --help
 expect 0 "--materials" -- "$bin" train --help

@@ -7,22 +7,7 @@ src="$2"
 cfg="$src/config/sim.json"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$code" ] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $code), output:"
-    echo "$out" | head -5
-    fails=$((fails + 1))
-  else
-    echo "ok:   $* -> $rc"
-  fi
-}
+source "$(dirname "$0")/lib.sh"
 # check PYTHON-EXPRESSION FILE: a JSON property that must hold.
 check() {
   if python3 -c "import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if ($1) else 1)" "$2"; then

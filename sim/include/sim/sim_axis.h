@@ -5,7 +5,7 @@
 // hard_limit_margin, initial_position.
 #include <memory>
 
-#include "brdf/rng.h"
+#include <functional>
 #include "gantry/hw/axis.h"
 #include "sim/world.h"
 
@@ -38,7 +38,7 @@ class SimAxis final : public hw::Axis {
   std::shared_ptr<SimWorld> world_;
   const AxisConfig& config_;
   double error_sd_ = 0, resolution_ = 0, hard_margin_ = 0;
-  brdf::Rng rng_;
+  std::function<double()> rng_;  // standard normal variates
   mutable std::mutex mutex_;
   bool connected_ = false, homed_ = false, alarm_ = false, homing_ = false;
   std::string alarm_text_;

@@ -1,0 +1,64 @@
+#pragma once
+// The shared main() of the command-line tools: subcommands registered by name, parsed with CLI11,
+// errors mapped to the exit codes of ../shared/docs/interfaces.md (0 success, 2 bad usage or input,
+// 1 other failures), with the tool and subcommand in the message.
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "brdf/error.h"
+
+namespace brdf::cli {
+
+struct Subcommand {
+  const char* name;
+  const char* help;
+  std::function<std::function<int()>(CLI::App&)> add;  // registers options, returns the action
+};
+
+inline int run_tool(const char* tool, const char* description, const std::vector<Subcommand>& subs, int argc,
+                    char** argv) {
+  CLI::App app{description};
+  app.require_subcommand(1);
+  app.fallthrough();
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Log progress to standard error");
+  std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
+  for (const auto& s : subs) {
+    CLI::App* sub = app.add_subcommand(s.name, s.help);
+    commands.emplace_back(sub, s.add(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
+  spdlog::set_pattern("[%H:%M:%S.%e] %v");
+  for (auto& [sub, action] : commands) {
+    if (!sub->parsed()) continue;
+    try {
+      return action();
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "%s %s: error: %s\n", tool, sub->get_name().c_str(), e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s %s: failure: %s\n", tool, sub->get_name().c_str(), e.what());
+      return 1;
+    }
+  }
+  return 2;
+}
+
+}  // namespace brdf::cli
