@@ -74,6 +74,10 @@ done
 # The journal is a SAMPLES.json that `brdf reconstruct` takes.
 expect 0 "" -- "$1/brdf" reconstruct --model "$(dirname "$1")/default.model" --samples "$tmp/dry/samples.json" --out "$tmp/r.binary"
 
+# A MERL .binary as the simulated sample's ground truth (the reconstruction just written).
+expect 0 "mapped RMSE" -- "$bin" dry-run --config "$cfg" --material "$tmp/r.binary" --samples 5 --restarts 2 --no-render --out "$tmp/dry-binary"
+check "j['material']['name'] == 'r' and j['status'] == 'complete'" "$tmp/dry-binary/report.json"
+
 # A scan that fails (lamp failure) exits 1 and keeps what it measured.
 python3 - "$cfg" "$tmp" <<'PY'
 import json, sys

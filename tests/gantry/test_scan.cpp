@@ -162,3 +162,23 @@ TEST_CASE("scan: a fault that keeps coming ends the scan with what failed, keepi
     CHECK_THAT(*r.error, Contains("after 3 retries"));
   }
 }
+
+TEST_CASE("scan: a mono 16-bit camera measures the luminance mix of the channels", "[scan]") {
+  auto j = test::sim_json();
+  j["camera"]["sensor"] = "mono";
+  j["camera"]["bits"] = 16;
+  j["camera"]["backend"]["black_level_dn"] = 1024;
+  j["camera"]["backend"]["e_per_dn"] = 10000.0 / 60000.0;
+  ScanRig s(j, 5, 3);
+  const auto r = s.scanner.run(s.plan);
+  REQUIRE(!r.error);
+  REQUIRE(r.samples.size() == 5);
+  for (const auto& smp : r.samples) {
+    const brdf::Rgb t = s.material->eval(smp.measured);
+    const double lum = 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2];
+    // The tile is grey, so the calibration maps the mono signal to the luminance-weighted f_r.
+    CHECK(smp.value.f[0] == smp.value.f[1]);
+    CHECK(smp.value.f[1] == smp.value.f[2]);
+    CHECK(std::abs(smp.value.f[1] - lum) < 5 * smp.value.sigma[1] + 0.01 * lum);
+  }
+}

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 
 #include "brdf/analytic/generator.h"
@@ -131,4 +132,15 @@ TEST_CASE("backends: unknown names and bad backend parameters are config errors"
   j["axes"][0]["backend"]["positioning_error_sd"] = -1;
   const auto g2 = gantry::parse_gantry_config(j, "t.json");
   CHECK_THROWS_WITH(gantry::daemon::make_devices(g2, {mat, nullptr}), Contains("/axes/0/backend/positioning_error_sd = -1: must be at least 0"));
+}
+
+TEST_CASE("sim clock: time scale 0 is instant, a positive scale sleeps that share of the simulated time", "[sim][clock]") {
+  gantry::sim::SimClock instant(0), scaled(0.01);
+  const auto t0 = std::chrono::steady_clock::now();
+  instant.wait_s(1000);
+  CHECK(instant.now_s() == 1000);
+  scaled.wait_s(5);
+  const double real_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(scaled.now_s() == 5);
+  CHECK(real_s >= 0.05);  // at least 5 s x 0.01 of real time passed
 }
