@@ -64,6 +64,8 @@ Action add_plan(CLI::App& app) {
     for (const auto& u : plan.unreachable)
       std::printf("  unreachable: direction %d (%.2f, %.2f, %.2f deg): %s\n", u.index, u.direction.theta_h_rad * 180 / std::numbers::pi,
                   u.direction.theta_d_rad * 180 / std::numbers::pi, u.direction.phi_d_rad * 180 / std::numbers::pi, u.reason.c_str());
+    for (const auto& u : plan.unresolved)
+      std::printf("  unresolved: direction %d: %s\n", u.index, u.reason.c_str());
     return 0;
   };
 }

@@ -93,7 +93,7 @@ TEST_CASE("reachable masks: the default gantry holds Table 1, the in-plane gantr
   const auto mask = gantry::reachable_mask(*rig.planner);
   REQUIRE(mask.size() == brdf::merl::kCells);
   for (const auto& d : brdf::table1_directions(20)) CHECK(mask[brdf::merl::linear_index(brdf::merl::lookup(d))] == 1);
-  // Cells finer than the angular resolution (theta_h bins 0..4 start below 0.22 deg) are left out.
+  // Cells finer than the angular resolution (theta_h bins 0..5 start below 0.29 deg) are left out.
   CHECK(mask[brdf::merl::linear_index({2, 40, 10})] == 0);
   CHECK(mask[brdf::merl::linear_index({6, 40, 10})] == 1);
   long n = std::count(mask.begin(), mask.end(), 1);
