@@ -1,6 +1,7 @@
 #include "gantryd/motion_controller.h"
 
 #include <cmath>
+#include <string_view>
 
 #include "gantry/motion.h"
 
@@ -94,6 +95,35 @@ hw::Status MotionController::recover(hw::Axis& a, const hw::Fault& f, MotionRepo
 hw::Status MotionController::move_to(const AxisValues& target, MotionReport* report) {
   if (const Check c = c_->check_axes(target); !c)
     return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + c.reason};
+  hw::Result<AxisValues> pos = positions();
+  for (int i = 0; !pos && i < 3; ++i) {
+    hw::Axis* failing = nullptr;
+    for (auto* a : axes_)
+      if (a->config().name == pos.fault().device) failing = a;
+    if (!failing) return pos.fault();
+    if (auto s = recover(*failing, pos.fault(), report); !s) return s;
+    pos = positions();
+  }
+  if (!pos) return pos.fault();
+  const Check direct = c_->check_path(pos.value(), target);
+  if (direct) return move_direct(target, report);
+  // One arm at a time (the other axes with the first), in either order, if both legs are clear.
+  const Kinematics& k = c_->kinematics();
+  const auto roles = k.geometry().roles();
+  for (const char* first : {"light_", "camera_"}) {
+    AxisValues mid = target;
+    for (std::size_t j = 0; j < roles.size(); ++j)
+      if (std::string_view(roles[j].name).rfind(first, 0) != 0) mid[k.joint_axes()[j]] = pos.value()[k.joint_axes()[j]];
+    if (c_->check_axes(mid) && c_->check_path(pos.value(), mid) && c_->check_path(mid, target)) {
+      if (report) report->staged.push_back(std::string("moved the ") + first + "arm first: " + direct.reason);
+      if (auto s = move_direct(mid, report); !s) return s;
+      return move_direct(target, report);
+    }
+  }
+  return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + direct.reason + " (and one arm at a time)"};
+}
+
+hw::Status MotionController::move_direct(const AxisValues& target, MotionReport* report) {
   const GantryConfig& g = c_->kinematics().config();
   const int retries = g.measurement.move_retries;
   // Each axis may fail `retries` times within one move before the move is given up.

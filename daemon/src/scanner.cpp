@@ -98,7 +98,7 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   double best_t = std::numeric_limits<double>::infinity();
   for (auto& c : cands) {
     c.axes[tile] = g_.tile.in_position;
-    const double t = move_time_s(g_, here.value(), c.axes);
+    const double t = move_time_s(g_, here.value(), c.axes) + (planner_.constraints().check_path(here.value(), c.axes) ? 0 : 1e6);
     if (t < best_t) {
       best_t = t;
       best = &c;

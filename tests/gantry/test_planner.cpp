@@ -7,6 +7,7 @@
 
 #include "brdf/direction_sets.h"
 #include "brdf/merl_grid.h"
+#include "brdf/rng.h"
 #include "gantry/motion.h"
 #include "gantry/reachability.h"
 #include "gantry_test.h"
@@ -132,4 +133,42 @@ TEST_CASE("the goniometer plans Table 1 like the two-arm gantry", "[gantry][plan
     const auto a = rig.kin->forward(p.pose.axes);
     CHECK(std::abs(a.light.y()) < 1e-9);           // the light stays in its plane
   }
+}
+
+TEST_CASE("planned moves keep the arms apart and out of the forbidden zones along the whole path", "[gantry][planner]") {
+  const test::Rig rig(test::sim_json());
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    brdf::Rng rng(seed);
+    std::vector<brdf::HalfDiff> dirs;
+    while (dirs.size() < 20) {
+      const brdf::HalfDiff hd{rng.uniform(0.01, 1.4), rng.uniform(0.07, 1.4), rng.uniform(0, kPi)};
+      const auto c = brdf::normal_cosines(hd);
+      if (c.cos_light > 0.1 && c.cos_view > 0.1) dirs.push_back(hd);
+    }
+    const auto plan = rig.planner->plan(dirs, rig.kin->home());
+    REQUIRE(plan.poses.size() == 20);
+    auto prev = rig.kin->home();
+    for (const auto& p : plan.poses) {
+      INFO("seed " << seed << ", direction " << p.index);
+      CHECK(rig.constraints->check_path(prev, p.pose.axes));
+      prev = p.pose.axes;
+    }
+    CHECK(rig.constraints->check_path(prev, rig.kin->home()));
+  }
+}
+
+TEST_CASE("a path through the other arm is caught even when both ends are fine", "[gantry][constraints]") {
+  const test::Rig rig(test::sim_json());
+  auto from = rig.kin->home();
+  from[0] = 0;   // light azimuth
+  from[1] = 40;  // light elevation
+  from[2] = 0;   // camera azimuth: the same plane
+  from[3] = 10;
+  auto to = from;
+  to[3] = 70;    // the camera sweeps through the light at 40 deg
+  CHECK(rig.constraints->check_axes(from));
+  CHECK(rig.constraints->check_axes(to));
+  const auto c = rig.constraints->check_path(from, to);
+  REQUIRE(!c);
+  CHECK_THAT(c.reason, Catch::Matchers::Contains("path: light-camera separation"));
 }

@@ -105,6 +105,19 @@ TEST_CASE("scan: the motion controller refuses a target the constraints reject",
   const auto st = m.move_to(bad);
   REQUIRE(!st);
   CHECK_THAT(st.fault().message, Contains("move refused: light-camera separation 3.00 deg below the minimum 7.50 deg"));
+  // Both ends fine, but the camera would sweep through the light: refused, nothing moved.
+  auto from = s.rig.kin->home();
+  from[0] = 0;
+  from[1] = 40;
+  from[2] = 0;
+  from[3] = 10;
+  REQUIRE(m.move_to(from));
+  auto to = from;
+  to[3] = 70;
+  const auto through = m.move_to(to);
+  REQUIRE(!through);
+  CHECK_THAT(through.fault().message, Contains("move refused: path: light-camera separation"));
+  CHECK(std::abs(m.positions().value()[3] - 10) < 0.1);
 }
 
 TEST_CASE("scan: injected faults are recovered from and reported", "[scan][faults]") {

@@ -34,6 +34,10 @@ class Constraints {
   Check check_axes(const AxisValues& axes) const;
   // The angular-resolution bound on theta_h (not a reachability condition).
   Check check_resolution(const brdf::HalfDiff& d) const;
+  // The move from `from` to `to` with every axis on its own trapezoidal profile, all starting
+  // together: the arms must keep the minimum separation and stay out of the forbidden zones at
+  // `samples` evenly spaced instants (the endpoints are check_axes' business).
+  Check check_path(const AxisValues& from, const AxisValues& to, int samples = 16) const;
   // Soft limits only.
   Check check_limits(const AxisValues& axes) const;
 

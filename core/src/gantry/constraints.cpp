@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "gantry/camera_model.h"
+#include "gantry/motion.h"
 
 namespace gantry {
 namespace {
@@ -116,6 +117,31 @@ Check Constraints::check_limits(const AxisValues& axes) const {
                     a.unit(), a.min, a.max);
       return {false, b};
     }
+  }
+  return {};
+}
+
+Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int samples) const {
+  const auto& cfg = k_->config();
+  double total = 0;
+  for (std::size_t i = 0; i < cfg.axes.size(); ++i)
+    total = std::max(total, trapezoid_time_s(to[i] - from[i], cfg.axes[i].max_velocity, cfg.axes[i].acceleration));
+  if (total <= 0) return {};
+  const double min_sep = cfg.constraints.min_separation_rad;
+  AxisValues p = from;
+  for (int k = 1; k < samples; ++k) {
+    const double t = total * k / samples;
+    for (std::size_t i = 0; i < cfg.axes.size(); ++i) {
+      const double d = to[i] - from[i];
+      p[i] = from[i] + std::copysign(trapezoid_position(std::abs(d), cfg.axes[i].max_velocity, cfg.axes[i].acceleration, t), d);
+    }
+    const ArmDirections a = k_->forward(p);
+    const double sep = std::acos(std::clamp(a.light.dot(a.camera), -1.0, 1.0));
+    char at[48];
+    std::snprintf(at, sizeof at, " at %.0f %% of the move", 100.0 * k / samples);
+    if (sep < min_sep - 1e-12)
+      return {false, "path: light-camera separation " + deg(sep) + " below the minimum " + deg(min_sep) + at};
+    if (auto z = check_zones(a); !z) return {false, "path: " + z.reason + at};
   }
   return {};
 }

@@ -21,12 +21,14 @@ ArmDirections rotated(const ArmDirections& a, double psi) {
 class MoveTable {
  public:
   MoveTable(const GantryConfig& g, const AxisValues& start, const std::vector<std::vector<PoseCandidate>>& layers)
-      : g_(g), layers_(layers), n_(layers.size()), cache_(n_ * n_), from_start_(n_) {
+      : g_(g), start_(start), layers_(layers), n_(layers.size()), cache_(n_ * n_), from_start_(n_) {
     for (std::size_t a = 0; a < n_; ++a)
       for (const auto& c : layers[a]) from_start_[a].push_back(move_time_s(g, start, c.axes));
+    to_start_ = from_start_;
   }
   const std::vector<double>& start(std::size_t a) const { return from_start_[a]; }
-  const std::vector<double>& between(std::size_t a, std::size_t b) {
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  std::vector<double>& between(std::size_t a, std::size_t b) {
     auto& m = cache_[a * n_ + b];
     if (m.empty()) {
       const auto& la = layers_[a];
@@ -42,6 +44,34 @@ class MoveTable {
     return *std::min_element(m.begin(), m.end());
   }
   double cheapest_start(std::size_t a) const { return *std::min_element(from_start_[a].begin(), from_start_[a].end()); }
+
+  // Checks the paths of the moves an order's least-time choice makes; a move whose path leaves the
+  // constraints is struck out (infinite time) and the choice made again, until every move is clear.
+  // Returns the exact time, infinite if no clear choice exists.
+  double repair(std::span<const int> order, const Constraints& c, std::vector<int>* choice) {
+    std::vector<int> pick;
+    for (int round = 0; round < 10000; ++round) {
+      const double t = tour(order, &pick);
+      if (!std::isfinite(t)) return t;
+      bool clear = true;
+      const AxisValues* prev = &start_;
+      for (std::size_t s = 0; s <= order.size() && clear; ++s) {
+        const AxisValues& next = s < order.size() ? layers_[order[s]][pick[s]].axes : start_;
+        if (!c.check_path(*prev, next)) {
+          clear = false;
+          if (s == 0) from_start_[order[0]][pick[0]] = kNever;
+          else if (s == order.size()) to_start_[order[s - 1]][pick[s - 1]] = kNever;
+          else between(order[s - 1], order[s])[pick[s - 1] * layers_[order[s]].size() + pick[s]] = kNever;
+        }
+        prev = &next;
+      }
+      if (clear) {
+        if (choice) *choice = pick;
+        return t;
+      }
+    }
+    return kNever;
+  }
 
   // Exact time of an order (shortest path through the layers), with the picks.
   double tour(std::span<const int> order, std::vector<int>* choice) {
@@ -67,7 +97,7 @@ class MoveTable {
     double best = std::numeric_limits<double>::infinity();
     int pick = 0;
     for (std::size_t j = 0; j < cost[last].size(); ++j) {
-      const double c = cost[last][j] + from_start_[order[last]][j];  // moves are symmetric
+      const double c = cost[last][j] + to_start_[order[last]][j];
       if (c < best) {
         best = c;
         pick = static_cast<int>(j);
@@ -85,10 +115,11 @@ class MoveTable {
 
  private:
   const GantryConfig& g_;
+  const AxisValues& start_;
   const std::vector<std::vector<PoseCandidate>>& layers_;
   std::size_t n_;
   std::vector<std::vector<double>> cache_;
-  std::vector<std::vector<double>> from_start_;
+  std::vector<std::vector<double>> from_start_, to_start_;
 };
 
 // Improves an open path start -> order -> start by 2-opt reversals and or-opt moves of 1..3 nodes
@@ -266,7 +297,14 @@ Plan PosePlanner::plan(std::span<const brdf::HalfDiff> directions, const AxisVal
 
   const double exposure = o_.exposure_s_per_pose * n;
   std::vector<int> choice;
-  plan.planned_time_s = table.tour(order, &choice) + exposure;
+  const double tour = table.repair(order, *c_, &choice);
+  if (!std::isfinite(tour)) {
+    // No choice of poses in this order keeps every path clear: report the directions instead.
+    for (int i : input_index) plan.unreachable.push_back({i, directions[i], "no collision-free path between the poses"});
+    plan.poses.clear();
+    return plan;
+  }
+  plan.planned_time_s = tour + exposure;
   AxisValues prev = start;
   std::vector<const PoseCandidate*> picked(n);
   for (int s = 0; s < n; ++s) {

@@ -1,5 +1,7 @@
 #pragma once
-// Drives the axes to poses: checks every target against the constraints first, moves only the axes
+// Drives the axes to poses: checks every target against the constraints first, and the path of the
+// move from where the axes are (Constraints::check_path; if the direct path leaves the constraints,
+// one arm moves first when both legs are clear, else the move is refused), moves only the axes
 // not already in place, homes only axes that are not homed, waits with a timeout derived from the
 // motion model, and recovers from faults (reconnect, reset alarm, re-home, stop after a timeout) up to
 // measurement.move_retries times per axis and move before reporting what failed.
@@ -16,6 +18,7 @@ struct MotionReport {
   int axes_moved = 0;
   int retries = 0;
   std::vector<std::string> recovered;  // faults recovered from, as text
+  std::vector<std::string> staged;     // moves made one arm at a time, and why
 };
 
 class MotionController {
@@ -34,6 +37,8 @@ class MotionController {
 
  private:
   hw::Status recover(hw::Axis& axis, const hw::Fault& f, MotionReport* report);
+  // The move itself, with fault recovery (paths of retries after a re-homing are not checked again).
+  hw::Status move_direct(const AxisValues& target, MotionReport* report);
   hw::Status home_axes(const std::vector<hw::Axis*>& axes);
   const Constraints* c_;
   std::vector<hw::Axis*> axes_;
