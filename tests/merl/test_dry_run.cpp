@@ -139,6 +139,15 @@ TEST_CASE("dry run: the same seeds give the same files", "[dry-run]") {
 TEST_CASE("dry run: degrees read as radians by the drives make the error several times larger", "[dry-run]") {
   const auto& good = reference_run();
   auto o = options("units");
+  // Exact rotary axes, so that the unit is the only thing wrong: through the x 57.3 of the bug, a
+  // 0.01 deg positioning error would read back as 0.6 deg and the motion controller would refuse
+  // moves whose path it then sees too close to the separation limit.
+  auto j = nlohmann::json::parse(slurp(o.config));
+  for (auto& a : j["axes"])
+    if (a["type"] == "rotary") a["backend"]["positioning_error_sd"] = 0, a["backend"]["encoder_resolution"] = 0;
+  fs::create_directories(o.out);
+  o.config = o.out / "sim-exact.json";
+  std::ofstream(o.config) << j.dump(2);
   o.wrap_axis = [](std::unique_ptr<gantry::hw::Axis> a) -> std::unique_ptr<gantry::hw::Axis> {
     if (a->config().kind != gantry::AxisKind::rotary) return a;
     return std::make_unique<DegreesAsRadians>(std::move(a));

@@ -36,8 +36,9 @@ class Constraints {
   Check check_resolution(const brdf::HalfDiff& d) const;
   // The move from `from` to `to` with every axis on its own trapezoidal profile, all starting
   // together: the arms must keep the minimum separation and stay out of the forbidden zones at
-  // `samples` evenly spaced instants (the endpoints are check_axes' business).
-  Check check_path(const AxisValues& from, const AxisValues& to, int samples = 16) const;
+  // `samples` evenly spaced instants (the endpoints are check_axes' business), with `margin_rad` to
+  // spare (the planner keeps a margin; the controller checks the bound itself).
+  Check check_path(const AxisValues& from, const AxisValues& to, int samples = 16, double margin_rad = 0) const;
   // Soft limits only.
   Check check_limits(const AxisValues& axes) const;
 
@@ -50,7 +51,7 @@ class Constraints {
   const Kinematics& kinematics() const { return *k_; }
 
  private:
-  Check check_zones(const ArmDirections& a) const;
+  Check check_zones(const ArmDirections& a, double margin_rad = 0) const;
   const Kinematics* k_;
   double light_limit_rad_ = 0, camera_limit_rad_ = 0, min_theta_h_rad_ = 0;
 };

@@ -49,6 +49,9 @@ struct PlanOptions {
   int rotation_samples = 24;        // rotations about the normal tried per direction (two-arm geometry)
   double exposure_s_per_pose = 0;   // added per pose to both times
   int exact_passes = 4;             // 2-opt / or-opt passes on the exact cost
+  // Paths are planned this much clear of the separation and the zones, so that the controller's
+  // check from the read-back positions (positioning error) passes.
+  double path_margin_rad = 0.1 * 3.14159265358979323846 / 180;
 };
 
 class PosePlanner {

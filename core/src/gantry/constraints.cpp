@@ -92,15 +92,15 @@ Check Constraints::check_resolution(const brdf::HalfDiff& d) const {
   return {};
 }
 
-Check Constraints::check_zones(const ArmDirections& a) const {
+Check Constraints::check_zones(const ArmDirections& a, double margin) const {
   for (const auto& z : k_->config().constraints.forbidden) {
     const Eigen::Vector3d& v = z.arm == "light" ? a.light : a.camera;
     const double zen = zenith_of(v);
-    if (zen < z.zenith_min_rad || zen > z.zenith_max_rad) continue;
+    if (zen < z.zenith_min_rad - margin || zen > z.zenith_max_rad + margin) continue;
     double az = std::atan2(v.y(), v.x());
-    az = z.azimuth_min_rad + std::fmod(std::fmod(az - z.azimuth_min_rad, 2 * std::numbers::pi) + 2 * std::numbers::pi,
-                                       2 * std::numbers::pi);
-    if (az <= z.azimuth_max_rad)
+    const double lo = z.azimuth_min_rad - margin;
+    az = lo + std::fmod(std::fmod(az - lo, 2 * std::numbers::pi) + 2 * std::numbers::pi, 2 * std::numbers::pi);
+    if (az <= z.azimuth_max_rad + margin)
       return {false, z.arm + " in forbidden zone \"" + z.reason + "\" (azimuth " + deg(std::atan2(v.y(), v.x())) +
                          ", zenith " + deg(zen) + ")"};
   }
@@ -121,13 +121,13 @@ Check Constraints::check_limits(const AxisValues& axes) const {
   return {};
 }
 
-Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int samples) const {
+Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int samples, double margin) const {
   const auto& cfg = k_->config();
   double total = 0;
   for (std::size_t i = 0; i < cfg.axes.size(); ++i)
     total = std::max(total, trapezoid_time_s(to[i] - from[i], cfg.axes[i].max_velocity, cfg.axes[i].acceleration));
   if (total <= 0) return {};
-  const double min_sep = cfg.constraints.min_separation_rad;
+  const double min_sep = cfg.constraints.min_separation_rad + margin;
   AxisValues p = from;
   for (int k = 1; k < samples; ++k) {
     const double t = total * k / samples;
@@ -141,7 +141,7 @@ Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int 
     std::snprintf(at, sizeof at, " at %.0f %% of the move", 100.0 * k / samples);
     if (sep < min_sep - 1e-12)
       return {false, "path: light-camera separation " + deg(sep) + " below the minimum " + deg(min_sep) + at};
-    if (auto z = check_zones(a); !z) return {false, "path: " + z.reason + at};
+    if (auto z = check_zones(a, margin); !z) return {false, "path: " + z.reason + at};
   }
   return {};
 }

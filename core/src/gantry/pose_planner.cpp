@@ -45,25 +45,38 @@ class MoveTable {
   }
   double cheapest_start(std::size_t a) const { return *std::min_element(from_start_[a].begin(), from_start_[a].end()); }
 
-  // Checks the paths of the moves an order's least-time choice makes; a move whose path leaves the
-  // constraints is struck out (infinite time) and the choice made again, until every move is clear.
-  // Returns the exact time, infinite if no clear choice exists.
-  double repair(std::span<const int> order, const Constraints& c, std::vector<int>* choice) {
+  // Checks the paths of the moves an order's least-time choice makes. At the first transition with a
+  // failing path, every candidate pair of that transition is checked and the failing ones struck out
+  // (infinite time); then the choice is made again, until every chosen move is clear. Returns the
+  // exact time, infinite if no clear choice exists.
+  double repair(std::span<const int> order, const Constraints& c, double margin_rad, std::vector<int>* choice) {
     std::vector<int> pick;
-    for (int round = 0; round < 10000; ++round) {
+    const std::size_t n = order.size();
+    for (std::size_t round = 0; round <= 2 * n + 2; ++round) {
       const double t = tour(order, &pick);
       if (!std::isfinite(t)) return t;
       bool clear = true;
-      const AxisValues* prev = &start_;
-      for (std::size_t s = 0; s <= order.size() && clear; ++s) {
-        const AxisValues& next = s < order.size() ? layers_[order[s]][pick[s]].axes : start_;
-        if (!c.check_path(*prev, next)) {
-          clear = false;
-          if (s == 0) from_start_[order[0]][pick[0]] = kNever;
-          else if (s == order.size()) to_start_[order[s - 1]][pick[s - 1]] = kNever;
-          else between(order[s - 1], order[s])[pick[s - 1] * layers_[order[s]].size() + pick[s]] = kNever;
+      for (std::size_t s = 0; s <= n && clear; ++s) {
+        const AxisValues& from = s == 0 ? start_ : layers_[order[s - 1]][pick[s - 1]].axes;
+        const AxisValues& to = s < n ? layers_[order[s]][pick[s]].axes : start_;
+        if (c.check_path(from, to, 16, margin_rad)) continue;
+        clear = false;
+        if (s == 0 || s == n) {
+          auto& costs = s == 0 ? from_start_[order[0]] : to_start_[order[n - 1]];
+          const auto& layer = layers_[s == 0 ? order[0] : order[n - 1]];
+          for (std::size_t i = 0; i < layer.size(); ++i)
+            if (std::isfinite(costs[i]) && !(s == 0 ? c.check_path(start_, layer[i].axes, 16, margin_rad)
+                                                    : c.check_path(layer[i].axes, start_, 16, margin_rad)))
+              costs[i] = kNever;
+        } else {
+          auto& m = between(order[s - 1], order[s]);
+          const auto& la = layers_[order[s - 1]];
+          const auto& lb = layers_[order[s]];
+          for (std::size_t i = 0; i < la.size(); ++i)
+            for (std::size_t j = 0; j < lb.size(); ++j)
+              if (std::isfinite(m[i * lb.size() + j]) && !c.check_path(la[i].axes, lb[j].axes, 16, margin_rad))
+                m[i * lb.size() + j] = kNever;
         }
-        prev = &next;
       }
       if (clear) {
         if (choice) *choice = pick;
@@ -297,7 +310,12 @@ Plan PosePlanner::plan(std::span<const brdf::HalfDiff> directions, const AxisVal
 
   const double exposure = o_.exposure_s_per_pose * n;
   std::vector<int> choice;
-  const double tour = table.repair(order, *c_, &choice);
+  double tour = table.repair(order, *c_, o_.path_margin_rad, &choice);
+  if (!std::isfinite(tour)) {
+    // This order has no clear choice of poses: search orders again on the path-checked cost.
+    improve(order, [&](const std::vector<int>& o) { return table.repair(o, *c_, o_.path_margin_rad, nullptr); }, 2);
+    tour = table.repair(order, *c_, o_.path_margin_rad, &choice);
+  }
   if (!std::isfinite(tour)) {
     // No choice of poses in this order keeps every path clear: report the directions instead.
     for (int i : input_index) plan.unreachable.push_back({i, directions[i], "no collision-free path between the poses"});
