@@ -96,9 +96,13 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   const int tile = g_.axis_index(g_.tile.axis);
   const PoseCandidate* best = nullptr;
   double best_t = std::numeric_limits<double>::infinity();
+  // The quickest pose whose direct path is clear; if none is, the quickest (the controller then
+  // moves one arm first, or refuses).
+  constexpr double kPathPenalty_s = 1e6;
   for (auto& c : cands) {
     c.axes[tile] = g_.tile.in_position;
-    const double t = move_time_s(g_, here.value(), c.axes) + (planner_.constraints().check_path(here.value(), c.axes) ? 0 : 1e6);
+    const bool clear = planner_.constraints().check_path(here.value(), c.axes).ok;
+    const double t = move_time_s(g_, here.value(), c.axes) + (clear ? 0 : kPathPenalty_s);
     if (t < best_t) {
       best_t = t;
       best = &c;

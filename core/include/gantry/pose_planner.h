@@ -6,7 +6,8 @@
 // pass every constraint; plan() orders the directions and picks one candidate each so that the total
 // time from home, through every pose, back to home is least: a nearest-neighbour tour on the cheapest
 // candidate-to-candidate move times, improved by 2-opt and or-opt, then polished with the exact cost
-// (a shortest path through the layers of candidates for a fixed order, which also picks the poses).
+// (a shortest path through the layers of candidates for a fixed order, which also picks the poses);
+// the chosen moves' paths are checked (Constraints::check_path) and failing ones replaced.
 #include <optional>
 #include <span>
 #include <string>
