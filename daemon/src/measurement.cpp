@@ -10,19 +10,6 @@ constexpr double kRoiShrink = 0.9;              // pixels within 0.9 r of the ce
 constexpr double kSaturatedShare = 0.005;       // more saturated ROI pixels than this: shorter exposure
 constexpr double kTargetFraction = 0.6;         // aim for the 99th percentile here when lengthening
 
-int channel_of(const CameraConfig& c, int sx, int sy) {
-  if (c.sensor == SensorKind::mono) return -1;
-  sx &= 1;
-  sy &= 1;
-  return sx == 0 && sy == 0 ? 0 : (sx == 1 && sy == 1 ? 2 : 1);
-}
-
-hw::PixelFormat format_of(const CameraConfig& c) {
-  const bool bayer = c.sensor == SensorKind::bayer_rggb;
-  return c.bits == 12 ? (bayer ? hw::PixelFormat::bayer_rg12 : hw::PixelFormat::mono12)
-                      : (bayer ? hw::PixelFormat::bayer_rg16 : hw::PixelFormat::mono16);
-}
-
 }  // namespace
 
 Measurer::Measurer(const GantryConfig& g, const Kinematics& k, hw::Camera& camera, hw::Clock& clock)
@@ -30,7 +17,7 @@ Measurer::Measurer(const GantryConfig& g, const Kinematics& k, hw::Camera& camer
 
 hw::Status Measurer::configure() {
   if (auto s = camera_.connect(); !s) return s;
-  if (auto s = camera_.set_pixel_format(format_of(g_.camera)); !s) return s;
+  if (auto s = camera_.set_pixel_format(hw::pixel_format_of(g_.camera)); !s) return s;
   if (auto s = camera_.set_gain_db(g_.measurement.gain_db); !s) return s;
   region_ = {};
   return {};
@@ -113,7 +100,7 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
       const auto p = sample_point(cam, pose, r.x + x + 0.5, r.y + y + 0.5);
       if (!p || p->head<2>().squaredNorm() > r2) continue;
       roi.push_back({static_cast<std::size_t>(y) * r.width + x,
-                     static_cast<std::size_t>(r.y + y) * cam.width_px + r.x + x, channel_of(cam, r.x + x, r.y + y)});
+                     static_cast<std::size_t>(r.y + y) * cam.width_px + r.x + x, cam.sensor == SensorKind::mono ? -1 : hw::bayer_channel(r.x + x, r.y + y)});
     }
   if (roi.empty()) return hw::Fault{hw::FaultKind::failed, "measurement", "the region of interest images on no pixel"};
 

@@ -15,8 +15,6 @@ std::vector<hw::Axis*> raw(const std::vector<std::unique_ptr<hw::Axis>>& v) {
   return r;
 }
 
-double zenith(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.normalized().z(), -1.0, 1.0)); }
-
 }  // namespace
 
 brdf::HalfDiff measured_direction(const Kinematics& k, const AxisValues& axes) {
@@ -115,7 +113,7 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   if (!sig) return sig.status();
   r.exposure_s += sig->exposure_time_s;
   const ArmDirections reached = k_.forward(back.value());
-  Calibration c = calibrate(sig.value(), g_.tile, zenith(reached.light), zenith(reached.camera));
+  Calibration c = calibrate(sig.value(), g_.tile, zenith_rad(reached.light), zenith_rad(reached.camera));
   c.time_s = clock.now_s();
   c.light_on_since_s = on_since;
   calibration_ = c;
@@ -165,7 +163,7 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
     smp.read_back = back.value();
     smp.swapped = p.pose.swapped;
     smp.signal = sig.value();
-    smp.value = to_reflectance(smp.signal, *calibration_, zenith(reached.light));
+    smp.value = to_reflectance(smp.signal, *calibration_, zenith_rad(reached.light));
     r.samples.push_back(smp);
     if (on_sample) on_sample(r.samples.back());
   }

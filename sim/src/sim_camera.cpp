@@ -29,9 +29,7 @@ SimCamera::SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config
   sensor_.readout_s = b.at_least("readout_s", b.number("readout_s", 0.02), 0);
   exposure_us_ = config.exposure_min_us;
   region_ = {0, 0, config.width_px, config.height_px};
-  const bool bayer = config.sensor == SensorKind::bayer_rggb;
-  format_ = config.bits == 12 ? (bayer ? hw::PixelFormat::bayer_rg12 : hw::PixelFormat::mono12)
-                              : (bayer ? hw::PixelFormat::bayer_rg16 : hw::PixelFormat::mono16);
+  format_ = hw::pixel_format_of(config);
 }
 
 hw::Status SimCamera::check_link() const {
@@ -121,8 +119,7 @@ hw::Frame SimCamera::expose() {
       if (rad.empty()) {
         L = 0;
       } else if (bayer) {
-        const int sx = (region_.x + x) & 1, sy = (region_.y + y) & 1;
-        L = rad[i][sx == 0 && sy == 0 ? 0 : (sx == 1 && sy == 1 ? 2 : 1)];
+        L = rad[i][hw::bayer_channel(region_.x + x, region_.y + y)];
       } else {
         L = kMonoWeight[0] * rad[i][0] + kMonoWeight[1] * rad[i][1] + kMonoWeight[2] * rad[i][2];
       }

@@ -129,7 +129,7 @@ const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
             const Eigen::Vector3d wo = (a - *p).normalized();
             if (wo.z() <= 0) continue;
             if (!material) {
-              const double zo = std::acos(std::clamp(wo.z(), -1.0, 1.0));
+              const double zo = zenith_rad(wo);
               for (int c = 0; c < 3; ++c) L[c] += tc.brdf(c, zo) * e;
             } else {
               const brdf::Rgb f = material->eval(brdf::from_light_view(wi, wo).hd);

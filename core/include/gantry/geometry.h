@@ -55,5 +55,9 @@ std::vector<std::string> geometry_names();
 Eigen::Vector3d direction_from_angles(double zenith_rad, double azimuth_rad);
 Eigen::Vector3d rotate_about_normal(const Eigen::Vector3d& v, double angle_rad);
 double wrap_pi(double angle_rad);  // into (-pi, pi]
+// Angle of a direction (any length) from the normal.
+double zenith_rad(const Eigen::Vector3d& v);
+// Angle between the light and camera directions (unit vectors): 2 theta_d.
+double separation_rad(const ArmDirections& a);
 
 }  // namespace gantry

@@ -19,8 +19,6 @@ std::string deg(double rad) {
   return b;
 }
 
-double zenith_of(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.normalized().z(), -1.0, 1.0)); }
-
 // The lit cone (apex at the source, axis towards the sample centre, half-angle beta) holds the ROI.
 bool light_covers_roi(const GantryConfig& g, double zenith_rad) {
   const Eigen::Vector3d dir = direction_from_angles(zenith_rad, 0);
@@ -73,12 +71,12 @@ double Constraints::angular_resolution_rad(const GantryConfig& g) {
 }
 
 Check Constraints::check_directions(const ArmDirections& a) const {
-  const double zl = zenith_of(a.light), zc = zenith_of(a.camera);
+  const double zl = zenith_rad(a.light), zc = zenith_rad(a.camera);
   if (zl > light_limit_rad_ + 1e-12)
     return {false, "light zenith " + deg(zl) + " beyond the limit " + deg(light_limit_rad_)};
   if (zc > camera_limit_rad_ + 1e-12)
     return {false, "camera zenith " + deg(zc) + " beyond the limit " + deg(camera_limit_rad_)};
-  const double sep = std::acos(std::clamp(a.light.dot(a.camera), -1.0, 1.0));
+  const double sep = separation_rad(a);
   if (sep < k_->config().constraints.min_separation_rad - 1e-12)
     return {false, "light-camera separation " + deg(sep) + " below the minimum " +
                        deg(k_->config().constraints.min_separation_rad)};
@@ -95,7 +93,7 @@ Check Constraints::check_resolution(const brdf::HalfDiff& d) const {
 Check Constraints::check_zones(const ArmDirections& a, double margin) const {
   for (const auto& z : k_->config().constraints.forbidden) {
     const Eigen::Vector3d& v = z.arm == "light" ? a.light : a.camera;
-    const double zen = zenith_of(v);
+    const double zen = zenith_rad(v);
     if (zen < z.zenith_min_rad - margin || zen > z.zenith_max_rad + margin) continue;
     double az = std::atan2(v.y(), v.x());
     const double lo = z.azimuth_min_rad - margin;
@@ -136,7 +134,7 @@ Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int 
       p[i] = from[i] + std::copysign(trapezoid_position(std::abs(d), cfg.axes[i].max_velocity, cfg.axes[i].acceleration, t), d);
     }
     const ArmDirections a = k_->forward(p);
-    const double sep = std::acos(std::clamp(a.light.dot(a.camera), -1.0, 1.0));
+    const double sep = separation_rad(a);
     char at[48];
     std::snprintf(at, sizeof at, " at %.0f %% of the move", 100.0 * k / samples);
     if (sep < min_sep - 1e-12)

@@ -1,5 +1,6 @@
 #include "gantry/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -20,6 +21,10 @@ Eigen::Vector3d rotate_about_normal(const Eigen::Vector3d& v, double angle_rad) 
   const double c = std::cos(angle_rad), s = std::sin(angle_rad);
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
+
+double zenith_rad(const Eigen::Vector3d& v) { return std::acos(std::clamp(v.normalized().z(), -1.0, 1.0)); }
+
+double separation_rad(const ArmDirections& a) { return std::acos(std::clamp(a.light.dot(a.camera), -1.0, 1.0)); }
 
 double wrap_pi(double a) {
   a = std::remainder(a, 2 * std::numbers::pi);  // [-pi, pi]

@@ -18,6 +18,12 @@ int pixel_format_bits(PixelFormat f) {
 
 bool pixel_format_is_bayer(PixelFormat f) { return f == PixelFormat::bayer_rg12 || f == PixelFormat::bayer_rg16; }
 
+PixelFormat pixel_format_of(const CameraConfig& c) {
+  const bool bayer = c.sensor == SensorKind::bayer_rggb;
+  return c.bits == 12 ? (bayer ? PixelFormat::bayer_rg12 : PixelFormat::mono12)
+                      : (bayer ? PixelFormat::bayer_rg16 : PixelFormat::mono16);
+}
+
 // FNV-1a over the 16-bit values.
 std::uint32_t frame_checksum(const std::vector<std::uint16_t>& pixels) {
   std::uint32_t h = 2166136261u;

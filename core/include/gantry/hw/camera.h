@@ -14,6 +14,13 @@ enum class PixelFormat { mono12, mono16, bayer_rg12, bayer_rg16 };
 const char* pixel_format_name(PixelFormat f);
 int pixel_format_bits(PixelFormat f);
 bool pixel_format_is_bayer(PixelFormat f);
+// The format a configured sensor delivers (mono or RGGB, 12 or 16 bits).
+PixelFormat pixel_format_of(const CameraConfig& c);
+// Colour channel (0 R, 1 G, 2 B) of sensor pixel (x, y) under an RGGB pattern starting at (0, 0).
+inline int bayer_channel(int x, int y) {
+  const int sx = x & 1, sy = y & 1;
+  return sx == 0 && sy == 0 ? 0 : (sx == 1 && sy == 1 ? 2 : 1);
+}
 
 struct Frame {
   std::uint64_t id = 0;          // block id; a gap means dropped frames
