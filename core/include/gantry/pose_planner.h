@@ -77,6 +77,7 @@ class PosePlanner {
   bool for_each_pose(const ArmDirections& a, bool swapped, bool allow_rotation, Visit&& visit) const;
   const Constraints* c_;
   PlanOptions o_;
+  AxisValues base_;  // home, tile slid out: the axes a candidate does not set
 };
 
 // Total time of visiting layers of candidates in the given order from `start` back to `start`, with

@@ -26,7 +26,6 @@ class MoveTable {
       for (const auto& c : layers[a]) from_start_[a].push_back(move_time_s(g, start, c.axes));
     to_start_ = from_start_;
   }
-  const std::vector<double>& start(std::size_t a) const { return from_start_[a]; }
   static constexpr double kNever = std::numeric_limits<double>::infinity();
   std::vector<double>& between(std::size_t a, std::size_t b) {
     auto& m = cache_[a * n_ + b];
@@ -175,7 +174,10 @@ void improve(std::vector<int>& order, Cost&& cost, int max_passes) {
 
 }  // namespace
 
-PosePlanner::PosePlanner(const Constraints& c, const PlanOptions& o) : c_(&c), o_(o) {}
+PosePlanner::PosePlanner(const Constraints& c, const PlanOptions& o) : c_(&c), o_(o), base_(c.kinematics().home()) {
+  const GantryConfig& g = c.kinematics().config();
+  base_[g.axis_index(g.tile.axis)] = g.tile.out_position;
+}
 
 template <class Visit>
 bool PosePlanner::for_each_pose(const ArmDirections& a0, bool swapped, bool allow_rotation, Visit&& visit) const {
@@ -185,8 +187,6 @@ bool PosePlanner::for_each_pose(const ArmDirections& a0, bool swapped, bool allo
   if (!c_->check_directions(a)) return false;
   const std::vector<double> psis =
       allow_rotation ? k.geometry().isotropic_rotations_rad(a, o_.rotation_samples) : std::vector<double>{0.0};
-  AxisValues base = k.home();
-  base[g.axis_index(g.tile.axis)] = g.tile.out_position;
   const auto roles = k.geometry().roles();
   const auto& joint_axes = k.joint_axes();
   for (const double psi : psis) {
@@ -206,7 +206,7 @@ bool PosePlanner::for_each_pose(const ArmDirections& a0, bool swapped, bool allo
       if (empty) continue;
       std::vector<std::size_t> idx(roles.size(), 0);
       while (true) {
-        AxisValues axes = base;
+        AxisValues axes = base_;
         for (std::size_t j = 0; j < roles.size(); ++j) axes[joint_axes[j]] = values[j][idx[j]];
         if (c_->check_axes(axes)) {
           if (visit(PoseCandidate{axes, r, swapped, psi})) return true;
@@ -319,7 +319,6 @@ Plan PosePlanner::plan(std::span<const brdf::HalfDiff> directions, const AxisVal
   if (!std::isfinite(tour)) {
     // No choice of poses in this order keeps every path clear: report the directions instead.
     for (int i : input_index) plan.unreachable.push_back({i, directions[i], "no collision-free path between the poses"});
-    plan.poses.clear();
     return plan;
   }
   plan.planned_time_s = tour + exposure;
