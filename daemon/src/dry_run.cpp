@@ -1,7 +1,6 @@
 #include "gantryd/dry_run.h"
 
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
 
 #include <spdlog/spdlog.h>
@@ -11,6 +10,7 @@
 #include "brdf/merl_binary.h"
 #include "brdf/render.h"
 #include "direction_source.h"
+#include "dirs_file.h"
 #include "gantry/reachability.h"
 #include "gantryd/backends.h"
 #include "gantryd/gantry_model.h"
@@ -23,17 +23,6 @@ namespace gantry::daemon {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-void write_atomic(const std::filesystem::path& p, const nlohmann::json& j) {
-  const auto tmp = p.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error(tmp + ": cannot write");
-    f << j.dump(2) << '\n';
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, p);
-}
 
 nlohmann::json samples_json(const std::vector<ScanSample>& s) {
   nlohmann::json a = nlohmann::json::array();
@@ -96,14 +85,14 @@ DryRunResult dry_run(const DryRunOptions& o) {
   std::vector<brdf::HalfDiff> dirs;
   for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
   const Plan plan = planner.plan(dirs, kin.home());
-  write_atomic(o.out / "plan.json", plan_json(cfg, plan, model, dirs, mask));
+  brdf::cli::write_json(o.out / "plan.json", plan_json(cfg, plan, model, dirs, mask));
 
   spdlog::info("scanning {} poses", plan.poses.size());
   Scanner scanner(planner, dev);
   std::vector<ScanSample> journal;
   const ScanResult scan = scanner.run(plan, [&](const ScanSample& s) {
     journal.push_back(s);
-    write_atomic(o.out / "samples.json", samples_json(journal));
+    brdf::cli::write_json(o.out / "samples.json", samples_json(journal));
   });
 
   DryRunResult res;
@@ -148,7 +137,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
   if (scan.error || scan.samples.empty()) {
     rep["status"] = "failed";
     rep["error"] = scan.error.value_or("no sample measured");
-    write_atomic(o.out / "report.json", rep);
+    brdf::cli::write_json(o.out / "report.json", rep);
     return res;
   }
 
@@ -183,7 +172,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
     rep["renderings"] = {"truth.png", "reconstruction.png", "comparison.png"};
   }
   rep["status"] = "complete";
-  write_atomic(o.out / "report.json", rep);
+  brdf::cli::write_json(o.out / "report.json", rep);
   res.complete = true;
   return res;
 }

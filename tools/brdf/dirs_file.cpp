@@ -114,10 +114,14 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
 }
 
 void write_json(const std::filesystem::path& path, const Json& j) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot create");
-  out << j.dump(1) << "\n";
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot create");
+    out << j.dump(1) << "\n";
+    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace brdf::cli

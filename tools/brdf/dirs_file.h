@@ -29,6 +29,7 @@ nlohmann::json dirs_json(const Model& model, const DirectionSet& set, const nloh
 
 std::vector<Sample> read_samples(const std::filesystem::path& path);
 
+// Writes through PATH.tmp and a rename, so a reader (or a crash) never sees half a file.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
 }  // namespace brdf::cli
