@@ -49,6 +49,12 @@ hw::Status MotionController::home(MotionReport* report) {
   return home_axes(need);
 }
 
+std::size_t MotionController::index_of(const std::string& device) const {
+  std::size_t i = 0;
+  while (i < axes_.size() && axes_[i]->config().name != device) ++i;
+  return i;
+}
+
 hw::Result<AxisValues> MotionController::positions() {
   AxisValues v;
   for (auto* a : axes_) {
@@ -97,11 +103,9 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
     return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + c.reason};
   hw::Result<AxisValues> pos = positions();
   for (int i = 0; !pos && i < 3; ++i) {
-    hw::Axis* failing = nullptr;
-    for (auto* a : axes_)
-      if (a->config().name == pos.fault().device) failing = a;
-    if (!failing) return pos.fault();
-    if (auto s = recover(*failing, pos.fault(), report); !s) return s;
+    const std::size_t failing = index_of(pos.fault().device);
+    if (failing == axes_.size()) return pos.fault();
+    if (auto s = recover(*axes_[failing], pos.fault(), report); !s) return s;
     pos = positions();
   }
   if (!pos) return pos.fault();
@@ -139,8 +143,7 @@ hw::Status MotionController::move_direct(const AxisValues& target, MotionReport*
   while (true) {
     auto pos = positions();
     if (!pos) {
-      std::size_t i = 0;
-      while (i < axes_.size() && axes_[i]->config().name != pos.fault().device) ++i;
+      const std::size_t i = index_of(pos.fault().device);
       if (i == axes_.size()) return pos.fault();
       if (auto s = handle(i, pos.fault()); !s) return s;
       continue;

@@ -48,6 +48,18 @@ AxisConfig parse_axis(const ConfigNode& n) {
   return a;
 }
 
+// The axis a string member names, which must exist and be of `kind`.
+const AxisConfig& named_axis(const ConfigNode& n, const std::string& key, const std::vector<AxisConfig>& axes,
+                             AxisKind kind) {
+  const std::string name = n.string(key);
+  for (const auto& a : axes) {
+    if (a.name != name) continue;
+    if (a.kind != kind) n.fail(key, kind == AxisKind::rotary ? "must name a rotary axis" : "must name a linear axis");
+    return a;
+  }
+  n.fail(key, "names no axis in /axes");
+}
+
 GeometryConfig parse_geometry(const ConfigNode& n, const std::vector<AxisConfig>& axes) {
   n.only_keys({"type", "axes"});
   GeometryConfig g;
@@ -62,12 +74,7 @@ GeometryConfig parse_geometry(const ConfigNode& n, const std::vector<AxisConfig>
   for (const auto& r : geometry->roles()) roles.emplace_back(r.name);
   ax.only_keys(roles);
   for (const auto& r : geometry->roles()) {
-    const std::string axis = ax.string(r.name);
-    const AxisConfig* found = nullptr;
-    for (const auto& a : axes)
-      if (a.name == axis) found = &a;
-    if (!found) ax.fail(r.name, "names no axis in /axes");
-    if (found->kind != AxisKind::rotary) ax.fail(r.name, "must name a rotary axis");
+    const std::string axis = named_axis(ax, r.name, axes, AxisKind::rotary).name;
     for (const auto& [role, other] : g.axes)
       if (other == axis) ax.fail(r.name, "axis already drives role " + role);
     g.axes[r.name] = axis;
@@ -187,12 +194,8 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
       t.factor.push_back(f[i]);
     }
   }
-  t.axis = n.string("axis");
-  const AxisConfig* found = nullptr;
-  for (const auto& a : axes)
-    if (a.name == t.axis) found = &a;
-  if (!found) n.fail("axis", "names no axis in /axes");
-  if (found->kind != AxisKind::linear) n.fail("axis", "must name a linear axis");
+  const AxisConfig* found = &named_axis(n, "axis", axes, AxisKind::linear);
+  t.axis = found->name;
   t.in_position = n.number("in_position");
   t.out_position = n.number("out_position");
   for (const char* key : {"in_position", "out_position"}) {

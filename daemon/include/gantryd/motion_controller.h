@@ -40,6 +40,7 @@ class MotionController {
   // The move itself, with fault recovery (paths of retries after a re-homing are not checked again).
   hw::Status move_direct(const AxisValues& target, MotionReport* report);
   hw::Status home_axes(const std::vector<hw::Axis*>& axes);
+  std::size_t index_of(const std::string& device) const;  // axes_.size() if no axis has that name
   const Constraints* c_;
   std::vector<hw::Axis*> axes_;
   hw::Clock* clock_;
