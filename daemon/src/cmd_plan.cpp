@@ -3,11 +3,8 @@
 #include <numbers>
 
 #include "brdf/error.h"
-#include "brdf/merl_grid.h"
 #include "commands.h"
-#include "direction_source.h"
 #include "dirs_file.h"
-#include "gantry/reachability.h"
 #include "gantryd/dry_run.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
@@ -32,7 +29,6 @@ Action add_plan(CLI::App& app) {
   return [a] {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
-    const PosePlanner& planner = *g.planner;
     const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);
@@ -40,23 +36,13 @@ Action add_plan(CLI::App& app) {
     if (n == 0) n = brdf::cli::file_direction_count(a->set);
     if (n == 0) n = 20;
     if (n < 1 || n > 200) throw brdf::InputError("-n " + std::to_string(n) + " outside [1, 200]");
-    std::vector<std::uint8_t> mask;
     brdf::cli::DirectionRequest req;
     req.set = a->set;
     req.seed = a->seed;
     req.restarts = a->restarts;
-    if (a->set == "optimized") {
-      mask = reachable_mask(planner);
-      req.mask = &mask;
-    }
-    const auto draw = brdf::cli::resolve_directions(model, req, n).front();
-    std::vector<brdf::HalfDiff> dirs;
-    for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
-    const Plan plan = planner.plan(dirs, g.kinematics->home());
-    if (!plan.unreachable.empty() && mask.empty()) mask = reachable_mask(planner);
-    nlohmann::json j = plan_json(cfg, plan, model, dirs, mask);
-    j["directions"] = {{"set", a->set}, {"n", n}, {"condition_number", draw.condition_number}};
-    brdf::cli::write_json(a->json, j);
+    const ScanPlan s = plan_scan(g, model, req, n);
+    const Plan& plan = s.plan;
+    brdf::cli::write_json(a->json, s.json);
     std::printf("%s: %zu poses, %zu unreachable; planned %.1f s, table order %.1f s (%.0f %% faster)\n",
                 cfg.name.c_str(), plan.poses.size(), plan.unreachable.size(), plan.planned_time_s,
                 plan.table_order_time_s,

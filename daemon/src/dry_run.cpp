@@ -11,7 +11,6 @@
 #include "brdf/render.h"
 #include "direction_source.h"
 #include "dirs_file.h"
-#include "gantry/reachability.h"
 #include "gantryd/backends.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
@@ -54,7 +53,6 @@ DryRunResult dry_run(const DryRunOptions& o) {
   if (o.sim_seed) loaded.raw["simulation"]["seed"] = *o.sim_seed;
   const GantryModel g(std::move(loaded));
   const GantryConfig& cfg = g.config;
-  const Kinematics& kin = *g.kinematics;
   const PosePlanner& planner = *g.planner;
   if (!std::filesystem::exists(o.model))
     throw brdf::InputError("--model " + o.model.string() + ": no such file (the build trains build/default.model)");
@@ -73,19 +71,15 @@ DryRunResult dry_run(const DryRunOptions& o) {
 
   std::filesystem::create_directories(o.out);
   // Directions: the optimiser sees only the cells this gantry reaches.
-  spdlog::info("reachable cells of {}", cfg.name);
-  const std::vector<std::uint8_t> mask = reachable_mask(planner);
+  spdlog::info("directions: {} n = {} on {}", o.directions, o.samples, cfg.name);
   brdf::cli::DirectionRequest req;
   req.set = o.directions;
   req.seed = o.seed;
   req.restarts = o.restarts;
-  req.mask = &mask;
-  spdlog::info("directions: {} n = {}", o.directions, o.samples);
-  const auto draw = brdf::cli::resolve_directions(model, req, o.samples).front();
-  std::vector<brdf::HalfDiff> dirs;
-  for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
-  const Plan plan = planner.plan(dirs, kin.home());
-  brdf::cli::write_json(o.out / "plan.json", plan_json(cfg, plan, model, dirs, mask));
+  const ScanPlan sp = plan_scan(g, model, req, o.samples);
+  const Plan& plan = sp.plan;
+  const auto& draw = sp.draw;
+  brdf::cli::write_json(o.out / "plan.json", sp.json);
 
   spdlog::info("scanning {} poses", plan.poses.size());
   Scanner scanner(planner, dev);
@@ -101,8 +95,8 @@ DryRunResult dry_run(const DryRunOptions& o) {
   rep["model"] = {{"file", o.model.string()}, {"checksum", model.checksum_hex()}, {"components", model.components()}};
   rep["material"] = {{"spec", spec}, {"name", truth->name()}};
   rep["seeds"] = {{"directions", o.seed}, {"simulation", dev.sim_world->settings().seed}};
-  rep["directions"] = {{"set", o.directions}, {"n", o.samples}, {"condition_number", draw.condition_number},
-                       {"reachable_cells", std::count(mask.begin(), mask.end(), 1)}};
+  rep["directions"] = {{"set", o.directions}, {"n", o.samples}, {"condition_number", draw.condition_number}};
+  if (!sp.mask.empty()) rep["directions"]["reachable_cells"] = std::count(sp.mask.begin(), sp.mask.end(), 1);
   rep["plan"] = {{"planned_time_s", plan.planned_time_s}, {"table_order_time_s", plan.table_order_time_s},
                  {"unreachable", plan.unreachable.size()}};
   nlohmann::json samples = nlohmann::json::array();

@@ -75,4 +75,19 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
           {"model_checksum", model.checksum_hex()}};
 }
 
+ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::cli::DirectionRequest req, int n) {
+  ScanPlan s;
+  if (req.set == "optimized") {
+    s.mask = reachable_mask(*g.planner);
+    req.mask = &s.mask;
+  }
+  s.draw = brdf::cli::resolve_directions(model, req, n).front();
+  for (const auto& c : s.draw.cells) s.directions.push_back(brdf::merl::cell_angles(c));
+  s.plan = g.planner->plan(s.directions, g.kinematics->home());
+  if (!s.plan.unreachable.empty() && s.mask.empty()) s.mask = reachable_mask(*g.planner);
+  s.json = plan_json(g.config, s.plan, model, s.directions, s.mask);
+  s.json["directions"] = {{"set", req.set}, {"n", n}, {"condition_number", s.draw.condition_number}};
+  return s;
+}
+
 }  // namespace gantry::daemon
