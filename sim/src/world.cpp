@@ -72,8 +72,8 @@ AxisValues SimWorld::true_positions() const {
   return v;
 }
 
-bool SimWorld::tile_in_view() const {
-  const double p = true_positions()[config_.axis_index(config_.tile.axis)];
+bool SimWorld::tile_in_view(const AxisValues& pose) const {
+  const double p = pose[config_.axis_index(config_.tile.axis)];
   return std::abs(p - config_.tile.in_position) < std::abs(p - config_.tile.out_position);
 }
 
@@ -99,7 +99,7 @@ std::vector<Eigen::Vector3d> disc_points(const Eigen::Vector3d& c, const Eigen::
 const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
   std::lock_guard lock(cache_mutex_);
   const AxisValues pose = true_positions();
-  const bool tile = tile_in_view();
+  const bool tile = tile_in_view(pose);
   const brdf::Material* material = tile ? nullptr : truth_.get();
   if (!cache_.empty() && pose == cache_pose_ && r == cache_region_ && material == cache_material_) return cache_;
   const ArmDirections arms = physics_.forward(pose);

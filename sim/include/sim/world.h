@@ -72,7 +72,8 @@ class SimWorld {
 
   // True axis positions (not the encoder read-back), in /axes order.
   AxisValues true_positions() const;
-  bool tile_in_view() const;
+  // Whether the tile slide covers the sample at these (true) positions.
+  bool tile_in_view(const AxisValues& pose) const;
   // Radiance per unit light output at each pixel of region r, RGB, for the current true pose.
   // Cached: the same pose and region give the stored image.
   const std::vector<std::array<float, 3>>& radiance(const Region& r);
