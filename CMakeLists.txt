@@ -41,6 +41,7 @@ set(GANTRY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "The 
 # The built-in default model: trained by the build on the project's own analytic database.
 set(GANTRY_DEFAULT_MODEL "${CMAKE_BINARY_DIR}/default.model")
 
+add_subdirectory(hw)
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(tools)

@@ -32,8 +32,8 @@ add_library(brdf_core STATIC
 target_include_directories(brdf_core PUBLIC include)
 target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 
-# Gantry kinematics, constraints, motion and scan planning, and the hardware interfaces (headers only,
-# no vendor code): pure maths and config, on top of the reflectance core.
+# Gantry kinematics, constraints, motion and scan planning: pure maths and config, on top of the
+# reflectance core and the hardware interfaces' plain types (hw/).
 add_library(gantry_core STATIC
   src/gantry/config_reader.cpp
   src/gantry/config.cpp
@@ -48,7 +48,6 @@ add_library(gantry_core STATIC
   src/gantry/motion.cpp
   src/gantry/pose_planner.cpp
   src/gantry/reachability.cpp
-  src/gantry/hw_common.cpp
 )
 target_include_directories(gantry_core PUBLIC include PRIVATE src/gantry)
-target_link_libraries(gantry_core PUBLIC brdf_core nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(gantry_core PUBLIC brdf_core gantry_hw nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX)

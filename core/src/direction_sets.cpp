@@ -4,14 +4,15 @@
 #include <cmath>
 #include <numbers>
 
+#include "brdf/units.h"
+
 namespace brdf {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<HalfDiff> from_degrees(std::initializer_list<std::array<double, 3>> v) {
   std::vector<HalfDiff> out;
-  for (const auto& d : v) out.push_back({d[0] * kDeg, d[1] * kDeg, d[2] * kDeg});
+  for (const auto& d : v) out.push_back({d[0] * brdf::kRadPerDeg, d[1] * brdf::kRadPerDeg, d[2] * brdf::kRadPerDeg});
   return out;
 }
 
@@ -36,19 +37,19 @@ std::vector<HalfDiff> table1_directions(int n) {
 
 std::vector<double> table2_theta_d_rad(int n) {
   switch (n) {
-    case 1: return {5 * kDeg};
-    case 2: return {4 * kDeg, 70 * kDeg};
-    case 5: return {4 * kDeg, 10 * kDeg, 31 * kDeg, 68 * kDeg, 75 * kDeg};
+    case 1: return {5 * brdf::kRadPerDeg};
+    case 2: return {4 * brdf::kRadPerDeg, 70 * brdf::kRadPerDeg};
+    case 5: return {4 * brdf::kRadPerDeg, 10 * brdf::kRadPerDeg, 31 * brdf::kRadPerDeg, 68 * brdf::kRadPerDeg, 75 * brdf::kRadPerDeg};
     default: return {};
   }
 }
 
 std::vector<HalfDiff> industry_directions() {
-  const Eigen::Vector3d light(std::sin(45 * kDeg), 0.0, std::cos(45 * kDeg));
+  const Eigen::Vector3d light(std::sin(45 * brdf::kRadPerDeg), 0.0, std::cos(45 * brdf::kRadPerDeg));
   std::vector<HalfDiff> out;
   for (double aspecular : {15.0, 25.0, 45.0, 75.0, 110.0}) {
     // The mirror direction is at -45 deg; rotating it by the aspecular angle towards the light.
-    const double t = (-45.0 + aspecular) * kDeg;
+    const double t = (-45.0 + aspecular) * brdf::kRadPerDeg;
     const Eigen::Vector3d view(std::sin(t), 0.0, std::cos(t));
     out.push_back(from_light_view(light, view).hd);
   }

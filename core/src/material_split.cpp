@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <numbers>
 
+#include "brdf/units.h"
+
 namespace brdf {
 
 SoftSpecularRule SoftSpecularRule::paper_default() {
-  constexpr double deg = std::numbers::pi / 180.0;
+  constexpr double deg = kRadPerDeg;
   SoftSpecularRule r;
   r.in_peak = {0.0, 20.0 * deg, 90.0 * deg};
   r.out_of_peak = {45.0 * deg, 20.0 * deg, 90.0 * deg};

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "brdf/units.h"
+
 namespace brdf::merl {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 constexpr double kFloorGuard = 1e-9;  // reference-facts.md: robust floor lookups
 
@@ -40,8 +41,8 @@ double theta_h_bin_start_rad(int i) {
   const double t = static_cast<double>(i) / kThetaHBins;
   return t * t * kHalfPi;
 }
-double theta_d_bin_start_rad(int j) { return j * kDeg; }
-double phi_d_bin_start_rad(int k) { return k * kDeg; }
+double theta_d_bin_start_rad(int j) { return j * brdf::kRadPerDeg; }
+double phi_d_bin_start_rad(int k) { return k * brdf::kRadPerDeg; }
 
 HalfDiff cell_angles(const Cell& c) {
   return {theta_h_bin_start_rad(c.theta_h), theta_d_bin_start_rad(c.theta_d), phi_d_bin_start_rad(c.phi_d)};
@@ -50,7 +51,7 @@ HalfDiff cell_angles(const Cell& c) {
 std::array<double, 3> grid_coordinates(const HalfDiff& hd) {
   const double th = std::clamp(hd.theta_h_rad, 0.0, kHalfPi);
   const double td = std::clamp(hd.theta_d_rad, 0.0, kHalfPi);
-  return {std::sqrt(th / kHalfPi) * kThetaHBins, td / kDeg, fold_phi_d(hd.phi_d_rad) / kDeg};
+  return {std::sqrt(th / kHalfPi) * kThetaHBins, td * brdf::kDegPerRad, fold_phi_d(hd.phi_d_rad) * brdf::kDegPerRad};
 }
 
 Cell lookup(const HalfDiff& hd) {

@@ -15,6 +15,7 @@
 #include "brdf/checksum.h"
 #include "brdf/error.h"
 #include "brdf/merl_grid.h"
+#include "brdf/units.h"
 
 namespace brdf {
 namespace {
@@ -54,16 +55,16 @@ std::uint64_t align_up(std::uint64_t v) { return (v + kAlign - 1) / kAlign * kAl
 
 Json rule_to_json(const SoftSpecularRule& r) {
   auto dir = [](const HalfDiff& h) {
-    return Json{{"theta_h_deg", h.theta_h_rad * 180.0 / std::numbers::pi}, {"theta_d_deg", h.theta_d_rad * 180.0 / std::numbers::pi},
-                {"phi_d_deg", h.phi_d_rad * 180.0 / std::numbers::pi}};
+    return Json{{"theta_h_deg", rad_to_deg(h.theta_h_rad)}, {"theta_d_deg", rad_to_deg(h.theta_d_rad)},
+                {"phi_d_deg", rad_to_deg(h.phi_d_rad)}};
   };
   return Json{{"in_peak", dir(r.in_peak)}, {"out_of_peak", dir(r.out_of_peak)}, {"threshold", r.threshold}};
 }
 
 SoftSpecularRule rule_from_json(const Json& j) {
   auto dir = [](const Json& d) {
-    return HalfDiff{d.at("theta_h_deg").get<double>() * std::numbers::pi / 180.0, d.at("theta_d_deg").get<double>() * std::numbers::pi / 180.0,
-                    d.at("phi_d_deg").get<double>() * std::numbers::pi / 180.0};
+    return HalfDiff{deg_to_rad(d.at("theta_h_deg").get<double>()), deg_to_rad(d.at("theta_d_deg").get<double>()),
+                    deg_to_rad(d.at("phi_d_deg").get<double>())};
   };
   SoftSpecularRule r;
   r.in_peak = dir(j.at("in_peak"));

@@ -9,6 +9,7 @@
 
 #include "brdf/error.h"
 #include "brdf/mapping.h"
+#include "brdf/units.h"
 
 namespace brdf {
 namespace {
@@ -164,7 +165,7 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
   Eigen::MatrixXd weights(static_cast<Eigen::Index>(samples.size()), 3);
   bool any_sigma = false, all_sigma = true;
   const double eps = model.mapping().eps;
-  constexpr double deg = 180.0 / std::numbers::pi;
+  constexpr double deg = kDegPerRad;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     char where[160];

@@ -8,6 +8,7 @@
 #include "brdf/error.h"
 #include "brdf/mapping.h"
 #include "brdf/rng.h"
+#include "brdf/units.h"
 
 namespace brdf {
 namespace {
@@ -96,7 +97,7 @@ std::vector<StressCase> run_stress(const Model& model, int n, int observations, 
       {"a zero sample", "finite", rows, [](std::vector<Sample>& s, Rng&) { s[0].rgb = {0, 0, 0}; }, o},
       {"a NaN sample", "error", rows, [](std::vector<Sample>& s, Rng&) { s[1].rgb[0] = std::nan(""); }, o},
       {"a sample below the horizon", "error", rows,
-       [](std::vector<Sample>& s, Rng&) { s[0].direction = {80 * std::numbers::pi / 180, 80 * std::numbers::pi / 180, 0}; }, o},
+       [](std::vector<Sample>& s, Rng&) { s[0].direction = {deg_to_rad(80), deg_to_rad(80), 0}; }, o},
   };
   std::vector<StressCase> out;
   for (const Spec& sp : specs) {

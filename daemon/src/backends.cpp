@@ -2,9 +2,6 @@
 // Aravis camera, serial light controller) is added here and in drivers/; docs/adding-hardware.md.
 #include "gantryd/backends.h"
 
-#include <chrono>
-#include <thread>
-
 #include "sim/sim_axis.h"
 #include "sim/sim_camera.h"
 #include "sim/sim_light.h"
@@ -55,16 +52,6 @@ constexpr LightBackend kLightBackends[] = {
      }},
 };
 
-class SteadyClock final : public hw::Clock {
- public:
-  double now_s() const override {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  void wait_s(double d) override {
-    if (d > 0) std::this_thread::sleep_for(std::chrono::duration<double>(d));
-  }
-};
-
 template <class Table, class Cfg>
 auto find_backend(const Table& table, const GantryConfig& g, const Cfg& cfg) {
   for (const auto& e : table)
@@ -109,7 +96,7 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
   d.light = find_backend(kLightBackends, g, g.light)(ctx, g.light);
   d.sim_world = ctx.world;
   if (ctx.world) d.clock = std::shared_ptr<hw::Clock>(ctx.world, &ctx.world->clock());
-  else d.clock = std::make_shared<SteadyClock>();
+  else d.clock = std::make_shared<hw::SteadyClock>();
   return d;
 }
 

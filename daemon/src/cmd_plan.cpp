@@ -8,6 +8,7 @@
 #include "gantryd/dry_run.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
+#include "brdf/units.h"
 
 namespace gantry::daemon::cli {
 
@@ -48,8 +49,8 @@ Action add_plan(CLI::App& app) {
                 plan.table_order_time_s,
                 plan.table_order_time_s > 0 ? 100 * (1 - plan.planned_time_s / plan.table_order_time_s) : 0.0);
     for (const auto& u : plan.unreachable)
-      std::printf("  unreachable: direction %d (%.2f, %.2f, %.2f deg): %s\n", u.index, u.direction.theta_h_rad * 180 / std::numbers::pi,
-                  u.direction.theta_d_rad * 180 / std::numbers::pi, u.direction.phi_d_rad * 180 / std::numbers::pi, u.reason.c_str());
+      std::printf("  unreachable: direction %d (%.2f, %.2f, %.2f deg): %s\n", u.index, brdf::rad_to_deg(u.direction.theta_h_rad),
+                  brdf::rad_to_deg(u.direction.theta_d_rad), brdf::rad_to_deg(u.direction.phi_d_rad), u.reason.c_str());
     for (const auto& u : plan.unresolved)
       std::printf("  unresolved: direction %d: %s\n", u.index, u.reason.c_str());
     return 0;

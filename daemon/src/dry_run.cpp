@@ -17,18 +17,18 @@
 #include "gantryd/scanner.h"
 #include "gantryd/truth_material.h"
 #include "sim/world.h"
+#include "brdf/units.h"
 
 namespace gantry::daemon {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 nlohmann::json samples_json(const std::vector<ScanSample>& s) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& x : s)
-    a.push_back({{"theta_h_deg", x.measured.theta_h_rad * kDeg},
-                 {"theta_d_deg", x.measured.theta_d_rad * kDeg},
-                 {"phi_d_deg", x.measured.phi_d_rad * kDeg},
+    a.push_back({{"theta_h_deg", x.measured.theta_h_rad * brdf::kDegPerRad},
+                 {"theta_d_deg", x.measured.theta_d_rad * brdf::kDegPerRad},
+                 {"phi_d_deg", x.measured.phi_d_rad * brdf::kDegPerRad},
                  {"rgb", x.value.f},
                  {"sigma", x.value.sigma}});
   return {{"samples", a}};

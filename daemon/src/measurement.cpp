@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "brdf/units.h"
+
 namespace gantry::daemon {
 namespace {
 
@@ -17,7 +19,7 @@ Measurer::Measurer(const GantryConfig& g, const Kinematics& k, hw::Camera& camer
 
 hw::Status Measurer::configure() {
   if (auto s = camera_.connect(); !s) return s;
-  if (auto s = camera_.set_pixel_format(hw::pixel_format_of(g_.camera)); !s) return s;
+  if (auto s = camera_.set_pixel_format(pixel_format_of(g_.camera)); !s) return s;
   if (auto s = camera_.set_gain_db(g_.measurement.gain_db); !s) return s;
   region_ = {};
   return {};
@@ -30,7 +32,7 @@ hw::Result<hw::Frame> Measurer::capture(double exposure_us) {
     hw::Status s = camera_.set_exposure_us(exposure_us);
     if (s) s = camera_.trigger();
     if (s) {
-      auto f = camera_.grab(exposure_us * 1e-6 + 2.0);
+      auto f = camera_.grab(brdf::us_to_s(exposure_us) + 2.0);
       if (f) {
         const auto& fr = f.value();
         if (fr.region == region_ && fr.pixels.size() == static_cast<std::size_t>(region_.width) * region_.height &&
@@ -114,7 +116,7 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
     auto f = capture(t);
     if (!f) return f.fault();
     out.exposures_us.push_back(t);
-    out.exposure_time_s += t * 1e-6;
+    out.exposure_time_s += brdf::us_to_s(t);
     int saturated = 0;
     std::vector<double> level;
     level.reserve(roi.size());
@@ -187,8 +189,8 @@ Calibration calibrate(const ChannelSignal& tile, const TileConfig& t, double lig
     c.k[ch] = tile.mean[ch] / denom;
     c.k_sigma[ch] = tile.sigma[ch] / denom;
   }
-  c.light_zenith_deg = light_zenith_rad * 180 / std::numbers::pi;
-  c.camera_zenith_deg = view_zenith_rad * 180 / std::numbers::pi;
+  c.light_zenith_deg = brdf::rad_to_deg(light_zenith_rad);
+  c.camera_zenith_deg = brdf::rad_to_deg(view_zenith_rad);
   return c;
 }
 

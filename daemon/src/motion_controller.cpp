@@ -22,7 +22,7 @@ hw::Status MotionController::home_axes(const std::vector<hw::Axis*>& axes) {
   double longest = 0;
   for (auto* a : axes) {
     if (auto s = a->start_homing(); !s) return s;
-    const auto& cfg = a->config();
+    const auto& cfg = a->spec();
     // Worst case: from one end of the travel at half speed.
     longest = std::max(longest, trapezoid_time_s(cfg.max - cfg.min, cfg.max_velocity * 0.5, cfg.acceleration));
   }
@@ -42,7 +42,7 @@ hw::Status MotionController::home(MotionReport* report) {
     if (!st) return st.status();
     if (st->alarm) {
       if (auto s = a->reset_alarm(); !s) return s;
-      if (report) report->recovered.push_back(a->config().name + ": alarm reset before homing (" + st->alarm_text + ")");
+      if (report) report->recovered.push_back(a->spec().name + ": alarm reset before homing (" + st->alarm_text + ")");
     }
     if (!st->homed) need.push_back(a);
   }
@@ -51,7 +51,7 @@ hw::Status MotionController::home(MotionReport* report) {
 
 std::size_t MotionController::index_of(const std::string& device) const {
   std::size_t i = 0;
-  while (i < axes_.size() && axes_[i]->config().name != device) ++i;
+  while (i < axes_.size() && axes_[i]->spec().name != device) ++i;
   return i;
 }
 

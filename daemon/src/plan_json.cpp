@@ -6,10 +6,10 @@
 #include "brdf/directions.h"
 #include "brdf/merl_grid.h"
 #include "gantry/reachability.h"
+#include "brdf/units.h"
 
 namespace gantry::daemon {
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 double condition_of(const brdf::Model& model, const std::vector<brdf::HalfDiff>& dirs) {
   std::vector<std::int32_t> rows;
@@ -25,9 +25,9 @@ double condition_of(const brdf::Model& model, const std::vector<brdf::HalfDiff>&
 
 nlohmann::json direction_json(const brdf::HalfDiff& d) {
   const auto c = brdf::merl::lookup(d);
-  return {{"theta_h_deg", d.theta_h_rad * kDeg},
-          {"theta_d_deg", d.theta_d_rad * kDeg},
-          {"phi_d_deg", d.phi_d_rad * kDeg},
+  return {{"theta_h_deg", d.theta_h_rad * brdf::kDegPerRad},
+          {"theta_d_deg", d.theta_d_rad * brdf::kDegPerRad},
+          {"phi_d_deg", d.phi_d_rad * brdf::kDegPerRad},
           {"cell", {c.theta_h, c.theta_d, c.phi_d}}};
 }
 
@@ -45,7 +45,7 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
                      {"direction", direction_json(p.direction)},
                      {"axes", axes_json(g, p.pose.axes)},
                      {"swapped", p.pose.swapped},
-                     {"rotation_deg", p.pose.rotation_rad * kDeg},
+                     {"rotation_deg", p.pose.rotation_rad * brdf::kDegPerRad},
                      {"move_time_s", p.move_time_s}});
   nlohmann::json unreachable = nlohmann::json::array();
   const double kappa = condition_of(model, directions);

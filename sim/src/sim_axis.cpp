@@ -96,6 +96,12 @@ void SimAxis::begin(double target, double error) {
   if (duration_ == 0) duration_ = 1e-9;
 }
 
+hw::Result<hw::DeviceInfo> SimAxis::info() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s.fault();
+  return hw::DeviceInfo{"simulation", "simulated axis", config_.name, "", "in-process"};
+}
+
 hw::Status SimAxis::connect() {
   std::lock_guard lock(mutex_);
   connected_ = true;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "sim_util.h"
+#include "brdf/units.h"
 
 namespace gantry::sim {
 namespace {
@@ -29,7 +30,7 @@ SimCamera::SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config
   sensor_.readout_s = b.at_least("readout_s", b.number("readout_s", 0.02), 0);
   exposure_us_ = config.exposure_min_us;
   region_ = {0, 0, config.width_px, config.height_px};
-  format_ = hw::pixel_format_of(config);
+  format_ = pixel_format_of(config);
 }
 
 hw::Status SimCamera::check_link() const {
@@ -40,6 +41,11 @@ hw::Status SimCamera::check_link() const {
 hw::Status SimCamera::connect() {
   connected_ = true;
   return {};
+}
+
+hw::Result<hw::DeviceInfo> SimCamera::info() {
+  if (auto s = check_link(); !s) return s.fault();
+  return hw::DeviceInfo{"simulation", "simulated camera", "camera", "", "in-process"};
 }
 
 hw::Result<hw::CameraLimits> SimCamera::limits() {
@@ -123,7 +129,7 @@ hw::Frame SimCamera::expose() {
       } else {
         L = kMonoWeight[0] * rad[i][0] + kMonoWeight[1] * rad[i][1] + kMonoWeight[2] * rad[i][2];
       }
-      const double mean_e = L * output * sensor_.sensitivity_e_per_us * t_us + sensor_.dark_current_e_per_s * t_us * 1e-6;
+      const double mean_e = L * output * sensor_.sensitivity_e_per_us * t_us + sensor_.dark_current_e_per_s * brdf::us_to_s(t_us);
       double e = mean_e + std::sqrt(std::max(mean_e, 0.0)) * g();  // shot noise (Gaussian limit of Poisson)
       e = std::clamp(e, 0.0, sensor_.full_well_e);
       e += sensor_.read_noise_e * g();
@@ -138,7 +144,7 @@ hw::Status SimCamera::trigger() {
   const std::string injected = world_->faults().next("camera");
   if (injected == "disconnect") connected_ = false;
   if (auto s = check_link(); !s) return s;
-  world_->clock().wait_s(exposure_us_ * 1e-6 + sensor_.readout_s);
+  world_->clock().wait_s(brdf::us_to_s(exposure_us_) + sensor_.readout_s);
   hw::Frame f = expose();
   f.timestamp_s = world_->clock().now_s();
   ++stats_.frames;

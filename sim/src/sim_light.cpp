@@ -25,6 +25,12 @@ hw::Status SimLight::connect() {
   return {};
 }
 
+hw::Result<hw::DeviceInfo> SimLight::info() {
+  std::lock_guard lock(mutex_);
+  if (auto s = check_link(); !s) return s.fault();
+  return hw::DeviceInfo{"simulation", "simulated lamp", "light", "", "in-process"};
+}
+
 hw::Status SimLight::set_on(bool on) {
   std::lock_guard lock(mutex_);
   if (auto s = check_link(); !s) return s;

@@ -56,8 +56,8 @@ void SimWorld::set_material(std::shared_ptr<const brdf::Material> truth) {
   cache_.clear();
 }
 
-void SimWorld::attach(SimAxis* axis) { axes_[axis->config().name] = axis; }
-void SimWorld::detach(SimAxis* axis) { axes_.erase(axis->config().name); }
+void SimWorld::attach(SimAxis* axis) { axes_[axis->spec().name] = axis; }
+void SimWorld::detach(SimAxis* axis) { axes_.erase(axis->spec().name); }
 
 AxisValues SimWorld::true_positions() const {
   AxisValues v;

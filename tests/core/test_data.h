@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "brdf/units.h"
+
 namespace test {
 
 inline std::filesystem::path shared_data() { return GANTRY_SHARED_DATA_DIR; }
@@ -24,6 +26,5 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return d;
 }
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 }  // namespace test

@@ -24,16 +24,16 @@ TEST_CASE("Every cell's bin start looks up to the cell itself (robust floor)", "
   }
   // The cases reference-facts.md names: 13/90 squared-bin boundary and 60 deg through radians.
   CHECK(merl::lookup({merl::theta_h_bin_start_rad(13), 0, 0}).theta_h == 13);
-  CHECK(merl::lookup({0, 60.0 * test::kDeg, 0}).theta_d == 60);
+  CHECK(merl::lookup({0, 60.0 * brdf::kRadPerDeg, 0}).theta_d == 60);
 }
 
 TEST_CASE("Bin layout: squared theta_h bins, 1 deg theta_d and phi_d bins", "[grid]") {
-  CHECK(merl::theta_h_bin_start_rad(45) == Approx(22.5 * test::kDeg));
-  CHECK(merl::lookup({1.0 * test::kDeg, 0, 0}).theta_h == static_cast<int>(std::floor(std::sqrt(1.0 / 90) * 90)));
-  CHECK(merl::lookup({89.999 * test::kDeg, 89.999 * test::kDeg, 179.999 * test::kDeg}) == merl::Cell{89, 89, 179});
-  CHECK(merl::lookup({0, 0, 180.0 * test::kDeg}).phi_d == 0);   // folded, documented choice
-  CHECK(merl::lookup({0, 0, 190.5 * test::kDeg}).phi_d == 10);  // reciprocity
-  CHECK(merl::lookup({0, 0, -10.5 * test::kDeg}).phi_d == 169);
+  CHECK(merl::theta_h_bin_start_rad(45) == Approx(22.5 * brdf::kRadPerDeg));
+  CHECK(merl::lookup({1.0 * brdf::kRadPerDeg, 0, 0}).theta_h == static_cast<int>(std::floor(std::sqrt(1.0 / 90) * 90)));
+  CHECK(merl::lookup({89.999 * brdf::kRadPerDeg, 89.999 * brdf::kRadPerDeg, 179.999 * brdf::kRadPerDeg}) == merl::Cell{89, 89, 179});
+  CHECK(merl::lookup({0, 0, 180.0 * brdf::kRadPerDeg}).phi_d == 0);   // folded, documented choice
+  CHECK(merl::lookup({0, 0, 190.5 * brdf::kRadPerDeg}).phi_d == 10);  // reciprocity
+  CHECK(merl::lookup({0, 0, -10.5 * brdf::kRadPerDeg}).phi_d == 169);
   CHECK(merl::lookup({-0.1, 2.0, 0}) == merl::Cell{0, 89, 0});  // clamped into the grid
 }
 
@@ -53,7 +53,7 @@ TEST_CASE("Table 1 directions map to the check cells", "[grid]") {
     const auto& cells = doc.at("table1_cells").at(key);
     REQUIRE(cells.size() == dirs.size());
     for (std::size_t i = 0; i < dirs.size(); ++i) {
-      const auto c = merl::lookup({dirs[i][0] * test::kDeg, dirs[i][1] * test::kDeg, dirs[i][2] * test::kDeg});
+      const auto c = merl::lookup({dirs[i][0] * brdf::kRadPerDeg, dirs[i][1] * brdf::kRadPerDeg, dirs[i][2] * brdf::kRadPerDeg});
       CAPTURE(key, i);
       CHECK(c == merl::Cell{cells[i][0].get<int>(), cells[i][1].get<int>(), cells[i][2].get<int>()});
       ++n;

@@ -18,8 +18,8 @@ TEST_CASE("NBRDF evaluation matches check-values.json to 1e-4 relative", "[nbrdf
   for (const auto& v : doc.at("values")) {
     const std::string name = v.at("material");
     if (!cache.count(name)) cache.emplace(name, brdf::NbrdfMaterial::load(test::nbrdf_dir() / (name + ".json")));
-    const brdf::HalfDiff hd{v.at("theta_h_deg").get<double>() * test::kDeg, v.at("theta_d_deg").get<double>() * test::kDeg,
-                            v.at("phi_d_deg").get<double>() * test::kDeg};
+    const brdf::HalfDiff hd{v.at("theta_h_deg").get<double>() * brdf::kRadPerDeg, v.at("theta_d_deg").get<double>() * brdf::kRadPerDeg,
+                            v.at("phi_d_deg").get<double>() * brdf::kRadPerDeg};
     const auto rgb = cache.at(name).eval(hd);
     for (int c = 0; c < 3; ++c) {
       const double want = v.at("rgb")[c].get<double>();

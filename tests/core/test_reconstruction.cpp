@@ -22,7 +22,7 @@ using test::samples_of;
 
 namespace {
 
-brdf::HalfDiff deg(double h, double d, double p) { return {h * test::kDeg, d * test::kDeg, p * test::kDeg}; }
+brdf::HalfDiff deg(double h, double d, double p) { return {h * brdf::kRadPerDeg, d * brdf::kRadPerDeg, p * brdf::kRadPerDeg}; }
 
 }  // namespace
 
@@ -34,7 +34,7 @@ TEST_CASE("Rows are interpolated between bin starts", "[reconstruction]") {
   CHECK(at->count == 1);
   CHECK(at->rows[0] == m.row_of_cell(merl::linear_index(c)));
   auto mid = merl::cell_angles(c);
-  mid.theta_d_rad += 0.5 * test::kDeg;
+  mid.theta_d_rad += 0.5 * brdf::kRadPerDeg;
   const auto b = brdf::blend_rows(m, mid);
   REQUIRE(b);
   REQUIRE(b->count == 2);

@@ -13,9 +13,9 @@ using Eigen::Vector3d;
 TEST_CASE("Rusinkiewicz angles match the independent check values", "[rusinkiewicz]") {
   const auto doc = test::read_json(test::shared_data() / "check-geometry.json");
   for (const auto& d : doc.at("directions")) {
-    const HalfDiff hd{d.at("theta_h_deg").get<double>() * test::kDeg, d.at("theta_d_deg").get<double>() * test::kDeg,
-                      d.at("phi_d_deg").get<double>() * test::kDeg};
-    const double phi_h = d.at("phi_h_deg").get<double>() * test::kDeg;
+    const HalfDiff hd{d.at("theta_h_deg").get<double>() * brdf::kRadPerDeg, d.at("theta_d_deg").get<double>() * brdf::kRadPerDeg,
+                      d.at("phi_d_deg").get<double>() * brdf::kRadPerDeg};
+    const double phi_h = d.at("phi_h_deg").get<double>() * brdf::kRadPerDeg;
     const auto lv = brdf::to_light_view(hd, phi_h);
     const Vector3d wi(d["w_i"][0], d["w_i"][1], d["w_i"][2]), wo(d["w_o"][0], d["w_o"][1], d["w_o"][2]);
     CAPTURE(d.dump());

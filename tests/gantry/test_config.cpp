@@ -48,7 +48,7 @@ TEST_CASE("config errors name the JSON pointer, the value and the bound", "[gant
 
   j = test::sim_json();
   j["camera"]["bits"] = 10;
-  CHECK_THAT(test::config_error(j), Contains("/camera/bits = 10: must be 12 or 16"));
+  CHECK_THAT(test::config_error(j), Contains("/camera/bits = 10: must be 8, 12 or 16"));
 
   j = test::sim_json();
   j["camera"]["exposur_us"] = 5;

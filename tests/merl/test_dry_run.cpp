@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brdf/merl_binary.h"
+#include "brdf/units.h"
 #include "dirs_file.h"
 #include "gantry/geometry.h"
 #include "gantryd/dry_run.h"
@@ -49,24 +50,24 @@ std::string slurp(const fs::path& p) {
 class DegreesAsRadians final : public gantry::hw::Axis {
  public:
   explicit DegreesAsRadians(std::unique_ptr<gantry::hw::Axis> a) : a_(std::move(a)) {}
-  const gantry::AxisConfig& config() const override { return a_->config(); }
+  const gantry::hw::AxisSpec& spec() const override { return a_->spec(); }
   gantry::hw::Status connect() override { return a_->connect(); }
+  gantry::hw::Result<gantry::hw::DeviceInfo> info() override { return a_->info(); }
   gantry::hw::Status start_homing() override { return a_->start_homing(); }
-  gantry::hw::Status start_move(double p) override { return a_->start_move(p * kRad); }
+  gantry::hw::Status start_move(double p) override { return a_->start_move(brdf::deg_to_rad(p)); }
   gantry::hw::Status wait_idle(double t) override { return a_->wait_idle(t); }
   gantry::hw::Result<gantry::hw::AxisState> state() override {
     auto s = a_->state();
     if (!s) return s;
     auto v = s.value();
-    v.position /= kRad;
-    v.target /= kRad;
+    v.position = brdf::rad_to_deg(v.position);
+    v.target = brdf::rad_to_deg(v.target);
     return v;
   }
   gantry::hw::Status stop() override { return a_->stop(); }
   gantry::hw::Status reset_alarm() override { return a_->reset_alarm(); }
 
  private:
-  static constexpr double kRad = std::numbers::pi / 180;
   std::unique_ptr<gantry::hw::Axis> a_;
 };
 
@@ -149,7 +150,7 @@ TEST_CASE("dry run: degrees read as radians by the drives make the error several
   o.config = o.out / "sim-exact.json";
   std::ofstream(o.config) << j.dump(2);
   o.wrap_axis = [](std::unique_ptr<gantry::hw::Axis> a) -> std::unique_ptr<gantry::hw::Axis> {
-    if (a->config().kind != gantry::AxisKind::rotary) return a;
+    if (a->spec().kind != gantry::hw::AxisKind::rotary) return a;
     return std::make_unique<DegreesAsRadians>(std::move(a));
   };
   const auto bad = gantry::daemon::dry_run(o);

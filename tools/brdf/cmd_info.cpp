@@ -5,6 +5,7 @@
 
 #include "brdf/model_file.h"
 #include "commands.h"
+#include "brdf/units.h"
 
 namespace brdf::cli {
 namespace {
@@ -33,9 +34,9 @@ int run_info(const InfoArgs& a) {
     std::printf("  %-32s peak ratio %10.3g  %s\n", info.materials[t].c_str(), info.peak_ratio[t],
                 rule.is_specular(info.peak_ratio[t]) ? "specular" : "soft");
   std::printf("split rule   specular if f(%g,%g,%g deg) / f(%g,%g,%g deg) > %g (Sec. 8)\n",
-              rule.in_peak.theta_h_rad * 180 / std::numbers::pi, rule.in_peak.theta_d_rad * 180 / std::numbers::pi,
-              rule.in_peak.phi_d_rad * 180 / std::numbers::pi, rule.out_of_peak.theta_h_rad * 180 / std::numbers::pi,
-              rule.out_of_peak.theta_d_rad * 180 / std::numbers::pi, rule.out_of_peak.phi_d_rad * 180 / std::numbers::pi, rule.threshold);
+              rad_to_deg(rule.in_peak.theta_h_rad), rad_to_deg(rule.in_peak.theta_d_rad),
+              rad_to_deg(rule.in_peak.phi_d_rad), rad_to_deg(rule.out_of_peak.theta_h_rad),
+              rad_to_deg(rule.out_of_peak.theta_d_rad), rad_to_deg(rule.out_of_peak.phi_d_rad), rule.threshold);
   std::printf("components   %d\n", m.components());
   std::printf("  %4s %14s %10s %10s", "k", "sigma", "explained", "cumulative");
   if (!info.holdout.empty()) std::printf(" %16s", "held-out RMSE");

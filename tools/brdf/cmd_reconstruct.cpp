@@ -8,6 +8,7 @@
 #include "dirs_file.h"
 #include "model_paths.h"
 #include "pipeline_args.h"
+#include "brdf/units.h"
 #include <optional>
 
 namespace brdf::cli {
@@ -41,7 +42,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   const Reconstruction& r = *chosen;
   write_merl_binary(a.out, r.to_merl_table());
 
-  constexpr double deg = std::numbers::pi / 180.0;
+  constexpr double deg = kRadPerDeg;
   nlohmann::json summary{{"model_checksum", model.checksum_hex()},
                          {"reconstruction", a.reconstruction},
                          {"components", r.settings().components},

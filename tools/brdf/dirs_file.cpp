@@ -5,12 +5,12 @@
 #include <numbers>
 
 #include "brdf/error.h"
+#include "brdf/units.h"
 
 namespace brdf::cli {
 namespace {
 
 using Json = nlohmann::json;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Json parse_file(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -47,13 +47,13 @@ DirsFile read_dirs(const std::filesystem::path& path) {
   const Json& dirs = j.at("directions");
   for (std::size_t i = 0; d.mode == "sphere" && i < dirs.size(); ++i) {
     const double td = number(path, dirs[i], "/directions/" + std::to_string(i), "theta_d_deg", 0, 89.999);
-    d.slices.push_back(merl::lookup({0, td * kDeg, 0}).theta_d);
+    d.slices.push_back(merl::lookup({0, td * brdf::kRadPerDeg, 0}).theta_d);
   }
   for (std::size_t i = 0; d.mode == "point" && i < dirs.size(); ++i) {
     const std::string ptr = "/directions/" + std::to_string(i);
-    d.directions.push_back({number(path, dirs[i], ptr, "theta_h_deg", 0, 90) * kDeg,
-                            number(path, dirs[i], ptr, "theta_d_deg", 0, 90) * kDeg,
-                            number(path, dirs[i], ptr, "phi_d_deg", -360, 360) * kDeg});
+    d.directions.push_back({number(path, dirs[i], ptr, "theta_h_deg", 0, 90) * brdf::kRadPerDeg,
+                            number(path, dirs[i], ptr, "theta_d_deg", 0, 90) * brdf::kRadPerDeg,
+                            number(path, dirs[i], ptr, "phi_d_deg", -360, 360) * brdf::kRadPerDeg});
   }
   if (j.contains("n") && j.at("n") != Json(dirs.size()))
     throw InputError(path.string() + ": /n = " + j.at("n").dump() + " but /directions has " +
@@ -66,9 +66,9 @@ DirsFile read_dirs(const std::filesystem::path& path) {
 
 Json direction_json(const merl::Cell& c) {
   const HalfDiff hd = merl::cell_angles(c);
-  return Json{{"theta_h_deg", hd.theta_h_rad / kDeg},
-              {"theta_d_deg", hd.theta_d_rad / kDeg},
-              {"phi_d_deg", hd.phi_d_rad / kDeg},
+  return Json{{"theta_h_deg", hd.theta_h_rad * brdf::kDegPerRad},
+              {"theta_d_deg", hd.theta_d_rad * brdf::kDegPerRad},
+              {"phi_d_deg", hd.phi_d_rad * brdf::kDegPerRad},
               {"cell", {c.theta_h, c.theta_d, c.phi_d}}};
 }
 
@@ -94,8 +94,8 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string ptr = "/samples/" + std::to_string(i);
     Sample smp;
-    smp.direction = {number(path, s[i], ptr, "theta_h_deg", 0, 90) * kDeg, number(path, s[i], ptr, "theta_d_deg", 0, 90) * kDeg,
-                     number(path, s[i], ptr, "phi_d_deg", -360, 360) * kDeg};
+    smp.direction = {number(path, s[i], ptr, "theta_h_deg", 0, 90) * brdf::kRadPerDeg, number(path, s[i], ptr, "theta_d_deg", 0, 90) * brdf::kRadPerDeg,
+                     number(path, s[i], ptr, "phi_d_deg", -360, 360) * brdf::kRadPerDeg};
     for (const char* key : {"rgb", "sigma"}) {
       if (!s[i].contains(key)) continue;
       const Json& v = s[i].at(key);

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "gantry/config.h"
+#include "gantry/hw/camera.h"
 
 namespace gantry {
 
@@ -15,10 +16,10 @@ struct CameraPose {
   Eigen::Vector3d forward, right, down;  // orthonormal; forward points at the sample centre
 };
 
-struct Region {  // a sensor window, as GigE Vision's OffsetX/OffsetY/Width/Height
-  int x = 0, y = 0, width = 0, height = 0;
-  bool operator==(const Region&) const = default;
-};
+using hw::Region;
+
+// The format a configured sensor delivers (mono or RGGB, 8, 12 or 16 bits).
+hw::PixelFormat pixel_format_of(const CameraConfig& c);
 
 CameraPose camera_pose(const CameraConfig& c, const Eigen::Vector3d& camera_direction);
 // Sensor coordinates of a scene point (must lie in front of the camera).

@@ -12,10 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "gantry/config_reader.h"
+#include "gantry/hw/axis.h"
 
 namespace gantry {
 
-enum class AxisKind { rotary, linear };  // rotary in degrees, linear in millimetres
+using hw::AxisKind;
 
 // A device's backend: the name that selects the implementation (daemon/backends.cpp) and its own
 // parameters, which the backend validates itself.
@@ -25,18 +26,10 @@ struct BackendConfig {
   std::string pointer;  // JSON pointer of the backend object, for the backend's error messages
 };
 
-struct AxisConfig {
-  std::string name;
-  AxisKind kind = AxisKind::rotary;
-  double min = 0, max = 0;          // soft limits [deg | mm]
-  double max_velocity = 0;          // [deg/s | mm/s]
-  double acceleration = 0;          // [deg/s^2 | mm/s^2]
-  double home_position = 0;         // position after homing [deg | mm]
-  int home_direction = -1;          // -1: seeks the negative end switch, +1: the positive one
-  double tolerance = 0.01;          // in position when |read-back - target| <= tolerance
+// An axis: what the devices know of it (hw::AxisSpec) and how it is reached.
+struct AxisConfig : hw::AxisSpec {
   BackendConfig backend;
   std::string pointer;
-  const char* unit() const { return kind == AxisKind::rotary ? "deg" : "mm"; }
 };
 
 struct GeometryConfig {
@@ -84,7 +77,7 @@ struct CameraConfig {
   double pixel_pitch_um = 0;
   int width_px = 0, height_px = 0;
   SensorKind sensor = SensorKind::bayer_rggb;
-  int bits = 12;                    // 12 or 16
+  int bits = 12;                    // 8, 12 or 16
   int min_roi_pixels = 0;           // the ROI's image must hold at least this many pixels
   double exposure_min_us = 0, exposure_max_us = 0;
   double gain_max_db = 0;

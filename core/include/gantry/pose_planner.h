@@ -15,6 +15,7 @@
 
 #include "brdf/rusinkiewicz.h"
 #include "gantry/constraints.h"
+#include "brdf/units.h"
 
 namespace gantry {
 
@@ -52,7 +53,7 @@ struct PlanOptions {
   int exact_passes = 4;             // 2-opt / or-opt passes on the exact cost
   // Paths are planned this much clear of the separation and the zones, so that the controller's
   // check from the read-back positions (positioning error) passes.
-  double path_margin_rad = 0.1 * 3.14159265358979323846 / 180;
+  double path_margin_rad = brdf::deg_to_rad(0.1);
 };
 
 class PosePlanner {

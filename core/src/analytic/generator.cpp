@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "brdf/rng.h"
+#include "brdf/units.h"
 
 namespace brdf::analytic {
 namespace {
@@ -64,7 +65,7 @@ AnalyticMaterial generate_material(int index, std::uint64_t seed) {
   const int cls = index % kClassCount;
   std::vector<Lobe> base;
   std::optional<Coating> coat;
-  const double deg = std::numbers::pi / 180.0;
+  constexpr double deg = kRadPerDeg;
   switch (cls) {
     case 0:  // matte: Lambertian or rough Oren-Nayar
       if (r.uniform() < 0.5)

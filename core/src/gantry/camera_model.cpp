@@ -10,6 +10,8 @@ namespace {
 constexpr int kBoundaryPoints = 32;
 }
 
+hw::PixelFormat pixel_format_of(const CameraConfig& c) { return hw::pixel_format(c.sensor == SensorKind::bayer_rggb, c.bits); }
+
 CameraPose camera_pose(const CameraConfig& c, const Eigen::Vector3d& dir) {
   CameraPose p;
   p.position_mm = dir.normalized() * c.distance_mm;

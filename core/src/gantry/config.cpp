@@ -6,11 +6,11 @@
 
 #include "brdf/checksum.h"
 #include "gantry/geometry.h"
+#include "brdf/units.h"
 
 namespace gantry {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 BackendConfig parse_backend(const ConfigNode& parent) {
   const ConfigNode b = parent.child("backend");
@@ -88,13 +88,13 @@ ConstraintConfig parse_constraints(const ConfigNode& n) {
   const double z = n.number("max_zenith_deg");
   n.above("max_zenith_deg", z, 0);
   n.at_most("max_zenith_deg", z, 90);
-  c.max_zenith_rad = z * kDeg;
+  c.max_zenith_rad = z * brdf::kRadPerDeg;
   const double s = n.number("min_separation_deg");
   n.at_least("min_separation_deg", s, 0);
   n.at_most("min_separation_deg", s, 180);
-  c.min_separation_rad = s * kDeg;
+  c.min_separation_rad = s * brdf::kRadPerDeg;
   if (n.has("min_theta_h_deg"))
-    c.min_theta_h_rad = n.at_most("min_theta_h_deg", n.at_least("min_theta_h_deg", n.number("min_theta_h_deg"), 0), 10) * kDeg;
+    c.min_theta_h_rad = n.at_most("min_theta_h_deg", n.at_least("min_theta_h_deg", n.number("min_theta_h_deg"), 0), 10) * brdf::kRadPerDeg;
   if (auto zones = n.optional_child("forbidden_zones")) {
     for (std::size_t i = 0; i < zones->size(); ++i) {
       const ConfigNode zn = zones->at(i);
@@ -105,10 +105,10 @@ ConstraintConfig parse_constraints(const ConfigNode& n) {
       const auto ze = zn.numbers("zenith_deg", 2);
       if (!(az[0] < az[1])) zn.fail("azimuth_deg", "the first bound must be below the second");
       if (!(ze[0] < ze[1]) || ze[0] < 0 || ze[1] > 90) zn.fail("zenith_deg", "must be an increasing range within [0, 90]");
-      f.azimuth_min_rad = az[0] * kDeg;
-      f.azimuth_max_rad = az[1] * kDeg;
-      f.zenith_min_rad = ze[0] * kDeg;
-      f.zenith_max_rad = ze[1] * kDeg;
+      f.azimuth_min_rad = az[0] * brdf::kRadPerDeg;
+      f.azimuth_max_rad = az[1] * brdf::kRadPerDeg;
+      f.zenith_min_rad = ze[0] * brdf::kRadPerDeg;
+      f.zenith_max_rad = ze[1] * brdf::kRadPerDeg;
       f.reason = zn.string("reason", "forbidden zone " + std::to_string(i));
       c.forbidden.push_back(f);
     }
@@ -135,7 +135,7 @@ LightConfig parse_light(const ConfigNode& n) {
   const double b = n.number("beam_half_angle_deg");
   n.above("beam_half_angle_deg", b, 0);
   n.at_most("beam_half_angle_deg", b, 89);
-  l.beam_half_angle_rad = b * kDeg;
+  l.beam_half_angle_rad = b * brdf::kRadPerDeg;
   l.warmup_s = n.at_least("warmup_s", n.number("warmup_s", 0), 0);
   l.backend = parse_backend(n);
   return l;
@@ -161,7 +161,7 @@ CameraConfig parse_camera(const ConfigNode& n) {
   c.height_px = static_cast<int>(h);
   c.sensor = n.one_of("sensor", n.string("sensor"), {"mono", "bayer_rggb"}) == "mono" ? SensorKind::mono : SensorKind::bayer_rggb;
   const double bits = n.number("bits");
-  if (bits != 12 && bits != 16) n.fail("bits", "must be 12 or 16");
+  if (bits != 8 && bits != 12 && bits != 16) n.fail("bits", "must be 8, 12 or 16");
   c.bits = static_cast<int>(bits);
   c.min_roi_pixels = static_cast<int>(n.at_least("min_roi_pixels", n.number("min_roi_pixels"), 1));
   const auto e = n.numbers("exposure_us", 2);
@@ -190,7 +190,7 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
       if (i > 0 && !(z[i] > z[i - 1])) n.fail("factor_zenith_deg", "angles must increase");
       if (z[i] < 0 || z[i] > 90) n.fail("factor_zenith_deg", "angles must lie within [0, 90]");
       if (!(f[i] > 0)) n.fail("factor", "factors must be above 0");
-      t.factor_zenith_rad.push_back(z[i] * kDeg);
+      t.factor_zenith_rad.push_back(z[i] * brdf::kRadPerDeg);
       t.factor.push_back(f[i]);
     }
   }
@@ -206,8 +206,8 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
   }
   if (std::abs(t.in_position - t.out_position) < 10 * found->tolerance)
     n.fail("in_position", "must differ from out_position");
-  t.light_zenith_rad = n.at_most("light_zenith_deg", n.at_least("light_zenith_deg", n.number("light_zenith_deg"), 0), 80) * kDeg;
-  t.camera_zenith_rad = n.at_most("camera_zenith_deg", n.at_least("camera_zenith_deg", n.number("camera_zenith_deg"), 0), 80) * kDeg;
+  t.light_zenith_rad = n.at_most("light_zenith_deg", n.at_least("light_zenith_deg", n.number("light_zenith_deg"), 0), 80) * brdf::kRadPerDeg;
+  t.camera_zenith_rad = n.at_most("camera_zenith_deg", n.at_least("camera_zenith_deg", n.number("camera_zenith_deg"), 0), 80) * brdf::kRadPerDeg;
   t.max_age_s = n.above("max_age_s", n.number("max_age_s"), 0);
   return t;
 }

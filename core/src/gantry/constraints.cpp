@@ -6,16 +6,16 @@
 
 #include "gantry/camera_model.h"
 #include "gantry/motion.h"
+#include "brdf/units.h"
 
 namespace gantry {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kStepRad = 0.05 * kDeg;  // resolution of the footprint zenith limits
+constexpr double kStepRad = 0.05 * brdf::kRadPerDeg;  // resolution of the footprint zenith limits
 
 std::string deg(double rad) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.2f deg", rad / kDeg);
+  std::snprintf(b, sizeof b, "%.2f deg", rad * brdf::kDegPerRad);
   return b;
 }
 
@@ -50,7 +50,7 @@ double zenith_limit(double max_rad, Ok&& ok) {
 Constraints::Constraints(const Kinematics& k) : k_(&k) {
   const GantryConfig& g = k.config();
   if (!light_covers_roi(g, 0))
-    throw ConfigError(g.file + ": /light/beam_half_angle_deg = " + std::to_string(g.light.beam_half_angle_rad / kDeg) +
+    throw ConfigError(g.file + ": /light/beam_half_angle_deg = " + std::to_string(g.light.beam_half_angle_rad * brdf::kDegPerRad) +
                       ": the lit cone does not hold the region of interest (radius " +
                       std::to_string(g.sample.roi_radius_mm) + " mm) even at normal incidence");
   if (!camera_sees_roi(g, 0))

@@ -4,10 +4,11 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "brdf/units.h"
+
 namespace gantry {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 Kinematics::Kinematics(const GantryConfig& config, std::unique_ptr<Geometry> geometry)
@@ -29,12 +30,12 @@ Kinematics::Kinematics(const GantryConfig& config, std::unique_ptr<Geometry> geo
 
 Joints Kinematics::joints_of(const AxisValues& axes) const {
   Joints q{};
-  for (std::size_t j = 0; j < joint_axes_.size(); ++j) q[j] = axes[joint_axes_[j]] * kDeg;
+  for (std::size_t j = 0; j < joint_axes_.size(); ++j) q[j] = axes[joint_axes_[j]] * brdf::kRadPerDeg;
   return q;
 }
 
 void Kinematics::set_joints(const Joints& q, AxisValues& axes) const {
-  for (std::size_t j = 0; j < joint_axes_.size(); ++j) axes[joint_axes_[j]] = q[j] / kDeg;
+  for (std::size_t j = 0; j < joint_axes_.size(); ++j) axes[joint_axes_[j]] = q[j] * brdf::kDegPerRad;
 }
 
 AxisValues Kinematics::home() const {

@@ -6,12 +6,12 @@
 #include <numbers>
 
 #include "gantry/motion.h"
+#include "brdf/units.h"
 
 namespace gantry {
 namespace {
 
 constexpr double kTurn = 2 * std::numbers::pi;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 ArmDirections rotated(const ArmDirections& a, double psi) {
   return {rotate_about_normal(a.light, psi), rotate_about_normal(a.camera, psi)};
@@ -198,7 +198,7 @@ bool PosePlanner::for_each_pose(const ArmDirections& a0, bool swapped, bool allo
       for (std::size_t j = 0; j < roles.size(); ++j) {
         const AxisConfig& ax = g.axes[joint_axes[j]];
         for (int turn = roles[j].periodic ? -2 : 0; turn <= (roles[j].periodic ? 2 : 0); ++turn) {
-          const double v = (q[j] + turn * kTurn) / kDeg;
+          const double v = (q[j] + turn * kTurn) * brdf::kDegPerRad;
           if (v >= ax.min - 1e-9 && v <= ax.max + 1e-9) values[j].push_back(v);
         }
         empty = empty || values[j].empty();

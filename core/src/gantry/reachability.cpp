@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "brdf/merl_grid.h"
+#include "brdf/units.h"
 
 namespace gantry {
 
@@ -19,10 +20,9 @@ std::vector<std::uint8_t> reachable_mask(const PosePlanner& planner) {
 }
 
 std::optional<std::uint32_t> nearest_reachable_cell(const std::vector<std::uint8_t>& mask, const brdf::HalfDiff& d) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   auto coords = [&](const brdf::HalfDiff& h) {
     const double pd = std::fmod(std::fmod(h.phi_d_rad, std::numbers::pi) + std::numbers::pi, std::numbers::pi);
-    return std::array<double, 4>{h.theta_h_rad * kDeg, h.theta_d_rad * kDeg, std::sin(h.theta_d_rad), pd * kDeg};
+    return std::array<double, 4>{h.theta_h_rad * brdf::kDegPerRad, h.theta_d_rad * brdf::kDegPerRad, std::sin(h.theta_d_rad), pd * brdf::kDegPerRad};
   };
   const auto c0 = coords(d);
   std::optional<std::uint32_t> best;

@@ -15,7 +15,8 @@ class SimAxis final : public hw::Axis {
  public:
   SimAxis(std::shared_ptr<SimWorld> world, const AxisConfig& config);
   ~SimAxis() override;
-  const AxisConfig& config() const override { return config_; }
+  const hw::AxisSpec& spec() const override { return config_; }
+  hw::Result<hw::DeviceInfo> info() override;
   hw::Status connect() override;
   hw::Status start_homing() override;
   hw::Status start_move(double position) override;

@@ -26,6 +26,7 @@ class SimCamera final : public hw::Camera {
  public:
   SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config);
   hw::Status connect() override;
+  hw::Result<hw::DeviceInfo> info() override;
   hw::Result<hw::CameraLimits> limits() override;
   hw::Status set_exposure_us(double exposure_us) override;
   hw::Status set_gain_db(double gain_db) override;

@@ -15,6 +15,7 @@ class SimLight final : public hw::Light {
   SimLight(std::shared_ptr<SimWorld> world, const LightConfig& config);
   ~SimLight() override;
   hw::Status connect() override;
+  hw::Result<hw::DeviceInfo> info() override;
   hw::Status set_on(bool on) override;
   hw::Status set_intensity(double fraction) override;
   hw::Result<hw::LightState> state() override;

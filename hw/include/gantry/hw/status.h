@@ -1,6 +1,13 @@
 #pragma once
 // Results of hardware calls: either success or a Fault saying what failed, on which device, and
 // whether retrying can help. Drivers never throw for a device fault; they return it.
+//
+// The device rule: `Fault::device` is the device's name in the gantry config, exactly: the axis's
+// /axes/N/name, "camera" or "light". The motion controller finds the axis to recover from the name in
+// a fault (MotionController::index_of), so a driver that reports another name (its bus address, the
+// controller's name) makes a recoverable fault unrecoverable. Faults that belong to no device (the
+// planner refusing a move, the measurement finding no pixel) use the stage's own name ("planner",
+// "measurement"), which no axis may take.
 #include <optional>
 #include <string>
 #include <utility>
@@ -54,6 +61,12 @@ class [[nodiscard]] Result {
 
  private:
   std::variant<T, Fault> v_;
+};
+
+// What a device says it is, for `gantryd check` and the report's provenance.
+struct DeviceInfo {
+  std::string vendor, model, serial, firmware;
+  std::string link;  // how it is reached, e.g. "modbus tcp 127.0.0.1:502 slave 1"
 };
 
 inline const char* fault_name(FaultKind k) {
