@@ -43,6 +43,7 @@ set(GANTRY_DEFAULT_MODEL "${CMAKE_BINARY_DIR}/default.model")
 
 add_subdirectory(hw)
 add_subdirectory(core)
+add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(tools)
 add_subdirectory(daemon)

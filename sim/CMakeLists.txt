@@ -9,3 +9,5 @@ add_library(gantry_sim STATIC
 )
 target_include_directories(gantry_sim PUBLIC include)
 target_link_libraries(gantry_sim PUBLIC gantry_core)
+
+add_subdirectory(peers)

@@ -10,18 +10,22 @@
 
 namespace gantry::sim {
 
+SimClock::SimClock(double time_scale) : scale_(time_scale), start_real_s_(hw::steady_now_s()) {}
+
 double SimClock::now_s() const {
+  if (scale_ > 0) return (hw::steady_now_s() - start_real_s_) / scale_;
   std::lock_guard lock(mutex_);
   return t_s_;
 }
 
 void SimClock::wait_s(double d) {
   if (!(d > 0)) return;
-  {
-    std::lock_guard lock(mutex_);
-    t_s_ += d;
+  if (scale_ > 0) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(d * scale_));
+    return;
   }
-  if (scale_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(d * scale_));
+  std::lock_guard lock(mutex_);
+  t_s_ += d;
 }
 
 SimSettings parse_sim_settings(const GantryConfig& config) {

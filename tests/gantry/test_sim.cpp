@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "brdf/analytic/generator.h"
 #include "gantry/motion.h"
@@ -134,13 +135,16 @@ TEST_CASE("backends: unknown names and bad backend parameters are config errors"
   CHECK_THROWS_WITH(gantry::daemon::make_devices(g2, {mat, nullptr}), Contains("/axes/0/backend/positioning_error_sd = -1: must be at least 0"));
 }
 
-TEST_CASE("sim clock: time scale 0 is instant, a positive scale sleeps that share of the simulated time", "[sim][clock]") {
+TEST_CASE("sim clock: time scale 0 is instant, a positive scale runs by itself at 1/scale x real time", "[sim][clock]") {
   gantry::sim::SimClock instant(0), scaled(0.01);
   const auto t0 = std::chrono::steady_clock::now();
   instant.wait_s(1000);
   CHECK(instant.now_s() == 1000);
+  CHECK(instant.now_s() == 1000);  // virtual time stands still between waits
   scaled.wait_s(5);
   const double real_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CHECK(scaled.now_s() == 5);
+  CHECK(scaled.now_s() >= 5);
   CHECK(real_s >= 0.05);  // at least 5 s x 0.01 of real time passed
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CHECK(scaled.now_s() >= 7);  // 20 ms of real time are 2 s of simulated time, without a wait
 }

@@ -35,6 +35,9 @@ class ConfigNode {
   // Required numbers with bounds; `above` excludes the bound, `min`/`max` include it.
   double number(const std::string& key) const;
   double number(const std::string& key, double fallback) const;
+  // A whole number within [lo, hi], refused (with the bounds) if fractional or outside.
+  long integer(const std::string& key, long lo, long hi) const;
+  long integer(const std::string& key, long fallback, long lo, long hi) const;
   std::string string(const std::string& key) const;
   std::string string(const std::string& key, const std::string& fallback) const;
   bool boolean(const std::string& key, bool fallback) const;

@@ -81,6 +81,17 @@ double ConfigNode::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
 }
 
+long ConfigNode::integer(const std::string& key, long lo, long hi) const {
+  const double v = number(key);
+  if (v != std::floor(v)) fail(key, "must be a whole number");
+  if (v < lo || v > hi) fail(key, "must lie within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<long>(v);
+}
+
+long ConfigNode::integer(const std::string& key, long fallback, long lo, long hi) const {
+  return has(key) ? integer(key, lo, hi) : fallback;
+}
+
 std::string ConfigNode::string(const std::string& key) const {
   const auto& m = member(key);
   if (!m.is_string()) fail(key, "must be a string");

@@ -27,21 +27,26 @@ namespace gantry::sim {
 
 class SimAxis;
 
+// The simulation's time. time_scale 0: virtual time that advances only by the durations waited for
+// (instant, deterministic). time_scale > 0: time runs by itself at 1 / time_scale times real time, so
+// that protocol peers and drivers on their own threads see moves progress while they poll.
 class SimClock final : public hw::Clock {
  public:
-  explicit SimClock(double time_scale) : scale_(time_scale) {}
+  explicit SimClock(double time_scale);
   double now_s() const override;
   void wait_s(double duration_s) override;
+  double time_scale() const { return scale_; }
 
  private:
   double scale_;
+  double start_real_s_;
   mutable std::mutex mutex_;
   double t_s_ = 0;
 };
 
 // Simulation-wide settings from /simulation (docs/gantry-config.md).
 struct SimSettings {
-  double time_scale = 0;   // real seconds per simulated second (0 = instant)
+  double time_scale = 0;   // real seconds per simulated second (0 = instant, virtual time)
   std::uint64_t seed = 1;
   int light_samples = 4;   // points on the emitting disc
   int aperture_samples = 2;

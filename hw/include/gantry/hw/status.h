@@ -56,6 +56,7 @@ class [[nodiscard]] Result {
   const T& value() const& { return std::get<0>(v_); }
   T&& value() && { return std::get<0>(std::move(v_)); }
   const T* operator->() const { return &std::get<0>(v_); }
+  const T& operator*() const { return std::get<0>(v_); }
   const Fault& fault() const { return std::get<1>(v_); }
   Status status() const { return ok() ? Status{} : Status{fault()}; }
 

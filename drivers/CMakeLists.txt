@@ -1,0 +1,26 @@
+# Real hardware backends behind the hardware interfaces (hw/): Modbus drives (libmodbus), serial
+# controllers (libserialport, and termios for pseudo-terminals), GigE Vision cameras (Aravis).
+# Vendor headers appear only in the .cpp files here; the drivers link hw/ and the vendor libraries
+# only (no planner, OpenMP, libpng or JSON library: their options come parsed, drivers/config/).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+
+add_library(gantry_drivers STATIC
+  src/registers.cpp
+  src/modbus/modbus_link.cpp
+  src/modbus/register_map.cpp
+  src/modbus/register_io.cpp
+  src/modbus/direct_data_protocol.cpp
+  src/modbus/cia402_protocol.cpp
+  src/modbus/modbus_axis.cpp
+)
+target_include_directories(gantry_drivers PUBLIC include)
+target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS)
+
+# The drivers' JSON side: register-map files and backend parameters read with ConfigNode (errors name
+# file, pointer, value and bound). Used by the daemon's backend table and by the simulated peers.
+add_library(gantry_driver_config STATIC
+  config/src/modbus_config.cpp
+)
+target_include_directories(gantry_driver_config PUBLIC config/include)
+target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_core)

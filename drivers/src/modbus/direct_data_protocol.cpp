@@ -1,0 +1,77 @@
+// Direct data operation (Oriental Motor AZ style): one FC 16 write of the operation block (method,
+// position, speed, rates, current, trigger) starts a move; homing, stop and alarm reset are edges of
+// bits in the driver input command; the output status carries READY, HOME-END, MOVE, IN-POS and ALM-A.
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "drive_protocol.h"
+
+namespace gantry::drivers {
+namespace {
+
+bool bit(std::uint32_t v, int b) { return b >= 0 && ((v >> b) & 1u) != 0; }
+
+class DirectData final : public DriveProtocol {
+ public:
+  DirectData(ModbusLink& link, const RegisterMap& map) : link_(link), m_(map), d_(map.direct) {}
+
+  hw::Status enable() override { return {}; }
+
+  hw::Result<DriveStatus> status() override {
+    auto v = read_values(link_, m_.word_order, {d_.output_status, m_.position, m_.alarm_code});
+    if (!v) return v.fault();
+    const std::uint32_t out = (*v)[0];
+    DriveStatus s;
+    s.position_counts = as_signed((*v)[1]);
+    s.ready = bit(out, d_.bit_ready);
+    s.moving = bit(out, d_.bit_move);
+    s.in_position = bit(out, d_.bit_in_position);
+    if (d_.bit_home_end >= 0) s.homed = bit(out, d_.bit_home_end);
+    s.alarm = bit(out, d_.bit_alarm);
+    s.alarm_code = (*v)[2];
+    return s;
+  }
+
+  hw::Status move(std::int32_t target, double speed_cps, double accel_cps2) override {
+    std::vector<std::uint16_t> block;
+    for (const auto& field : d_.block) {
+      std::uint32_t v = 0;
+      if (field == "method") v = static_cast<std::uint32_t>(d_.method_absolute);
+      else if (field == "position") v = static_cast<std::uint32_t>(target);
+      else if (field == "speed") v = scaled(speed_cps, m_.velocity_scale);
+      else if (field == "acceleration" || field == "deceleration") v = scaled(accel_cps2, m_.acceleration_scale);
+      else if (field == "current") v = static_cast<std::uint32_t>(d_.operating_current);
+      else if (field == "trigger") v = static_cast<std::uint32_t>(d_.trigger_value);
+      const auto w = pack32(v, m_.word_order);
+      block.insert(block.end(), w.begin(), w.end());
+    }
+    return link_.write(d_.block_address, block);
+  }
+
+  hw::Status home(int, double, double) override { return pulse(d_.bit_home); }
+  hw::Status stop() override { return pulse(d_.bit_stop); }
+  hw::Status reset_alarm() override { return pulse(d_.bit_alarm_reset); }
+
+ private:
+  static std::uint32_t scaled(double v, double scale) {
+    return static_cast<std::uint32_t>(std::max(1.0, std::round(std::abs(v) * scale)));
+  }
+  // The drive acts on the rising edge of an input bit: set it, then clear it.
+  hw::Status pulse(int b) {
+    if (auto s = write_value(link_, m_.word_order, d_.input_command, 1u << b); !s) return s;
+    return write_value(link_, m_.word_order, d_.input_command, 0);
+  }
+
+  ModbusLink& link_;
+  const RegisterMap& m_;
+  const DirectDataMap& d_;
+};
+
+}  // namespace
+
+std::unique_ptr<DriveProtocol> make_direct_data_protocol(ModbusLink& link, const RegisterMap& map) {
+  return std::make_unique<DirectData>(link, map);
+}
+
+}  // namespace gantry::drivers

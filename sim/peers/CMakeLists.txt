@@ -1,0 +1,13 @@
+# The simulated gantry behind real protocols: drive emulators (libmodbus servers), a GRBL and a light
+# controller on pseudo-terminals, and a GigE Vision camera (Aravis's fake camera fed the simulated
+# images), all over the simulated devices of sim/. Vendor headers only in the .cpp files.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PEER_MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+
+add_library(gantry_sim_peers STATIC
+  src/modbus_server.cpp
+  src/az_drive.cpp
+  src/cia402_drive.cpp
+)
+target_include_directories(gantry_sim_peers PUBLIC include)
+target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS)

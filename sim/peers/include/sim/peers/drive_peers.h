@@ -1,0 +1,29 @@
+#pragma once
+// Emulated Modbus drives: the register behaviour of a drive family over a simulated axis (any
+// hw::Axis, normally sim::SimAxis, which gives the motion model, limits and injected motion faults).
+// The addresses and bits are written here from the families' manuals, not read from the register-map
+// files the driver uses (config/drives/), so that a mistake in a map file shows up as a failing test.
+//   az_drive:     Oriental Motor AZ-style direct data operation (block at 0x0058, input command
+//                 0x007C, output status 0x007E, alarm 0x0080, feedback position 0x00CC)
+//   cia402_drive: CiA 402 objects in a holding-register block at 0x0100 (config/drives/cia402.json)
+// A drive alarm raised with raise_alarm() (or a stalled simulated move) latches until the alarm reset.
+#include <cstdint>
+#include <memory>
+#include <mutex>
+
+#include "drivers/registers.h"
+#include "gantry/hw/axis.h"
+#include "sim/peers/modbus_server.h"
+
+namespace gantry::sim::peers {
+
+class DrivePeer : public RegisterDevice {
+ public:
+  // Latches a drive alarm with the family's code (stops the axis).
+  virtual void raise_alarm(std::uint32_t code) = 0;
+};
+
+std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale);
+std::shared_ptr<DrivePeer> make_cia402_drive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale);
+
+}  // namespace gantry::sim::peers

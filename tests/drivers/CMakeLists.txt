@@ -1,0 +1,8 @@
+# Drivers against protocol peers on 127.0.0.1 (label "loopback").
+add_executable(test_drivers
+  ../core/main.cpp
+  test_modbus.cpp
+)
+target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
+target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+catch_discover_tests(test_drivers PROPERTIES LABELS loopback)
