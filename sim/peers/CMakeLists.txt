@@ -8,6 +8,7 @@ add_library(gantry_sim_peers STATIC
   src/modbus_server.cpp
   src/az_drive.cpp
   src/cia402_drive.cpp
+  src/pty_pair.cpp
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
 target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS)

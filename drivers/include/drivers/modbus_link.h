@@ -2,11 +2,12 @@
 // One Modbus client connection (libmodbus): TCP to host:port or RTU over a serial device, one slave
 // id, response and byte timeouts, bounded retries. Calls are serialised (several axes may share an RTU
 // bus) and each returns what failed, named for `device` (the config name of the axis using it):
-//   timeout       no reply within response_timeout_s, after every retry
-//   disconnected  the connection is gone or cannot be made (reconnected on the next call)
+//   disconnected  the connection is gone or cannot be made, or no reply came within response_timeout_s
+//                 to any attempt (the drive is off or the line is down); reconnected on the next call
 //   corrupt_data  a reply failed its checks (bad CRC, wrong slave, wrong length), after every retry
 //   failed        the slave answered with a Modbus exception (code and name in the message)
-// A call lasts at most (retries + 1) x (response_timeout_s + the connect timeout) in real time.
+// A call lasts at most (retries + 1) x response_timeout_s in real time (the link timeout), plus the
+// connect time of a reconnect, which is bounded by response_timeout_s too.
 #include <cstdint>
 #include <memory>
 #include <string>

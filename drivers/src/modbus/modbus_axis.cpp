@@ -97,7 +97,7 @@ class ModbusAxis final : public hw::Axis {
   }
 
   hw::Status wait_idle(double timeout_s) override {
-    const hw::Deadline deadline(*clock_, timeout_s, o_.start_timeout_s + 2 * link_timeout_s());
+    const hw::Deadline deadline(*clock_, timeout_s);
     while (true) {
       {
         std::lock_guard lock(mutex_);

@@ -131,7 +131,7 @@ struct ModbusLink::Impl {
           return fault(hw::FaultKind::failed, std::string(where) + "exception " + std::to_string(e - MODBUS_ENOBASE) + " (" +
                                                   exception_name(e - MODBUS_ENOBASE) + ")");
         case ErrorClass::busy:
-          last_kind = hw::FaultKind::timeout;
+          last_kind = hw::FaultKind::failed;
           last = std::string(where) + "slave busy";
           break;
         case ErrorClass::timeout:
@@ -150,6 +150,12 @@ struct ModbusLink::Impl {
           drop();
           break;
       }
+    }
+    // Silence on every attempt: the drive is off or the line is down; the next call reconnects.
+    if (last_kind == hw::FaultKind::timeout) {
+      drop();
+      return hw::Fault{hw::FaultKind::disconnected, device,
+                       last + " in " + std::to_string(o.retries + 1) + " attempts: drive off or link down (" + describe() + ")"};
     }
     return hw::Fault{last_kind, device, last + " after " + std::to_string(o.retries + 1) + " attempts (" + describe() + ")"};
   }

@@ -193,7 +193,7 @@ void ModbusServer::handle(int fd, const std::uint8_t* q, int length) {
       return;
     case LinkFault::bad_crc: {
       auto b = exception_frame(unit, 4);
-      if (tcp) b[5] = 9;  // a length field promising bytes that never come
+      if (tcp) b[1] ^= 0xFF;  // TCP has no CRC: a reply to another transaction instead
       else b.back() ^= 0x5A;
       send_all(fd, b);
       return;

@@ -30,7 +30,7 @@ enum class LinkFault {
   illegal_address,   // exception 02
   wrong_slave,       // an answer from another slave id (RTU) / unit id with exception 0B (TCP)
   drop_connection,   // the client's TCP connection is closed (RTU: not answered)
-  bad_crc,           // RTU: the answer's CRC is wrong (TCP: a frame with a wrong length field)
+  bad_crc,           // RTU: the answer's CRC is wrong (TCP: an answer with another transaction id)
   garbage,           // random bytes instead of an answer
   short_frame,       // the first bytes of an answer only
 };
