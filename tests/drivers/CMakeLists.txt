@@ -2,6 +2,7 @@
 add_executable(test_drivers
   ../core/main.cpp
   test_modbus.cpp
+  test_pymodbus.cpp
 )
 target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
 target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
