@@ -4,6 +4,7 @@
 # only (no planner, OpenMP, libpng or JSON library: their options come parsed, drivers/config/).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 
 add_library(gantry_drivers STATIC
   src/registers.cpp
@@ -13,14 +14,21 @@ add_library(gantry_drivers STATIC
   src/modbus/direct_data_protocol.cpp
   src/modbus/cia402_protocol.cpp
   src/modbus/modbus_axis.cpp
+  src/serial/serial_link.cpp
+  src/serial/termios_link.cpp
+  src/serial/libserialport_link.cpp
+  src/grbl/grbl_protocol.cpp
+  src/grbl/grbl_controller.cpp
+  src/grbl/grbl_axis.cpp
 )
 target_include_directories(gantry_drivers PUBLIC include)
-target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS)
+target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS PkgConfig::SERIALPORT)
 
 # The drivers' JSON side: register-map files and backend parameters read with ConfigNode (errors name
 # file, pointer, value and bound). Used by the daemon's backend table and by the simulated peers.
 add_library(gantry_driver_config STATIC
   config/src/modbus_config.cpp
+  config/src/serial_config.cpp
 )
 target_include_directories(gantry_driver_config PUBLIC config/include)
 target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_core)

@@ -9,6 +9,7 @@ add_library(gantry_sim_peers STATIC
   src/az_drive.cpp
   src/cia402_drive.cpp
   src/pty_pair.cpp
+  src/grbl_peer.cpp
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
 target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS)

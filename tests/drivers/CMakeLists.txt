@@ -3,7 +3,10 @@ add_executable(test_drivers
   ../core/main.cpp
   test_modbus.cpp
   test_pymodbus.cpp
+  test_grbl.cpp
 )
 target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
+# The GRBL stream test looks inside the controller (its send queue).
+target_include_directories(test_drivers PRIVATE ${CMAKE_SOURCE_DIR}/drivers/src)
 target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(test_drivers PROPERTIES LABELS loopback)

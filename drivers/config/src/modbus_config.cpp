@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "drivers/config/serial_config.h"
+
 namespace gantry::drivers::config {
 namespace {
 
@@ -166,16 +168,11 @@ ModbusTcp parse_tcp_endpoint(const ConfigNode& n, const std::string& key) {
 }
 
 ModbusRtu parse_rtu(const ConfigNode& n) {
-  n.only_keys({"device", "baud", "parity", "data_bits", "stop_bits"});
-  ModbusRtu r;
-  r.device = n.string("device");
-  if (r.device.empty()) n.fail("device", "must name a serial device");
-  r.baud = static_cast<int>(n.integer("baud", 19200, 300, 4000000));
-  const std::string parity = n.one_of("parity", n.string("parity", "even"), {"none", "even", "odd"});
-  r.parity = parity == "none" ? 'N' : parity == "even" ? 'E' : 'O';
-  r.data_bits = static_cast<int>(n.integer("data_bits", 8, 5, 8));
-  r.stop_bits = static_cast<int>(n.integer("stop_bits", 1, 1, 2));
-  return r;
+  SerialOptions rtu_defaults;  // Modbus RTU's customary 19200 8E1
+  rtu_defaults.baud = 19200;
+  rtu_defaults.parity = 'E';
+  const SerialOptions line = parse_serial(n, rtu_defaults, false);
+  return {line.device, line.baud, line.parity, line.data_bits, line.stop_bits};
 }
 
 ModbusAxisConfig parse_modbus_axis(const ConfigNode& b, const std::filesystem::path& config_dir) {

@@ -24,7 +24,7 @@ ModbusAxisConfig parse_modbus_axis(const ConfigNode& params, const std::filesyst
 
 // "HOST:PORT" with a port in [1, 65535].
 ModbusTcp parse_tcp_endpoint(const ConfigNode& n, const std::string& key);
-// {"device", "baud", "parity": "none" | "even" | "odd", "data_bits", "stop_bits"}.
+// {"device", "baud", "parity": "none" | "even" | "odd", "data_bits", "stop_bits"} (serial_config.h).
 ModbusRtu parse_rtu(const ConfigNode& n);
 
 }  // namespace gantry::drivers::config

@@ -1,0 +1,156 @@
+// One machine axis of a GRBL controller as a gantry axis.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "grbl_controller.h"
+
+namespace gantry::drivers {
+namespace {
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.4f", v);
+  return b;
+}
+
+class GrblAxis final : public hw::Axis {
+ public:
+  GrblAxis(const hw::AxisSpec& spec, const GrblAxisOptions& o, std::shared_ptr<GrblController> c, std::shared_ptr<hw::Clock> clock)
+      : spec_(spec), o_(o), c_(std::move(c)), clock_(std::move(clock)), index_(grbl::axis_index(o.letter)) {
+    o_.scale.home_position = spec_.home_position;
+    if (index_ < 0) std::abort();  // validated when the config is read
+  }
+
+  const hw::AxisSpec& spec() const override { return spec_; }
+  hw::Status connect() override { return c_->connect(spec_.name); }
+
+  hw::Result<hw::DeviceInfo> info() override {
+    auto st = c_->status(spec_.name);
+    if (!st) return st.fault();
+    return hw::DeviceInfo{"GRBL", c_->version().empty() ? "GRBL controller" : c_->version(), "", "",
+                          c_->describe() + ", axis " + std::string(1, o_.letter)};
+  }
+
+  hw::Status start_homing() override {
+    const std::string& pattern = c_->options().homing_command;
+    const auto p = pattern.find("{axis}");
+    const std::string cmd = p == std::string::npos ? pattern : pattern.substr(0, p) + o_.letter + pattern.substr(p + 6);
+    if (auto s = c_->send(cmd, o_.letter, true, spec_.name); !s) return s;
+    homing_ = true;
+    target_ = spec_.home_position;
+    return {};
+  }
+
+  hw::Status start_move(double position) override {
+    auto st = c_->status(spec_.name);
+    if (!st) return st.status();
+    if (st->state == grbl::State::alarm) return fault(hw::FaultKind::alarm, alarm_words() + "; reset it first");
+    if (!c_->homed(o_.letter)) return fault(hw::FaultKind::not_ready, "not homed");
+    if (homing_ || c_->pending(o_.letter)) return fault(hw::FaultKind::not_ready, "still moving");
+    if (!std::isfinite(position) || position < spec_.min || position > spec_.max)
+      return fault(hw::FaultKind::invalid_argument, "target " + num(position) + " outside the soft limits [" + num(spec_.min) +
+                                                        ", " + num(spec_.max) + "]");
+    const double mpos = o_.scale.to_counts_exact(position);
+    const double feed_per_min = spec_.max_velocity * o_.scale.counts_per_unit * 60;
+    char line[120];
+    std::snprintf(line, sizeof line, "G90 G53 G1 %c%.4f F%.1f", o_.letter, mpos, feed_per_min);
+    if (auto s = c_->send(line, o_.letter, false, spec_.name); !s) return s;
+    target_ = position;
+    return {};
+  }
+
+  hw::Status wait_idle(double timeout_s) override {
+    const hw::Deadline deadline(*clock_, timeout_s);
+    while (true) {
+      if (auto s = c_->pump(0, spec_.name); !s) return s;
+      if (auto e = c_->take_error(o_.letter)) {
+        homing_ = false;
+        return fault(c_->alarm() ? hw::FaultKind::alarm : hw::FaultKind::failed, *e);
+      }
+      // A report asked for while our line was still unanswered may predate it (GRBL answers '?' at
+      // once and parses lines in order): judge only reports taken after the "ok".
+      const bool was_pending = c_->pending(o_.letter);
+      auto st = c_->status(spec_.name);
+      if (!st) return st.status();
+      if (was_pending && !c_->pending(o_.letter)) continue;
+      if (st->state == grbl::State::alarm && !c_->pending(o_.letter)) {
+        homing_ = false;
+        return fault(hw::FaultKind::alarm, alarm_words());
+      }
+      const double at = position_of(*st);
+      const bool busy = c_->pending(o_.letter) || st->state == grbl::State::run || st->state == grbl::State::home ||
+                        st->state == grbl::State::jog || (st->state == grbl::State::hold && st->substate != 0);
+      if (!busy && homing_) {
+        homing_ = false;
+        target_ = at;
+        return {};
+      }
+      if (!busy) {
+        const double off = std::abs(at - target_);
+        if (off <= spec_.tolerance) return {};
+        return fault(hw::FaultKind::alarm, "stopped at " + num(at) + ", " + num(off) + " from the target " + num(target_) +
+                                               " (state " + grbl::state_name(st->state) + ")");
+      }
+      if (deadline.expired())
+        return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + num(timeout_s) +
+                                                 " s (at " + num(at) + ", target " + num(target_) + ")");
+      std::this_thread::sleep_for(std::chrono::duration<double>(c_->options().poll_interval_s));
+    }
+  }
+
+  hw::Result<hw::AxisState> state() override {
+    if (auto s = c_->pump(0, spec_.name); !s) return s.fault();
+    auto st = c_->status(spec_.name);
+    if (!st) return st.fault();
+    hw::AxisState a;
+    a.position = position_of(*st);
+    a.target = target_;
+    a.connected = true;
+    a.homed = c_->homed(o_.letter) && !homing_;
+    a.moving = c_->pending(o_.letter) || st->state == grbl::State::run || st->state == grbl::State::home ||
+               st->state == grbl::State::jog;
+    a.alarm = st->state == grbl::State::alarm;
+    if (a.alarm) a.alarm_text = alarm_words();
+    return a;
+  }
+
+  hw::Status stop() override {
+    if (auto s = c_->feed_hold_and_reset(spec_.name); !s) return s;
+    homing_ = false;
+    auto st = c_->status(spec_.name);
+    if (st) target_ = position_of(*st);
+    return {};
+  }
+
+  hw::Status reset_alarm() override {
+    homing_ = false;
+    return c_->unlock(spec_.name);
+  }
+
+ private:
+  hw::Fault fault(hw::FaultKind k, std::string m) const { return {k, spec_.name, std::move(m)}; }
+  double position_of(const grbl::StatusReport& st) const { return o_.scale.to_units(st.mpos[index_]); }
+  std::string alarm_words() {
+    if (const auto a = c_->alarm()) return "ALARM:" + std::to_string(*a) + " " + grbl::alarm_text(*a);
+    return "locked after a reset: homing required ($H) or unlock ($X)";
+  }
+
+  hw::AxisSpec spec_;
+  GrblAxisOptions o_;
+  std::shared_ptr<GrblController> c_;
+  std::shared_ptr<hw::Clock> clock_;
+  int index_;
+  bool homing_ = false;
+  double target_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<hw::Axis> make_grbl_axis(const hw::AxisSpec& spec, const GrblAxisOptions& options,
+                                         std::shared_ptr<GrblController> controller, std::shared_ptr<hw::Clock> clock) {
+  return std::make_unique<GrblAxis>(spec, options, std::move(controller), std::move(clock));
+}
+
+}  // namespace gantry::drivers

@@ -1,0 +1,337 @@
+#include "sim/peers/grbl_peer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <map>
+
+#include "pty_port.h"
+
+namespace gantry::sim::peers {
+namespace {
+
+constexpr std::size_t kRxBuffer = 128;
+constexpr std::size_t kPlannerBlocks = 15;
+constexpr const char* kBanner = "\r\nGrbl 1.1h ['$' for help]\r\n";
+
+enum class State { idle, run, hold, home, alarm };
+
+struct Block {
+  std::map<char, double> target;  // machine position per letter
+};
+
+}  // namespace
+
+struct GrblPeer::Impl {
+  std::string path;
+  std::vector<GrblPeerAxis> axes;
+  std::unique_ptr<PtyPort> port;
+  std::mutex mutex;
+  std::vector<std::pair<Fault, int>> faults;
+  std::string rx;
+  std::deque<Block> queue;
+  Block current;  // the block being executed
+  bool running = false, homing = false;
+  std::vector<char> homing_axes;
+  State state = State::alarm;
+  int alarm = 0;
+  bool absolute = true;
+  int hang_polls = 0;
+
+  GrblPeerAxis* axis(char l) {
+    for (auto& a : axes)
+      if (a.letter == l) return &a;
+    return nullptr;
+  }
+  bool fault(Fault f) {
+    std::lock_guard lock(mutex);
+    for (auto it = faults.begin(); it != faults.end(); ++it)
+      if (it->first == f) {
+        if (--it->second <= 0) faults.erase(it);
+        return true;
+      }
+    return false;
+  }
+  int take_hang() {
+    std::lock_guard lock(mutex);
+    for (auto it = faults.begin(); it != faults.end(); ++it)
+      if (it->first == Fault::hang) {
+        const int n = it->second;
+        faults.erase(it);
+        return n;
+      }
+    return 0;
+  }
+  void send(const std::string& s) { port->write(s); }
+  void reply_ok() {
+    if (fault(Fault::swallow_ok)) return;
+    send("ok\r\n");
+  }
+  bool any_moving() {
+    for (auto& a : axes) {
+      auto st = a.motor->state();
+      if (st && st->moving) return true;
+    }
+    return false;
+  }
+  void stop_all() {
+    for (auto& a : axes) a.motor->stop().ok();
+  }
+  void raise(int code) {
+    stop_all();
+    alarm = code;
+    state = State::alarm;
+    queue.clear();
+    running = homing = false;
+    send("ALARM:" + std::to_string(code) + "\r\n");
+  }
+
+  void status_report() {
+    if (fault(Fault::malformed_status)) {
+      send("<Idle|FS:0,0>\r\n");
+      return;
+    }
+    const char* name = "Idle";
+    switch (state) {
+      case State::idle: name = "Idle"; break;
+      case State::run: name = "Run"; break;
+      case State::hold: name = "Hold:0"; break;
+      case State::home: name = "Home"; break;
+      case State::alarm: name = "Alarm"; break;
+    }
+    char b[300];
+    double m[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i)
+      if (auto* a = axis("XYZ"[i])) {
+        auto st = a->motor->state();
+        if (st) m[i] = a->scale.to_counts_exact(st->position);
+      }
+    std::snprintf(b, sizeof b, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%zu,%zu|FS:0,0>\r\n", name, m[0], m[1], m[2],
+                  kPlannerBlocks - queue.size(), kRxBuffer - std::min(rx.size(), kRxBuffer));
+    send(b);
+  }
+
+  void soft_reset() {
+    const bool in_motion = state == State::run || state == State::home;
+    stop_all();
+    queue.clear();
+    rx.clear();
+    running = homing = false;
+    if (in_motion) {
+      alarm = alarm ? alarm : 3;
+      send("ALARM:3\r\n");
+    }
+    send(kBanner);
+    if (alarm || state == State::alarm) {
+      state = State::alarm;
+      send("[MSG:'$H'|'$X' to unlock]\r\n");
+    } else {
+      state = State::idle;
+    }
+  }
+
+  // One command line; false when it must wait (homing blocks the protocol until done).
+  void command(std::string line) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (line.empty()) return reply_ok();
+    for (auto& c : line) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (line.rfind("$H", 0) == 0) {
+      homing_axes.clear();
+      if (line.size() == 2) {
+        for (auto& a : axes) homing_axes.push_back(a.letter);
+      } else {
+        for (std::size_t i = 2; i < line.size(); ++i) {
+          if (!axis(line[i])) return send("error:3\r\n");
+          homing_axes.push_back(line[i]);
+        }
+      }
+      for (char l : homing_axes) {
+        axis(l)->motor->reset_alarm().ok();
+        axis(l)->motor->start_homing().ok();
+      }
+      homing = true;
+      state = State::home;
+      alarm = 0;
+      return;  // "ok" when the homing cycle ends
+    }
+    if (line == "$X") {
+      if (state == State::alarm) send("[MSG:Caution: Unlocked]\r\n");
+      for (auto& a : axes) a.motor->reset_alarm().ok();
+      alarm = 0;
+      state = State::idle;
+      return reply_ok();
+    }
+    if (line == "$I") {
+      send("[VER:1.1h.20190825:]\r\n[OPT:V,15,128]\r\n");
+      return reply_ok();
+    }
+    if (line[0] == '$') return send("error:3\r\n");
+    if (state == State::alarm) return send("error:9\r\n");
+    // G-code: G90 / G91 / G53 / G0 / G1 / F, axis words.
+    Block b;
+    bool machine = false, abs = absolute;
+    std::size_t i = 0;
+    while (i < line.size()) {
+      if (line[i] == ' ') {
+        ++i;
+        continue;
+      }
+      const char letter = line[i++];
+      char* end = nullptr;
+      const double v = std::strtod(line.c_str() + i, &end);
+      if (end == line.c_str() + i) return send("error:2\r\n");
+      i = static_cast<std::size_t>(end - line.c_str());
+      if (letter == 'G') {
+        if (v == 90) abs = true;
+        else if (v == 91) abs = false;
+        else if (v == 53) machine = true;
+        else if (v != 0 && v != 1) return send("error:20\r\n");
+      } else if (letter == 'F') {
+        if (v <= 0) return send("error:4\r\n");
+      } else if (axis(letter)) {
+        b.target[letter] = v;
+      } else {
+        return send("error:20\r\n");
+      }
+    }
+    absolute = abs;
+    (void)machine;
+    for (auto& [l, v] : b.target) {
+      GrblPeerAxis* a = axis(l);
+      auto st = a->motor->state();
+      if (!abs) v += planned_position(*a);
+      const double units = a->scale.to_units(v);
+      if (units < a->motor->spec().min || units > a->motor->spec().max) return raise(2);
+      if (st && !st->homed) return send("error:9\r\n");
+    }
+    if (!b.target.empty()) queue.push_back(b);
+    reply_ok();
+  }
+
+  // Where the axis will be once the planner's blocks are done (the base of relative moves).
+  double planned_position(GrblPeerAxis& a) {
+    for (auto it = queue.rbegin(); it != queue.rend(); ++it)
+      if (const auto t = it->target.find(a.letter); t != it->target.end()) return t->second;
+    if (running)
+      if (const auto t = current.target.find(a.letter); t != current.target.end()) return t->second;
+    auto st = a.motor->state();
+    return st ? a.scale.to_counts_exact(st->position) : 0.0;
+  }
+
+  void step() {
+    // Homing ends when every homing axis stands homed.
+    if (homing) {
+      bool done = true;
+      for (char l : homing_axes) {
+        auto st = axis(l)->motor->state();
+        done = done && st && st->homed && !st->moving;
+      }
+      if (done) {
+        homing = false;
+        state = State::idle;
+        reply_ok();
+      }
+    }
+    if (running && !any_moving()) {
+      running = false;
+      if (state == State::run) state = State::idle;
+    }
+    if (!running && !homing && state == State::idle && !queue.empty()) {
+      const Block b = queue.front();
+      queue.pop_front();
+      current = b;
+      for (const auto& [l, v] : b.target) {
+        GrblPeerAxis* a = axis(l);
+        if (!a->motor->start_move(a->scale.to_units(v))) return raise(1);
+      }
+      running = true;
+      state = State::run;
+    }
+  }
+
+  void receive(const std::string& bytes, long* overflows) {
+    for (const char c : bytes) {
+      if (c == '?') status_report();
+      else if (c == '!') {
+        if (state == State::run) {
+          stop_all();
+          running = false;
+          state = State::hold;
+        }
+      } else if (c == '~') {
+        if (state == State::hold) state = State::idle;
+      } else if (c == 0x18) {
+        soft_reset();
+      } else if (rx.size() >= kRxBuffer) {
+        ++*overflows;
+      } else {
+        rx.push_back(c);
+      }
+    }
+  }
+
+  // Lines are taken from the receive buffer while the planner has room (flow control).
+  void take_lines(long* lines) {
+    while (!homing && queue.size() < kPlannerBlocks) {
+      const auto nl = rx.find('\n');
+      if (nl == std::string::npos) return;
+      std::string line = rx.substr(0, nl);
+      rx.erase(0, nl + 1);
+      ++*lines;
+      if (fault(Fault::garbage_line)) send("#~@ line noise 0x7f\r\n");
+      command(line);
+    }
+  }
+};
+
+GrblPeer::GrblPeer(std::string pty_path, std::vector<GrblPeerAxis> axes) : impl_(std::make_unique<Impl>()) {
+  impl_->path = std::move(pty_path);
+  impl_->axes = std::move(axes);
+  for (auto& a : impl_->axes) {
+    a.scale.home_position = a.motor->spec().home_position;
+    a.motor->connect().ok();
+  }
+}
+
+GrblPeer::~GrblPeer() { stop(); }
+
+void GrblPeer::start() {
+  if (thread_.joinable()) return;
+  impl_->port = std::make_unique<PtyPort>(impl_->path);
+  stop_ = false;
+  thread_ = std::thread([this] {
+    impl_->send(kBanner);
+    impl_->send("[MSG:'$H'|'$X' to unlock]\r\n");
+    long overflows = 0, lines = 0;
+    while (!stop_) {
+      if (const int hang = impl_->take_hang()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 * hang));
+        impl_->port->read(0);
+        impl_->rx.clear();
+        continue;
+      }
+      if (impl_->fault(Fault::hard_limit)) impl_->raise(1);
+      const std::string got = impl_->port->read(2);
+      impl_->receive(got, &overflows);
+      impl_->take_lines(&lines);
+      impl_->step();
+      overflows_ = overflows;
+      lines_ = lines;
+    }
+  });
+}
+
+void GrblPeer::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+  impl_->port.reset();
+}
+
+void GrblPeer::inject(Fault f, int count) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->faults.emplace_back(f, count);
+}
+
+}  // namespace gantry::sim::peers
