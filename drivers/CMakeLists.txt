@@ -20,6 +20,7 @@ add_library(gantry_drivers STATIC
   src/grbl/grbl_protocol.cpp
   src/grbl/grbl_controller.cpp
   src/grbl/grbl_axis.cpp
+  src/light/serial_light.cpp
 )
 target_include_directories(gantry_drivers PUBLIC include)
 target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS PkgConfig::SERIALPORT)
@@ -29,6 +30,7 @@ target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS 
 add_library(gantry_driver_config STATIC
   config/src/modbus_config.cpp
   config/src/serial_config.cpp
+  config/src/light_config.cpp
 )
 target_include_directories(gantry_driver_config PUBLIC config/include)
 target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_core)

@@ -10,6 +10,7 @@ add_library(gantry_sim_peers STATIC
   src/cia402_drive.cpp
   src/pty_pair.cpp
   src/grbl_peer.cpp
+  src/light_peer.cpp
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
 target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS)

@@ -4,6 +4,7 @@ add_executable(test_drivers
   test_modbus.cpp
   test_pymodbus.cpp
   test_grbl.cpp
+  test_light.cpp
 )
 target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
 # The GRBL stream test looks inside the controller (its send queue).
