@@ -5,6 +5,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 add_library(gantry_drivers STATIC
   src/registers.cpp
@@ -21,9 +22,11 @@ add_library(gantry_drivers STATIC
   src/grbl/grbl_controller.cpp
   src/grbl/grbl_axis.cpp
   src/light/serial_light.cpp
+  src/aravis/pixel_unpack.cpp
+  src/aravis/aravis_camera.cpp
 )
 target_include_directories(gantry_drivers PUBLIC include)
-target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS PkgConfig::SERIALPORT)
+target_link_libraries(gantry_drivers PUBLIC gantry_hw PRIVATE PkgConfig::MODBUS PkgConfig::SERIALPORT PkgConfig::ARAVIS)
 
 # The drivers' JSON side: register-map files and backend parameters read with ConfigNode (errors name
 # file, pointer, value and bound). Used by the daemon's backend table and by the simulated peers.
@@ -31,6 +34,7 @@ add_library(gantry_driver_config STATIC
   config/src/modbus_config.cpp
   config/src/serial_config.cpp
   config/src/light_config.cpp
+  config/src/aravis_config.cpp
 )
 target_include_directories(gantry_driver_config PUBLIC config/include)
 target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_core)

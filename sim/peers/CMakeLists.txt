@@ -3,6 +3,7 @@
 # images), all over the simulated devices of sim/. Vendor headers only in the .cpp files.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PEER_MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+pkg_check_modules(PEER_ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 add_library(gantry_sim_peers STATIC
   src/modbus_server.cpp
@@ -11,6 +12,7 @@ add_library(gantry_sim_peers STATIC
   src/pty_pair.cpp
   src/grbl_peer.cpp
   src/light_peer.cpp
+  src/gige_camera_peer.cpp
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
-target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS)
+target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS PkgConfig::PEER_ARAVIS)

@@ -101,31 +101,31 @@ hw::Status SimCamera::set_pixel_format(hw::PixelFormat f) {
   return {};
 }
 
-hw::Frame SimCamera::expose() {
+hw::Frame SimCamera::render(const Region& r, double t_us, double gain_db, hw::PixelFormat format, std::uint64_t id) {
   const double output = world_->light_output();
   // With the light off (dark frames) no radiance reaches the sensor: skip the scene.
   static const std::vector<std::array<float, 3>> kNone;
-  const auto& rad = output > 0 ? world_->radiance(region_) : kNone;
-  const double t_us = exposure_us_;
-  const double gain = std::pow(10.0, gain_db_ / 20.0);
+  const auto& rad = output > 0 ? world_->radiance(r) : kNone;
+  const double gain = std::pow(10.0, gain_db / 20.0);
   const double max_dn = (1 << config_.bits) - 1;
+  const int shift = hw::pixel_format_bits(format) - config_.bits;  // to the delivered bit depth
   const bool bayer = config_.sensor == SensorKind::bayer_rggb;
   hw::Frame f;
-  f.id = next_id_++;
-  f.region = region_;
-  f.format = format_;
+  f.id = id;
+  f.region = r;
+  f.format = format;
   f.exposure_us = t_us;
-  f.gain_db = gain_db_;
-  f.pixels.resize(static_cast<std::size_t>(region_.width) * region_.height);
-  Gaussian g(world_->settings().seed * 0x9E3779B97F4A7C15ull + f.id * 0xD1B54A32D192ED03ull);
-  for (int y = 0; y < region_.height; ++y)
-    for (int x = 0; x < region_.width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * region_.width + x;
+  f.gain_db = gain_db;
+  f.pixels.resize(static_cast<std::size_t>(r.width) * r.height);
+  Gaussian g(world_->settings().seed * 0x9E3779B97F4A7C15ull + id * 0xD1B54A32D192ED03ull);
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * r.width + x;
       double L;
       if (rad.empty()) {
         L = 0;
       } else if (bayer) {
-        L = rad[i][hw::bayer_channel(region_.x + x, region_.y + y)];
+        L = rad[i][hw::bayer_channel(r.x + x, r.y + y)];
       } else {
         L = kMonoWeight[0] * rad[i][0] + kMonoWeight[1] * rad[i][1] + kMonoWeight[2] * rad[i][2];
       }
@@ -134,9 +134,17 @@ hw::Frame SimCamera::expose() {
       e = std::clamp(e, 0.0, sensor_.full_well_e);
       e += sensor_.read_noise_e * g();
       const double dn = sensor_.black_level_dn + e * gain / sensor_.e_per_dn;
-      f.pixels[i] = static_cast<std::uint16_t>(std::clamp(std::round(dn), 0.0, max_dn));
+      const auto v = static_cast<std::uint32_t>(std::clamp(std::round(dn), 0.0, max_dn));
+      f.pixels[i] = static_cast<std::uint16_t>(shift >= 0 ? v << shift : v >> -shift);
     }
   f.checksum = hw::frame_checksum(f.pixels);
+  return f;
+}
+
+hw::Frame SimCamera::capture(const Region& r, double exposure_us, double gain_db, hw::PixelFormat format, std::uint64_t id) {
+  world_->clock().wait_s(brdf::us_to_s(exposure_us) + sensor_.readout_s);
+  hw::Frame f = render(r, exposure_us, gain_db, format, id);
+  f.timestamp_s = world_->clock().now_s();
   return f;
 }
 
@@ -144,9 +152,7 @@ hw::Status SimCamera::trigger() {
   const std::string injected = world_->faults().next("camera");
   if (injected == "disconnect") connected_ = false;
   if (auto s = check_link(); !s) return s;
-  world_->clock().wait_s(brdf::us_to_s(exposure_us_) + sensor_.readout_s);
-  hw::Frame f = expose();
-  f.timestamp_s = world_->clock().now_s();
+  hw::Frame f = capture(region_, exposure_us_, gain_db_, format_, next_id_++);
   ++stats_.frames;
   if (injected == "dropped_frame") {
     ++stats_.dropped;

@@ -11,3 +11,9 @@ target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers
 target_include_directories(test_drivers PRIVATE ${CMAKE_SOURCE_DIR}/drivers/src)
 target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(test_drivers PROPERTIES LABELS loopback)
+
+# Cameras: one GigE Vision camera at a time on 127.0.0.1 (GVCP port 3956).
+add_executable(test_cameras ../core/main.cpp test_cameras.cpp)
+target_link_libraries(test_cameras PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
+target_compile_definitions(test_cameras PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+catch_discover_tests(test_cameras PROPERTIES LABELS loopback RESOURCE_LOCK gige)

@@ -36,10 +36,15 @@ class SimCamera final : public hw::Camera {
   hw::Result<hw::Frame> grab(double timeout_s) override;
   hw::Result<hw::CameraStats> stats() override;
 
+  // One frame of region r as the sensor delivers it in `format` (values rescaled from the sensor's own
+  // bit depth), noise seeded by `id`: the image behind trigger() and behind the GigE Vision peer.
+  // Lets the exposure and readout time pass on the world's clock.
+  hw::Frame capture(const Region& r, double exposure_us, double gain_db, hw::PixelFormat format, std::uint64_t id);
+
  private:
   hw::Fault fault(hw::FaultKind k, std::string msg) const { return {k, "camera", std::move(msg)}; }
   hw::Status check_link() const;
-  hw::Frame expose();
+  hw::Frame render(const Region& r, double exposure_us, double gain_db, hw::PixelFormat format, std::uint64_t id);
 
   std::shared_ptr<SimWorld> world_;
   const CameraConfig& config_;

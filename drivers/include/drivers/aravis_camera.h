@@ -1,0 +1,30 @@
+#pragma once
+// A GigE Vision (or USB3 Vision) camera through Aravis 0.8, opened by device id ("Vendor-Model-Serial"
+// or its address) or by serial number (found by discovery). Exposure, gain, region, binning and pixel
+// format are checked against the camera's own ranges and increments before they are set (Aravis does
+// not range-check). Acquisition is software triggered; grab() waits with a timeout, counts frames that
+// never arrive or arrive incomplete and triggers again up to frame_retries times; GigE Vision's 16-bit
+// frame ids become an increasing frame number.
+#include <memory>
+#include <string>
+
+#include "gantry/hw/camera.h"
+#include "gantry/hw/clock.h"
+
+namespace gantry::drivers {
+
+struct AravisCameraOptions {
+  std::string id;                   // device id or address; or
+  std::string serial;               // the camera's serial number
+  int binning_x = 1, binning_y = 1;
+  double gain_db_per_unit = 1;      // dB per unit of the camera's gain feature (1 for Gain in dB)
+  int packet_size = 0;              // GigE Vision stream packet size [bytes]; 0: negotiated by Aravis
+  bool packet_socket = false;       // Aravis's packet socket (root only, and not on loopback)
+  int buffers = 4;
+  int frame_retries = 2;
+  double transport_latency_s = 0.5; // [real s] the least a grab waits, however short its timeout
+};
+
+std::unique_ptr<hw::Camera> make_aravis_camera(const AravisCameraOptions& options, std::shared_ptr<hw::Clock> clock);
+
+}  // namespace gantry::drivers

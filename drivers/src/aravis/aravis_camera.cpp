@@ -1,0 +1,379 @@
+#include "drivers/aravis_camera.h"
+
+#include <arv.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "drivers/pixel_unpack.h"
+
+namespace gantry::drivers {
+namespace {
+
+constexpr const char* kDevice = "camera";
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.3f", v);
+  return b;
+}
+std::string bound(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Takes an Aravis error: its message, or nullopt when there was none.
+std::optional<std::string> take(GError*& e) {
+  if (!e) return std::nullopt;
+  std::string m = e->message;
+  g_clear_error(&e);
+  return m;
+}
+
+class AravisCamera final : public hw::Camera {
+ public:
+  AravisCamera(const AravisCameraOptions& o, std::shared_ptr<hw::Clock> clock) : o_(o), clock_(std::move(clock)) {}
+  ~AravisCamera() override {
+    std::lock_guard lock(mutex_);
+    drop();
+  }
+
+  hw::Status connect() override {
+    std::lock_guard lock(mutex_);
+    if (cam_) {
+      GError* e = nullptr;
+      gint w = 0, h = 0;
+      arv_camera_get_sensor_size(cam_, &w, &h, &e);
+      if (!take(e)) return {};
+      drop();
+    }
+    return open();
+  }
+
+  hw::Result<hw::DeviceInfo> info() override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    GError* e = nullptr;
+    hw::DeviceInfo d;
+    auto str = [&](const char* v) { return std::string(v ? v : ""); };
+    d.vendor = str(arv_camera_get_vendor_name(cam_, &e));
+    d.model = str(arv_camera_get_model_name(cam_, &e));
+    d.serial = str(arv_camera_get_device_serial_number(cam_, &e));
+    if (const auto m = take(e)) return lost(*m);
+    if (arv_camera_is_feature_available(cam_, "DeviceVersion", &e)) d.firmware = str(arv_camera_get_string(cam_, "DeviceVersion", &e));
+    take(e);
+    d.link = "aravis " + str(arv_camera_get_device_id(cam_, &e)) + (ARV_IS_GV_DEVICE(arv_camera_get_device(cam_)) ? " (GigE Vision)" : "");
+    take(e);
+    return d;
+  }
+
+  hw::Result<hw::CameraLimits> limits() override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    return limits_;
+  }
+
+  hw::Status set_exposure_us(double us) override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    if (!(us >= limits_.exposure_min_us && us <= limits_.exposure_max_us))
+      return fault(hw::FaultKind::invalid_argument, "ExposureTime " + num(us) + " us outside [" + bound(limits_.exposure_min_us) +
+                                                        ", " + bound(limits_.exposure_max_us) + "]");
+    if (us == exposure_us_) return {};
+    GError* e = nullptr;
+    arv_camera_set_exposure_time(cam_, us, &e);
+    if (const auto m = take(e)) return lost("setting ExposureTime: " + *m);
+    exposure_us_ = us;
+    return {};
+  }
+
+  hw::Status set_gain_db(double db) override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    if (!(db >= limits_.gain_min_db && db <= limits_.gain_max_db))
+      return fault(hw::FaultKind::invalid_argument, "Gain " + num(db) + " dB outside [" + bound(limits_.gain_min_db) + ", " +
+                                                        bound(limits_.gain_max_db) + "]");
+    GError* e = nullptr;
+    arv_camera_set_gain(cam_, db / o_.gain_db_per_unit, &e);
+    if (const auto m = take(e)) return lost("setting Gain: " + *m);
+    gain_db_ = db;
+    return {};
+  }
+
+  hw::Status set_region(const hw::Region& r) override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    const auto& l = limits_;
+    const std::string text = std::to_string(r.width) + "x" + std::to_string(r.height) + "+" + std::to_string(r.x) + "+" + std::to_string(r.y);
+    if (r.x < 0 || r.y < 0 || r.width < 1 || r.height < 1 || r.x + r.width > l.width_px || r.y + r.height > l.height_px)
+      return fault(hw::FaultKind::invalid_argument,
+                   "region " + text + " outside the sensor " + std::to_string(l.width_px) + "x" + std::to_string(l.height_px));
+    if (r.x % l.offset_step_px || r.y % l.offset_step_px || r.width % l.size_step_px || r.height % l.size_step_px)
+      return fault(hw::FaultKind::invalid_argument, "region " + text + ": offsets must be multiples of " + std::to_string(l.offset_step_px) +
+                                                        " and sizes of " + std::to_string(l.size_step_px));
+    if (r == region_) return {};
+    stop_stream();
+    GError* e = nullptr;
+    arv_camera_set_region(cam_, r.x, r.y, r.width, r.height, &e);
+    if (const auto m = take(e)) return lost("setting the region: " + *m);
+    gint x = 0, y = 0, w = 0, h = 0;
+    arv_camera_get_region(cam_, &x, &y, &w, &h, &e);
+    if (const auto m = take(e)) return lost("reading the region back: " + *m);
+    if (x != r.x || y != r.y || w != r.width || h != r.height)
+      return fault(hw::FaultKind::invalid_argument, "region " + text + " set, but the camera holds " + std::to_string(w) + "x" +
+                                                        std::to_string(h) + "+" + std::to_string(x) + "+" + std::to_string(y));
+    region_ = r;
+    return {};
+  }
+
+  hw::Status set_pixel_format(hw::PixelFormat f) override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    if (std::find(limits_.formats.begin(), limits_.formats.end(), f) == limits_.formats.end()) {
+      std::string offered;
+      for (const auto g : limits_.formats) offered += (offered.empty() ? "" : ", ") + std::string(hw::pixel_format_name(g));
+      return fault(hw::FaultKind::invalid_argument, std::string("pixel format ") + hw::pixel_format_name(f) +
+                                                        " not offered by this camera (it offers " + (offered.empty() ? "none of Mono8/12/16, BayerRG8/12/16" : offered) + ")");
+    }
+    if (format_ && *format_ == f) return {};
+    stop_stream();
+    GError* e = nullptr;
+    arv_camera_set_pixel_format(cam_, pfnc_code(f), &e);
+    if (const auto m = take(e)) return lost("setting PixelFormat: " + *m);
+    format_ = f;
+    return {};
+  }
+
+  hw::Status trigger() override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    if (auto s = start_stream(); !s) return s;
+    return fire();
+  }
+
+  hw::Result<hw::Frame> grab(double timeout_s) override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    if (!stream_ || !triggered_) return fault(hw::FaultKind::not_ready, "no frame triggered");
+    int retries = o_.frame_retries;
+    auto deadline = std::make_unique<hw::Deadline>(*clock_, timeout_s, o_.transport_latency_s);
+    while (true) {
+      ArvBuffer* b = arv_stream_timeout_pop_buffer(stream_, 10000);
+      if (!b) {
+        if (!deadline->expired()) continue;
+        ++stats_.dropped;
+        if (retries-- <= 0) {
+          triggered_ = false;
+          return fault(hw::FaultKind::timeout, "no frame within " + num(timeout_s) + " s (" + std::to_string(o_.frame_retries) +
+                                                   " triggered again; " + std::to_string(stats_.dropped) + " dropped so far)");
+        }
+        ++stats_.retried;
+        if (auto s = fire(); !s) return s.fault();
+        deadline = std::make_unique<hw::Deadline>(*clock_, timeout_s, o_.transport_latency_s);
+        continue;
+      }
+      auto frame = take_frame(b);
+      arv_stream_push_buffer(stream_, b);
+      if (frame) {
+        triggered_ = false;
+        ++stats_.frames;
+        return frame;
+      }
+      ++stats_.incomplete;
+      if (retries-- <= 0) {
+        triggered_ = false;
+        return fault(hw::FaultKind::corrupt_data, frame.fault().message + " (after " + std::to_string(o_.frame_retries) + " retries)");
+      }
+      ++stats_.retried;
+      if (auto s = fire(); !s) return s.fault();
+      deadline = std::make_unique<hw::Deadline>(*clock_, timeout_s, o_.transport_latency_s);
+    }
+  }
+
+  hw::Result<hw::CameraStats> stats() override {
+    std::lock_guard lock(mutex_);
+    if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
+    return stats_;
+  }
+
+ private:
+  hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kDevice, m}; }
+  // An Aravis call failed: the control channel is gone (the next connect() reopens).
+  hw::Fault lost(const std::string& m) {
+    drop();
+    return fault(hw::FaultKind::disconnected, m);
+  }
+
+  hw::Result<hw::Frame> take_frame(ArvBuffer* b) {
+    const ArvBufferStatus status = arv_buffer_get_status(b);
+    if (status != ARV_BUFFER_STATUS_SUCCESS)
+      return fault(hw::FaultKind::corrupt_data, "frame incomplete (Aravis buffer status " + std::to_string(static_cast<int>(status)) + ")");
+    const auto format = from_pfnc_code(arv_buffer_get_image_pixel_format(b));
+    if (!format) return fault(hw::FaultKind::corrupt_data, "frame in an unexpected pixel format");
+    hw::Frame f;
+    f.region = {arv_buffer_get_image_x(b), arv_buffer_get_image_y(b), arv_buffer_get_image_width(b), arv_buffer_get_image_height(b)};
+    f.format = *format;
+    std::size_t size = 0;
+    const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_data(b, &size));
+    if (const auto why = unpack_pixels(data, size, f.region.width, f.region.height, *format, &f.pixels))
+      return fault(hw::FaultKind::corrupt_data, "frame " + std::to_string(arv_buffer_get_frame_id(b)) + ": " + *why);
+    std::uint64_t lost_frames = 0;
+    f.id = counter_.next(arv_buffer_get_frame_id(b), &lost_frames);
+    stats_.dropped += lost_frames;
+    f.exposure_us = exposure_us_;
+    f.gain_db = gain_db_;
+    f.timestamp_s = clock_->now_s();
+    f.checksum = hw::frame_checksum(f.pixels);
+    return f;
+  }
+
+  hw::Status fire() {
+    GError* e = nullptr;
+    arv_camera_software_trigger(cam_, &e);
+    if (const auto m = take(e)) return lost("software trigger: " + *m);
+    triggered_ = true;
+    return {};
+  }
+
+  hw::Status start_stream() {
+    if (stream_) return {};
+    GError* e = nullptr;
+    stream_ = arv_camera_create_stream(cam_, nullptr, nullptr, &e);
+    if (const auto m = take(e)) return lost("creating the stream: " + *m);
+    const guint payload = arv_camera_get_payload(cam_, &e);
+    if (const auto m = take(e)) return lost("reading PayloadSize: " + *m);
+    // A receive buffer of a few frames: AUTO sizes it to one payload, which drops packets of small
+    // frames that arrive back to back.
+    if (ARV_IS_GV_STREAM(stream_))
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   static_cast<gint>(std::max<guint>(4 * payload, 1u << 20)), nullptr);
+    for (int i = 0; i < o_.buffers; ++i) arv_stream_push_buffer(stream_, arv_buffer_new_allocate(payload));
+    arv_camera_start_acquisition(cam_, &e);
+    if (const auto m = take(e)) return lost("starting acquisition: " + *m);
+    return {};
+  }
+
+  void stop_stream() {
+    if (!stream_) return;
+    GError* e = nullptr;
+    if (cam_) arv_camera_stop_acquisition(cam_, &e);
+    take(e);
+    g_clear_object(&stream_);
+    triggered_ = false;
+  }
+
+  void drop() {
+    stop_stream();
+    g_clear_object(&cam_);
+  }
+
+  // Finds the camera (by serial: through discovery), sets the transport, binning and trigger, reads
+  // the ranges.
+  hw::Status open() {
+    std::string id = o_.id;
+    if (!o_.serial.empty()) {
+      arv_update_device_list();
+      std::string seen;
+      for (unsigned i = 0; i < arv_get_n_devices(); ++i) {
+        const char* serial = arv_get_device_serial_nbr(i);
+        seen += (seen.empty() ? "" : ", ") + std::string(serial ? serial : "?");
+        if (serial && o_.serial == serial) id = arv_get_device_id(i);
+      }
+      if (id.empty())
+        return fault(hw::FaultKind::disconnected, "no camera with serial number " + o_.serial + " found (seen: " +
+                                                      (seen.empty() ? "none" : seen) + ")");
+    }
+    GError* e = nullptr;
+    cam_ = arv_camera_new(id.c_str(), &e);
+    if (const auto m = take(e)) {
+      g_clear_object(&cam_);
+      return fault(hw::FaultKind::disconnected, "cannot open camera \"" + id + "\": " + *m);
+    }
+    if (arv_camera_is_gv_device(cam_)) {
+      if (!o_.packet_socket) arv_camera_gv_set_stream_options(cam_, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+      if (o_.packet_size > 0) arv_camera_gv_set_packet_size(cam_, o_.packet_size, &e);
+      if (const auto m = take(e)) return lost("setting the packet size " + std::to_string(o_.packet_size) + ": " + *m);
+    }
+    if (o_.binning_x != 1 || o_.binning_y != 1) {
+      gint lo = 1, hi = 1;
+      arv_camera_get_x_binning_bounds(cam_, &lo, &hi, &e);
+      take(e);
+      if (o_.binning_x < lo || o_.binning_x > hi)
+        return fault(hw::FaultKind::invalid_argument, "binning " + std::to_string(o_.binning_x) + " outside the camera's [" +
+                                                          std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      arv_camera_get_y_binning_bounds(cam_, &lo, &hi, &e);
+      take(e);
+      if (o_.binning_y < lo || o_.binning_y > hi)
+        return fault(hw::FaultKind::invalid_argument, "vertical binning " + std::to_string(o_.binning_y) + " outside the camera's [" +
+                                                          std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      arv_camera_set_binning(cam_, o_.binning_x, o_.binning_y, &e);
+      if (const auto m = take(e)) return lost("setting the binning: " + *m);
+    }
+    arv_camera_set_acquisition_mode(cam_, ARV_ACQUISITION_MODE_CONTINUOUS, &e);
+    take(e);
+    if (!arv_camera_is_software_trigger_supported(cam_, &e)) {
+      take(e);
+      return fault(hw::FaultKind::failed, "the camera has no software trigger");
+    }
+    arv_camera_set_trigger(cam_, "Software", &e);
+    if (const auto m = take(e)) return lost("setting the software trigger: " + *m);
+    return read_limits();
+  }
+
+  hw::Status read_limits() {
+    GError* e = nullptr;
+    hw::CameraLimits l;
+    gint lo = 0, hi = 0;
+    arv_camera_get_width_bounds(cam_, &lo, &hi, &e);
+    l.width_px = hi;
+    arv_camera_get_height_bounds(cam_, &lo, &hi, &e);
+    l.height_px = hi;
+    const gint xi = arv_camera_get_x_offset_increment(cam_, &e), wi = arv_camera_get_width_increment(cam_, &e);
+    if (const auto m = take(e)) return lost("reading the region ranges: " + *m);
+    l.offset_step_px = std::max(1, xi);
+    l.size_step_px = std::max(1, wi);
+    arv_camera_get_exposure_time_bounds(cam_, &l.exposure_min_us, &l.exposure_max_us, &e);
+    if (const auto m = take(e)) return lost("reading the exposure range: " + *m);
+    double glo = 0, ghi = 0;
+    if (arv_camera_is_gain_available(cam_, &e)) arv_camera_get_gain_bounds(cam_, &glo, &ghi, &e);
+    if (const auto m = take(e)) return lost("reading the gain range: " + *m);
+    l.gain_min_db = glo * o_.gain_db_per_unit;
+    l.gain_max_db = ghi * o_.gain_db_per_unit;
+    guint n = 0;
+    const char** names = arv_camera_dup_available_pixel_formats_as_strings(cam_, &n, &e);
+    if (const auto m = take(e)) return lost("reading the pixel formats: " + *m);
+    for (guint i = 0; i < n; ++i)
+      if (const auto f = hw::pixel_format_from_name(names[i])) l.formats.push_back(*f);
+    g_free(names);
+    exposure_us_ = arv_camera_get_exposure_time(cam_, &e);
+    take(e);
+    limits_ = l;
+    region_ = {};
+    format_.reset();
+    return {};
+  }
+
+  AravisCameraOptions o_;
+  std::shared_ptr<hw::Clock> clock_;
+  std::mutex mutex_;
+  ArvCamera* cam_ = nullptr;
+  ArvStream* stream_ = nullptr;
+  hw::CameraLimits limits_;
+  hw::Region region_;
+  std::optional<hw::PixelFormat> format_;
+  double exposure_us_ = 0, gain_db_ = 0;
+  bool triggered_ = false;
+  FrameCounter counter_;
+  hw::CameraStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<hw::Camera> make_aravis_camera(const AravisCameraOptions& options, std::shared_ptr<hw::Clock> clock) {
+  return std::make_unique<AravisCamera>(options, std::move(clock));
+}
+
+}  // namespace gantry::drivers

@@ -1,0 +1,184 @@
+// The Aravis camera driver against Aravis's fake GigE Vision camera: in this process, fed the
+// simulated camera's images, and as the stand-alone arv-fake-gv-camera-0.8 the project did not write.
+// One camera at a time (GVCP port 3956 on 127.0.0.1): these tests hold the ctest lock "gige".
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <thread>
+
+#include "drivers/aravis_camera.h"
+#include "drivers/config/aravis_config.h"
+#include "drivers/pixel_unpack.h"
+#include "peer_rig.h"
+#include "sim/peers/gige_camera_peer.h"
+#include "sim/sim_camera.h"
+#include "subprocess.h"
+
+using Catch::Matchers::Contains;
+namespace hw = gantry::hw;
+namespace peers = gantry::sim::peers;
+
+namespace {
+
+std::unique_ptr<hw::Camera> aravis(const nlohmann::json& params, std::shared_ptr<hw::Clock> clock) {
+  nlohmann::json p = {{"type", "aravis"}, {"packet_size", 9000}};
+  for (auto& [k, v] : params.items()) p[k] = v;
+  return gantry::drivers::make_aravis_camera(
+      gantry::drivers::config::parse_aravis_camera(gantry::ConfigNode(p, "test.json", "/camera/backend")), std::move(clock));
+}
+
+struct GigeRig {
+  test::SimRig sim;
+  std::shared_ptr<gantry::sim::SimCamera> sensor = std::make_shared<gantry::sim::SimCamera>(sim.world, sim.config.camera);
+  peers::GigeCameraPeer peer{"127.0.0.1", "SIMCAM1", sensor, sim.config.camera};
+  std::unique_ptr<hw::Camera> cam;
+  explicit GigeRig(const nlohmann::json& params = {{"serial", "SIMCAM1"}}) {
+    peer.start();
+    cam = aravis(params, sim.clock());
+  }
+};
+
+double mean(const std::vector<std::uint16_t>& v) {
+  double s = 0;
+  for (auto x : v) s += x;
+  return s / v.size();
+}
+
+}  // namespace
+
+TEST_CASE("pixel payloads: 8, 12 and 16 bits unpacked; short payloads and 12-bit overflows refused", "[camera]") {
+  std::vector<std::uint16_t> out;
+  const std::uint8_t mono8[] = {1, 2, 3, 4};
+  CHECK(!gantry::drivers::unpack_pixels(mono8, 4, 2, 2, hw::PixelFormat::mono8, &out));
+  CHECK(out == std::vector<std::uint16_t>{1, 2, 3, 4});
+  const std::uint8_t le[] = {0xff, 0x0f, 0x01, 0x00};
+  CHECK(!gantry::drivers::unpack_pixels(le, 4, 2, 1, hw::PixelFormat::bayer_rg12, &out));
+  CHECK(out == std::vector<std::uint16_t>{4095, 1});
+  const std::uint8_t over[] = {0x00, 0x10, 0x00, 0x00};
+  CHECK_THAT(*gantry::drivers::unpack_pixels(over, 4, 2, 1, hw::PixelFormat::mono12, &out), Contains("above the 12-bit maximum 4095"));
+  CHECK(!gantry::drivers::unpack_pixels(over, 4, 2, 1, hw::PixelFormat::mono16, &out));
+  CHECK_THAT(*gantry::drivers::unpack_pixels(le, 3, 2, 1, hw::PixelFormat::mono16, &out), Contains("payload of 3 bytes"));
+  CHECK(gantry::drivers::from_pfnc_code(gantry::drivers::pfnc_code(hw::PixelFormat::bayer_rg16)) == hw::PixelFormat::bayer_rg16);
+  CHECK(!gantry::drivers::from_pfnc_code(0x02180014));  // RGB8: not a raw sensor format
+}
+
+TEST_CASE("frame ids: 16-bit GigE Vision ids wrap past 65535 to 1 as one increasing count; gaps are lost frames", "[camera]") {
+  gantry::drivers::FrameCounter c;
+  std::uint64_t lost = 0;
+  CHECK(c.next(65534, &lost) == 1);
+  CHECK(c.next(65535, &lost) == 2);
+  CHECK(c.next(1, &lost) == 3);
+  CHECK(lost == 0);
+  CHECK(c.next(4, &lost) == 6);
+  CHECK(lost == 2);
+}
+
+TEST_CASE("aravis + simulated GigE camera: open by serial, ranges from the camera, validated settings", "[camera][gige][loopback]") {
+  GigeRig r;
+  REQUIRE(r.cam->connect());
+  const auto l = r.cam->limits().value();
+  CHECK(l.width_px == 1280);
+  CHECK(l.height_px == 1024);
+  CHECK(l.exposure_min_us == 10);
+  CHECK(l.exposure_max_us == 1e7);
+  CHECK(l.gain_max_db == 10);
+  CHECK(std::find(l.formats.begin(), l.formats.end(), hw::PixelFormat::bayer_rg12) != l.formats.end());
+  const auto info = r.cam->info().value();
+  CHECK(info.serial == "SIMCAM1");
+  CHECK(info.vendor == "Aravis");
+  CHECK_THAT(r.cam->set_exposure_us(5).fault().describe(), Contains("camera: invalid argument: ExposureTime 5.000 us outside [10, 1e+07]"));
+  CHECK_THAT(r.cam->set_gain_db(12).fault().message, Contains("Gain 12.000 dB outside [0, 10]"));
+  CHECK_THAT(r.cam->set_region({1200, 0, 128, 64}).fault().message, Contains("outside the sensor 1280x1024"));
+  CHECK(!r.cam->grab(1));  // nothing triggered
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
+  REQUIRE(r.cam->set_region({600, 480, 64, 48}));
+  REQUIRE(r.cam->set_exposure_us(20000));
+  REQUIRE(r.cam->set_gain_db(0));
+  REQUIRE(r.cam->trigger());
+  const auto f = r.cam->grab(2.0);
+  REQUIRE(f);
+  CHECK(f->region == hw::Region{600, 480, 64, 48});
+  CHECK(f->format == hw::PixelFormat::bayer_rg12);
+  CHECK(f->pixels.size() == 64u * 48u);
+  CHECK(f->checksum == hw::frame_checksum(f->pixels));
+  // Light off: the black level (64 DN) and read noise of the simulated sensor.
+  CHECK(mean(f->pixels) == Approx(64).margin(3));
+}
+
+TEST_CASE("aravis: frame ids through the 16-bit wrap, no frame lost", "[camera][gige][loopback]") {
+  GigeRig r(nlohmann::json{{"id", "127.0.0.1"}});
+  REQUIRE(r.cam->connect());
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
+  REQUIRE(r.cam->set_region({0, 0, 32, 32}));
+  REQUIRE(r.cam->set_exposure_us(20));
+  std::uint64_t last = 0;
+  for (int i = 0; i < 160; ++i) {  // the fake camera's ids start at 65401
+    REQUIRE(r.cam->trigger());
+    const auto f = r.cam->grab(2.0);
+    INFO("frame " << i << ": " << (f ? std::string("ok") : f.fault().describe()) << " incomplete " << r.cam->stats()->incomplete
+                  << " dropped " << r.cam->stats()->dropped << " retried " << r.cam->stats()->retried);
+    REQUIRE(f);
+    if (i > 0) CHECK(f->id == last + 1);
+    last = f->id;
+  }
+  const auto s = r.cam->stats().value();
+  CHECK(s.frames == 160);
+  CHECK(s.dropped == 0);
+}
+
+TEST_CASE("aravis: lost packets are incomplete frames, retried; a camera that sends nothing is a timeout, not a hang", "[camera][gige][loopback]") {
+  GigeRig r(nlohmann::json{{"serial", "SIMCAM1"}, {"frame_retries", 8}, {"transport_latency_s", 0.2}});
+  REQUIRE(r.cam->connect());
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
+  REQUIRE(r.cam->set_region({0, 0, 256, 128}));  // 8 packets of 9000 bytes
+  REQUIRE(r.cam->set_exposure_us(20));
+  r.peer.set_lost_packet_ratio(0.3);
+  int delivered = 0;
+  for (int i = 0; i < 6; ++i) {
+    REQUIRE(r.cam->trigger());
+    if (r.cam->grab(1.0)) ++delivered;
+  }
+  const auto s = r.cam->stats().value();
+  CHECK(s.incomplete + s.dropped > 0);
+  CHECK(s.retried > 0);
+  CHECK(delivered > 0);
+  r.peer.set_lost_packet_ratio(1.0);
+  REQUIRE(r.cam->trigger());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto none = r.cam->grab(0.5);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(!none);
+  CHECK((none.fault().kind == hw::FaultKind::timeout || none.fault().kind == hw::FaultKind::corrupt_data));
+  CHECK(dt < 9 * (0.2 + 0.5) + 1);
+}
+
+TEST_CASE("aravis against the stand-alone arv-fake-gv-camera-0.8: discovery by serial, its ranges, a frame", "[camera][gige][loopback]") {
+  const auto log = std::filesystem::temp_directory_path() / "arv-fake-gv-camera-test.log";
+  test::Subprocess fake({"arv-fake-gv-camera-0.8", "-i", "127.0.0.1", "-s", "EXT0042"}, log);
+  auto cam = aravis(nlohmann::json{{"serial", "EXT0042"}}, std::make_shared<hw::SteadyClock>());
+  hw::Status c = cam->connect();
+  for (int i = 0; i < 50 && !c; ++i) {  // until the process listens
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    c = cam->connect();
+  }
+  INFO(fake.log());
+  REQUIRE(c);
+  CHECK(cam->info()->serial == "EXT0042");
+  const auto l = cam->limits().value();
+  CHECK(l.width_px == 2048);
+  const auto no12 = cam->set_pixel_format(hw::PixelFormat::mono12);
+  REQUIRE(!no12);
+  CHECK_THAT(no12.fault().message, Contains("pixel format Mono12 not offered by this camera (it offers") && Contains("Mono8"));
+  REQUIRE(cam->set_pixel_format(hw::PixelFormat::mono8));
+  REQUIRE(cam->set_region({0, 0, 256, 256}));
+  REQUIRE(cam->set_exposure_us(1000));
+  REQUIRE(cam->trigger());
+  const auto f = cam->grab(3.0);
+  REQUIRE(f);
+  CHECK(f->pixels.size() == 256u * 256u);
+  CHECK(f->format == hw::PixelFormat::mono8);
+  fake.kill();
+  const auto gone = cam->trigger();
+  REQUIRE(!gone);
+  CHECK(gone.fault().kind == hw::FaultKind::disconnected);
+}
