@@ -1,6 +1,11 @@
-# gantryd: composes the core, the backends (sim/ and, later, drivers/) and the measurement pipeline.
+# gantryd: composes the core, the backends (sim/, sim/peers/ and drivers/) and the measurement pipeline.
 add_library(gantry_daemon STATIC
   src/backends.cpp
+  src/backends/sim.cpp
+  src/backends/modbus.cpp
+  src/backends/grbl.cpp
+  src/backends/serial_light.cpp
+  src/backends/aravis.cpp
   src/motion_controller.cpp
   src/measurement.cpp
   src/scanner.cpp
@@ -9,7 +14,7 @@ add_library(gantry_daemon STATIC
   src/dry_run.cpp
 )
 target_include_directories(gantry_daemon PUBLIC include)
-target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim brdf_files spdlog::spdlog)
+target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config brdf_files spdlog::spdlog)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
 add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp)

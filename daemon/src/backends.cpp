@@ -1,55 +1,39 @@
-// The one table from backend names to device factories. A real driver (Modbus drive, GRBL controller,
-// Aravis camera, serial light controller) is added here and in drivers/; docs/adding-hardware.md.
+// The one table from backend names to device factories (one file each in backends/). A new driver is
+// added here and in drivers/; docs/adding-hardware.md.
 #include "gantryd/backends.h"
 
-#include "sim/sim_axis.h"
-#include "sim/sim_camera.h"
-#include "sim/sim_light.h"
+#include "backends/context.h"
+#include "sim/peers/peer_set.h"
 #include "sim/world.h"
 
 namespace gantry::daemon {
 namespace {
 
-struct Context {
-  const GantryConfig& config;
-  BackendOptions& options;
-  std::shared_ptr<sim::SimWorld> world;
-  sim::SimWorld& sim_world() {
-    if (!world) world = std::make_shared<sim::SimWorld>(config, options.sim_material, std::move(options.sim_physics));
-    return *world;
-  }
-};
-
 struct AxisBackend {
   const char* name;
-  std::unique_ptr<hw::Axis> (*make)(Context&, const AxisConfig&);
+  std::unique_ptr<hw::Axis> (*make)(BackendContext&, const AxisConfig&);
 };
 struct CameraBackend {
   const char* name;
-  std::unique_ptr<hw::Camera> (*make)(Context&, const CameraConfig&);
+  std::unique_ptr<hw::Camera> (*make)(BackendContext&, const CameraConfig&);
 };
 struct LightBackend {
   const char* name;
-  std::unique_ptr<hw::Light> (*make)(Context&, const LightConfig&);
+  std::unique_ptr<hw::Light> (*make)(BackendContext&, const LightConfig&);
 };
 
 constexpr AxisBackend kAxisBackends[] = {
-    {"sim", [](Context& c, const AxisConfig& a) -> std::unique_ptr<hw::Axis> {
-       c.sim_world();
-       return std::make_unique<sim::SimAxis>(c.world, a);
-     }},
+    {"sim", make_sim_axis},
+    {"modbus", make_modbus_axis},
+    {"grbl", make_grbl_axis},
 };
 constexpr CameraBackend kCameraBackends[] = {
-    {"sim", [](Context& c, const CameraConfig& cam) -> std::unique_ptr<hw::Camera> {
-       c.sim_world();
-       return std::make_unique<sim::SimCamera>(c.world, cam);
-     }},
+    {"sim", make_sim_camera},
+    {"aravis", make_aravis_camera},
 };
 constexpr LightBackend kLightBackends[] = {
-    {"sim", [](Context& c, const LightConfig& l) -> std::unique_ptr<hw::Light> {
-       c.sim_world();
-       return std::make_unique<sim::SimLight>(c.world, l);
-     }},
+    {"sim", make_sim_light},
+    {"serial-light", make_serial_light},
 };
 
 template <class Table, class Cfg>
@@ -64,6 +48,16 @@ auto find_backend(const Table& table, const GantryConfig& g, const Cfg& cfg) {
 
 }  // namespace
 
+sim::SimWorld& BackendContext::sim_world() {
+  if (!world) world = std::make_shared<sim::SimWorld>(config, options.sim_material, std::move(options.sim_physics));
+  return *world;
+}
+
+ConfigNode BackendContext::params(const BackendConfig& b, const std::string& device) {
+  const nlohmann::json& j = resolved.emplace_back(peers ? peers->resolve(b.params, device) : b.params);
+  return ConfigNode(j, config.file, b.pointer);
+}
+
 std::vector<std::string> backend_names() {
   std::vector<std::string> n;
   for (const auto& e : kAxisBackends) n.push_back(std::string("axis:") + e.name);
@@ -72,7 +66,7 @@ std::vector<std::string> backend_names() {
   return n;
 }
 
-Devices make_devices(const GantryConfig& g, BackendOptions options) {
+void check_backends(const GantryConfig& g) {
   for (const auto& a : g.axes) find_backend(kAxisBackends, g, a);
   find_backend(kCameraBackends, g, g.camera);
   find_backend(kLightBackends, g, g.light);
@@ -87,16 +81,31 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
   if (simulated != 0 && simulated != total)
     throw ConfigError(g.file + ": /: simulated (\"sim\") and hardware backends cannot be mixed: the simulation "
                       "runs on its own clock and images only its own axes");
-  if (simulated && !options.sim_material)
+  if (simulated && sim::peers::PeerSet::described(g))
+    throw ConfigError(g.file + ": /simulation/peers: protocol peers serve hardware backends; these devices are \"sim\"");
+}
+
+Devices make_devices(const GantryConfig& g, BackendOptions options) {
+  check_backends(g);
+  const bool simulated = g.camera.backend.type == "sim";
+  const bool peers = sim::peers::PeerSet::described(g);
+  if ((simulated || peers) && !options.sim_material)
     throw ConfigError(g.file + ": the simulated gantry needs a material on its sample");
-  Context ctx{g, options, nullptr};
   Devices d;
+  BackendContext ctx{g, options, nullptr, nullptr, nullptr, {}, {}};
+  if (peers) {
+    d.peers = std::make_shared<sim::peers::PeerSet>(g, options.sim_material, std::move(options.sim_physics));
+    ctx.peers = d.peers;
+    ctx.world = d.peers->world();
+  }
+  if (simulated) ctx.sim_world();
+  if (ctx.world) ctx.clock = std::shared_ptr<hw::Clock>(ctx.world, &ctx.world->clock());
+  else ctx.clock = std::make_shared<hw::SteadyClock>();
   for (const auto& a : g.axes) d.axes.push_back(find_backend(kAxisBackends, g, a)(ctx, a));
   d.camera = find_backend(kCameraBackends, g, g.camera)(ctx, g.camera);
   d.light = find_backend(kLightBackends, g, g.light)(ctx, g.light);
   d.sim_world = ctx.world;
-  if (ctx.world) d.clock = std::shared_ptr<hw::Clock>(ctx.world, &ctx.world->clock());
-  else d.clock = std::make_shared<hw::SteadyClock>();
+  d.clock = ctx.clock;
   return d;
 }
 

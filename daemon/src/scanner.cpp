@@ -78,8 +78,11 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   auto st = light_state();
   if (!st) return st.status();
   const double on_since = clock.now_s() - st->on_time_s;
+  // The same switch-on when the on-times agree to within what controllers report (0.1 s steps,
+  // read a moment apart); a new switch-on restarts the on-time from 0.
+  constexpr double kSameSwitchOn_s = 1.0;
   if (calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
-      std::abs(calibration_->light_on_since_s - on_since) < 1e-6)
+      std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s)
     return {};
   const double t0 = clock.now_s();
   // The calibration geometry, rotated about the normal to the quickest reachable pose.

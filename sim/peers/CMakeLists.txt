@@ -13,6 +13,7 @@ add_library(gantry_sim_peers STATIC
   src/grbl_peer.cpp
   src/light_peer.cpp
   src/gige_camera_peer.cpp
+  src/peer_set.cpp
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
-target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE PkgConfig::PEER_MODBUS PkgConfig::PEER_ARAVIS)
+target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE gantry_driver_config PkgConfig::PEER_MODBUS PkgConfig::PEER_ARAVIS)

@@ -32,7 +32,7 @@ SimSettings parse_sim_settings(const GantryConfig& config) {
   SimSettings s;
   if (!config.raw.contains("simulation")) return s;
   const ConfigNode n(config.raw["simulation"], config.file, "/simulation");
-  n.only_keys({"time_scale", "seed", "light_samples", "aperture_samples", "faults"});
+  n.only_keys({"time_scale", "seed", "light_samples", "aperture_samples", "faults", "peers"});
   s.time_scale = n.at_most("time_scale", n.at_least("time_scale", n.number("time_scale", 0), 0), 10);
   const double seed = n.number("seed", 1);
   if (seed < 0 || seed != std::floor(seed)) n.fail("seed", "must be a whole number >= 0");

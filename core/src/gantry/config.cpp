@@ -266,7 +266,7 @@ int GantryConfig::axis_index(const std::string& n) const {
 GantryConfig parse_gantry_config(const nlohmann::json& j, const std::string& file) {
   const ConfigNode root(j, file);
   root.only_keys({"name", "description", "axes", "geometry", "constraints", "sample", "light", "camera", "white_tile",
-                  "measurement", "simulation"});
+                  "measurement", "simulation", "controllers"});
   GantryConfig g;
   g.file = file;
   g.raw = j;

@@ -16,6 +16,9 @@
 namespace gantry::sim {
 class SimWorld;
 }
+namespace gantry::sim::peers {
+class PeerSet;
+}
 
 namespace gantry::daemon {
 
@@ -28,16 +31,20 @@ struct BackendOptions {
 };
 
 struct Devices {
+  std::shared_ptr<sim::peers::PeerSet> peers;   // the protocol peers (/simulation/peers); outlive the drivers
   std::vector<std::unique_ptr<hw::Axis>> axes;  // /axes order
   std::unique_ptr<hw::Camera> camera;
   std::unique_ptr<hw::Light> light;
   std::shared_ptr<hw::Clock> clock;
-  std::shared_ptr<sim::SimWorld> sim_world;      // set when the devices are simulated
+  std::shared_ptr<sim::SimWorld> sim_world;      // set when the devices are simulated (in-process or by peers)
 };
 
 // Throws ConfigError naming the backend's pointer for an unknown backend name, and when simulated
-// and real devices are mixed (the simulation runs on its own clock).
+// and real devices are mixed (the simulation runs on its own clock). With /simulation/peers, starts
+// the protocol peers first and builds the drivers against them (sim/peers/peer_set.h).
 Devices make_devices(const GantryConfig& config, BackendOptions options);
+// The backend checks of make_devices without building anything (for commands that move nothing).
+void check_backends(const GantryConfig& config);
 
 std::vector<std::string> backend_names();
 

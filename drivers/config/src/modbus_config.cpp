@@ -154,6 +154,15 @@ RegisterMap read_register_map(const std::filesystem::path& file) {
   return m;
 }
 
+CountScale parse_count_scale(const ConfigNode& b) {
+  CountScale s;
+  s.counts_per_unit = b.at_most("counts_per_unit", b.above("counts_per_unit", b.number("counts_per_unit"), 1e-6), 1e9);
+  s.sign = static_cast<int>(b.integer("sign", 1, -1, 1));
+  if (s.sign == 0) b.fail("sign", "must be 1 or -1");
+  s.home_counts = static_cast<double>(b.integer("home_counts", 0, -2147483647L, 2147483647L));
+  return s;
+}
+
 ModbusTcp parse_tcp_endpoint(const ConfigNode& n, const std::string& key) {
   const std::string s = n.string(key);
   const auto colon = s.rfind(':');
@@ -193,10 +202,7 @@ ModbusAxisConfig parse_modbus_axis(const ConfigNode& b, const std::filesystem::p
   } catch (const ConfigError& e) {
     b.fail("register_map", e.what());
   }
-  c.axis.scale.counts_per_unit = b.at_most("counts_per_unit", b.above("counts_per_unit", b.number("counts_per_unit"), 1e-6), 1e9);
-  c.axis.scale.sign = static_cast<int>(b.integer("sign", 1, -1, 1));
-  if (c.axis.scale.sign == 0) b.fail("sign", "must be 1 or -1");
-  c.axis.scale.home_counts = static_cast<double>(b.integer("home_counts", 0, -2147483647L, 2147483647L));
+  c.axis.scale = parse_count_scale(b);
   c.axis.following_error_limit = b.at_least("following_error_limit", b.number("following_error_limit", 0), 0);
   c.axis.poll_interval_s = b.at_most("poll_interval_s", b.at_least("poll_interval_s", b.number("poll_interval_s", 0.005), 0.0005), 1);
   c.axis.start_timeout_s = b.at_most("start_timeout_s", b.at_least("start_timeout_s", b.number("start_timeout_s", 0.5), 0.01), 30);

@@ -22,6 +22,9 @@ struct ModbusAxisConfig {
 // `params` is the axis's backend object; the register map path is relative to `config_dir`.
 ModbusAxisConfig parse_modbus_axis(const ConfigNode& params, const std::filesystem::path& config_dir);
 
+// counts_per_unit, sign and home_counts of an axis's modbus backend (home_position: the axis's).
+CountScale parse_count_scale(const ConfigNode& params);
+
 // "HOST:PORT" with a port in [1, 65535].
 ModbusTcp parse_tcp_endpoint(const ConfigNode& n, const std::string& key);
 // {"device", "baud", "parity": "none" | "even" | "odd", "data_bits", "stop_bits"} (serial_config.h).

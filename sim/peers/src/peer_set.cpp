@@ -1,0 +1,246 @@
+#include "sim/peers/peer_set.h"
+
+#include <deque>
+#include <stdexcept>
+
+#include "drivers/config/aravis_config.h"
+#include "drivers/config/modbus_config.h"
+#include "drivers/config/serial_config.h"
+#include "sim/peers/drive_peers.h"
+#include "sim/peers/gige_camera_peer.h"
+#include "sim/peers/grbl_peer.h"
+#include "sim/peers/light_peer.h"
+#include "sim/peers/modbus_server.h"
+#include "sim/peers/pty_pair.h"
+#include "sim/sim_axis.h"
+#include "sim/sim_camera.h"
+#include "sim/sim_light.h"
+#include "sim/world.h"
+
+namespace gantry::sim::peers {
+namespace {
+
+const nlohmann::json kNoParams = nlohmann::json::object();
+
+void replace_all(nlohmann::json& j, const std::string& value) {
+  if (j.is_string() && j.get<std::string>() == "${peer}") j = value;
+  else if (j.is_object() || j.is_array())
+    for (auto& e : j) replace_all(e, value);
+}
+
+}  // namespace
+
+struct PeerSet::Impl {
+  struct Entry {
+    std::string name, kind, endpoint;
+    std::unique_ptr<PtyPair> pty;
+    std::shared_ptr<DrivePeer> drive;
+    std::unique_ptr<ModbusServer> server;
+    std::unique_ptr<GrblPeer> grbl;
+    std::unique_ptr<LightPeer> light;
+    std::unique_ptr<GigeCameraPeer> camera;
+    std::vector<std::shared_ptr<hw::Axis>> motors;
+    std::shared_ptr<SimLight> lamp;
+    std::shared_ptr<SimCamera> sensor;
+  };
+  const GantryConfig* config = nullptr;
+  std::unique_ptr<TempDir> dir;
+  // Copies of the device configs with the simulated devices' parameters (the devices keep references).
+  std::deque<AxisConfig> axes;
+  std::deque<LightConfig> lights;
+  std::deque<CameraConfig> cameras;
+  std::vector<Entry> entries;
+
+  ~Impl() {
+    for (auto& e : entries) {
+      if (e.server) e.server->stop();
+      if (e.grbl) e.grbl->stop();
+      if (e.light) e.light->stop();
+      if (e.camera) e.camera->stop();
+    }
+  }
+
+  const Entry* find(const std::string& name) const {
+    for (const auto& e : entries)
+      if (e.name == name) return &e;
+    return nullptr;
+  }
+
+  // The simulated device's parameters: the peer's "sim" object, with its pointer.
+  static BackendConfig sim_backend(const ConfigNode& peer, const std::string& key = "sim") {
+    BackendConfig b;
+    b.type = "sim";
+    b.params = peer.has(key) ? peer.child(key).json() : kNoParams;
+    b.pointer = peer.pointer() + "/" + key;
+    return b;
+  }
+
+  static ConfigNode backend_node(const GantryConfig& g, const BackendConfig& b) { return ConfigNode(b.params, g.file, b.pointer); }
+
+  void modbus_drive(std::shared_ptr<SimWorld> world, const ConfigNode& p, const AxisConfig& a) {
+    const GantryConfig& g = *config;
+    p.only_keys({"kind", "family", "transport", "sim"});
+    if (a.backend.type != "modbus") p.fail("kind", "serves a \"modbus\" axis; " + a.name + "'s backend is \"" + a.backend.type + "\"");
+    const std::string family = p.one_of("family", p.string("family"), {"az", "cia402"});
+    const std::string transport = p.one_of("transport", p.string("transport"), {"tcp", "rtu"});
+    const ConfigNode b = backend_node(g, a.backend);
+    if (!b.has(transport)) b.fail(transport, "missing: the peer serves " + transport);
+    AxisConfig sim = a;
+    sim.backend = sim_backend(p);
+    Entry e;
+    e.name = a.name;
+    e.kind = "modbus_drive";
+    auto motor = std::make_shared<SimAxis>(world, axes.emplace_back(sim));
+    e.motors.push_back(motor);
+    e.drive = family == "az" ? make_az_drive(motor, drivers::config::parse_count_scale(b)) : make_cia402_drive(motor, drivers::config::parse_count_scale(b));
+    const int slave = static_cast<int>(b.integer("slave", 1, 1, 247));
+    if (transport == "tcp") {
+      e.server = std::make_unique<ModbusServer>(TcpListen{}, slave, e.drive);
+    } else {
+      const auto line = drivers::config::parse_rtu(b.child("rtu"));
+      e.pty = std::make_unique<PtyPair>(dir->path(), a.name);
+      e.server = std::make_unique<ModbusServer>(SerialDevice{e.pty->peer().string(), line.baud, line.parity, line.data_bits, line.stop_bits},
+                                                slave, e.drive);
+    }
+    e.server->start();
+    e.endpoint = transport == "tcp" ? e.server->endpoint() : e.pty->device().string();
+    entries.push_back(std::move(e));
+  }
+
+  void grbl(std::shared_ptr<SimWorld> world, const ConfigNode& p, const std::string& controller) {
+    const GantryConfig& g = *config;
+    p.only_keys({"kind", "sim"});
+    Entry e;
+    e.name = controller;
+    e.kind = "grbl";
+    std::vector<GrblPeerAxis> served;
+    for (const auto& a : g.axes) {
+      if (a.backend.type != "grbl") continue;
+      const auto c = drivers::config::parse_grbl_axis(backend_node(g, a.backend));
+      if (c.controller != controller) continue;
+      AxisConfig sim = a;
+      sim.backend = BackendConfig{"sim", kNoParams, p.pointer() + "/sim/" + a.name};
+      if (const auto s = p.optional_child("sim"); s && s->has(a.name)) sim.backend = sim_backend(*s, a.name);
+      auto motor = std::make_shared<SimAxis>(world, axes.emplace_back(sim));
+      e.motors.push_back(motor);
+      served.push_back({c.axis.letter, motor, c.axis.scale});
+    }
+    if (served.empty()) p.fail("", "no axis names controller " + controller);
+    e.pty = std::make_unique<PtyPair>(dir->path(), controller);
+    e.grbl = std::make_unique<GrblPeer>(e.pty->peer().string(), served);
+    e.grbl->start();
+    e.endpoint = e.pty->device().string();
+    entries.push_back(std::move(e));
+  }
+
+  void light_controller(std::shared_ptr<SimWorld> world, const ConfigNode& p) {
+    p.only_keys({"kind", "sim"});
+    if (config->light.backend.type != "serial-light") p.fail("kind", "serves a \"serial-light\" light");
+    LightConfig sim = config->light;
+    sim.backend = sim_backend(p);
+    Entry e;
+    e.name = "light";
+    e.kind = "light_controller";
+    e.lamp = std::make_shared<SimLight>(world, lights.emplace_back(sim));
+    e.pty = std::make_unique<PtyPair>(dir->path(), "light");
+    e.light = std::make_unique<LightPeer>(e.pty->peer().string(), e.lamp);
+    e.light->start();
+    e.endpoint = e.pty->device().string();
+    entries.push_back(std::move(e));
+  }
+
+  void gige_camera(std::shared_ptr<SimWorld> world, const ConfigNode& p) {
+    p.only_keys({"kind", "sim"});
+    if (config->camera.backend.type != "aravis") p.fail("kind", "serves an \"aravis\" camera");
+    const auto o = drivers::config::parse_aravis_camera(backend_node(*config, config->camera.backend));
+    CameraConfig sim = config->camera;
+    sim.backend = sim_backend(p);
+    Entry e;
+    e.name = "camera";
+    e.kind = "gige_camera";
+    e.sensor = std::make_shared<SimCamera>(world, cameras.emplace_back(sim));
+    e.camera = std::make_unique<GigeCameraPeer>("127.0.0.1", o.serial.empty() ? "SIMCAM0001" : o.serial, e.sensor, sim, o.gain_db_per_unit);
+    e.camera->start();
+    e.endpoint = "127.0.0.1";
+    entries.push_back(std::move(e));
+  }
+};
+
+bool PeerSet::described(const GantryConfig& config) {
+  return config.raw.contains("simulation") && config.raw["simulation"].is_object() && config.raw["simulation"].contains("peers");
+}
+
+PeerSet::PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth, std::unique_ptr<Geometry> physics)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->config = &config;
+  const ConfigNode peers = ConfigNode(config.raw, config.file).child("simulation").child("peers");
+  world_ = std::make_shared<SimWorld>(config, std::move(truth), std::move(physics));
+  if (!(world_->settings().time_scale > 0))
+    ConfigNode(config.raw, config.file).child("simulation").fail("time_scale", "must be above 0 when protocol peers serve the simulation (they run on their own threads)");
+  impl_->dir = std::make_unique<TempDir>("gantry-peers");
+  auto need = [&](const std::string& name) {
+    if (!peers.has(name)) peers.fail(name, "missing: every device needs a peer when /simulation/peers is given");
+  };
+  for (const auto& a : config.axes)
+    if (a.backend.type != "grbl") need(a.name);
+  need("light");
+  need("camera");
+  for (const auto& [name, spec] : peers.json().items()) {
+    const ConfigNode p = peers.child(name);
+    const std::string kind = p.string("kind");
+    const int axis = config.axis_index(name);
+    const bool controller = config.raw.contains("controllers") && config.raw["controllers"].contains(name);
+    if (axis >= 0) {
+      p.one_of("kind", kind, {"modbus_drive"});
+      impl_->modbus_drive(world_, p, config.axes[axis]);
+    } else if (controller) {
+      p.one_of("kind", kind, {"grbl"});
+      impl_->grbl(world_, p, name);
+    } else if (name == "light") {
+      p.one_of("kind", kind, {"light_controller"});
+      impl_->light_controller(world_, p);
+    } else if (name == "camera") {
+      p.one_of("kind", kind, {"gige_camera"});
+      impl_->gige_camera(world_, p);
+    } else {
+      peers.fail(name, "names no axis, controller, \"light\" or \"camera\"");
+    }
+  }
+  for (const auto& a : config.axes)
+    if (a.backend.type == "grbl") {
+      const auto c = drivers::config::parse_grbl_axis(Impl::backend_node(config, a.backend));
+      if (!impl_->find(c.controller)) peers.fail(c.controller, "missing: axis " + a.name + "'s GRBL controller needs a peer");
+    }
+}
+
+PeerSet::~PeerSet() = default;
+
+const std::string& PeerSet::endpoint(const std::string& name) const {
+  const auto* e = impl_->find(name);
+  if (!e) throw std::logic_error("no peer serves " + name);
+  return e->endpoint;
+}
+
+nlohmann::json PeerSet::resolve(const nlohmann::json& params, const std::string& name) const {
+  nlohmann::json j = params;
+  if (impl_->find(name)) replace_all(j, endpoint(name));
+  return j;
+}
+
+ModbusServer* PeerSet::modbus_server(const std::string& axis) const {
+  const auto* e = impl_->find(axis);
+  return e ? e->server.get() : nullptr;
+}
+
+DrivePeer* PeerSet::drive(const std::string& axis) const {
+  const auto* e = impl_->find(axis);
+  return e ? e->drive.get() : nullptr;
+}
+
+std::vector<std::string> PeerSet::names() const {
+  std::vector<std::string> n;
+  for (const auto& e : impl_->entries) n.push_back(e.name + " (" + e.kind + " at " + e.endpoint + ")");
+  return n;
+}
+
+}  // namespace gantry::sim::peers
