@@ -11,5 +11,6 @@ using Action = std::function<int()>;
 Action add_plan(CLI::App& app);
 Action add_reachable(CLI::App& app);
 Action add_dry_run(CLI::App& app);
+Action add_check(CLI::App& app);
 
 }  // namespace gantry::daemon::cli

@@ -1,5 +1,6 @@
 // gantryd: the acquisition controller (docs/cli.md). This version plans, exports the reachable cells,
-// and runs whole scans on the simulated gantry; the HTTP service comes with the daemon.
+// checks the devices, and runs whole scans on the simulated gantry (in-process or behind protocol
+// peers); the HTTP service comes with the daemon.
 #include "cli_main.h"
 #include "commands.h"
 
@@ -8,6 +9,7 @@ int main(int argc, char** argv) {
   return brdf::cli::run_tool("gantryd", "gantryd - gantry reflectance acquisition controller",
                              {{"plan", "Plan poses and scan order for a direction set; moves nothing", c::add_plan},
                               {"reachable", "Export the MERL cells this gantry can measure (MASK.bin)", c::add_reachable},
-                              {"dry-run", "A whole scan in one process on the simulated gantry", c::add_dry_run}},
+                              {"dry-run", "A whole scan in one process on the simulated gantry", c::add_dry_run},
+                              {"check", "Connect every device; print its identity, state and a verdict", c::add_check}},
                              argc, argv);
 }

@@ -93,11 +93,13 @@ TEST_CASE("grbl: three axes on one link home and move; position read back from s
   REQUIRE(r.x->connect());
   const auto st0 = r.x->state();
   REQUIRE(st0);
-  CHECK(st0->alarm);  // homing enforced after power-up
+  CHECK(!st0->alarm);  // locked for homing after power-up: not an alarm, not homed
   CHECK(!st0->homed);
   const auto refused = r.x->start_move(50);
   REQUIRE(!refused);
   CHECK(refused.fault().device == "tile_slide");
+  CHECK(refused.fault().kind == hw::FaultKind::not_ready);
+  CHECK_THAT(r.x->info()->model, Contains("Grbl 1.1h"));
   r.home(*r.x);
   REQUIRE(r.x->start_move(100));
   REQUIRE(r.x->wait_idle(60));

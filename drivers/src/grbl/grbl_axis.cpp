@@ -27,10 +27,9 @@ class GrblAxis final : public hw::Axis {
   hw::Status connect() override { return c_->connect(spec_.name); }
 
   hw::Result<hw::DeviceInfo> info() override {
-    auto st = c_->status(spec_.name);
-    if (!st) return st.fault();
-    return hw::DeviceInfo{"GRBL", c_->version().empty() ? "GRBL controller" : c_->version(), "", "",
-                          c_->describe() + ", axis " + std::string(1, o_.letter)};
+    auto v = c_->build_info(spec_.name);
+    if (!v) return v.fault();
+    return hw::DeviceInfo{"GRBL", v.value(), "", "", c_->describe() + ", axis " + std::string(1, o_.letter)};
   }
 
   hw::Status start_homing() override {
@@ -46,7 +45,8 @@ class GrblAxis final : public hw::Axis {
   hw::Status start_move(double position) override {
     auto st = c_->status(spec_.name);
     if (!st) return st.status();
-    if (st->state == grbl::State::alarm) return fault(hw::FaultKind::alarm, alarm_words() + "; reset it first");
+    // The lock after a reset (Alarm state without an ALARM:N) only asks for homing.
+    if (st->state == grbl::State::alarm && c_->alarm()) return fault(hw::FaultKind::alarm, alarm_words() + "; reset it first");
     if (!c_->homed(o_.letter)) return fault(hw::FaultKind::not_ready, "not homed");
     if (homing_ || c_->pending(o_.letter)) return fault(hw::FaultKind::not_ready, "still moving");
     if (!std::isfinite(position) || position < spec_.min || position > spec_.max)
@@ -111,7 +111,7 @@ class GrblAxis final : public hw::Axis {
     a.homed = c_->homed(o_.letter) && !homing_;
     a.moving = c_->pending(o_.letter) || st->state == grbl::State::run || st->state == grbl::State::home ||
                st->state == grbl::State::jog;
-    a.alarm = st->state == grbl::State::alarm;
+    a.alarm = st->state == grbl::State::alarm && c_->alarm();
     if (a.alarm) a.alarm_text = alarm_words();
     return a;
   }

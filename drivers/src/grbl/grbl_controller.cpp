@@ -265,9 +265,19 @@ hw::Status GrblController::unlock(const std::string& device) {
   return {};
 }
 
-std::string GrblController::version() {
+hw::Result<std::string> GrblController::build_info(const std::string& device) {
   std::lock_guard lock(mutex_);
-  return banner_;
+  if (!link_->is_open()) return fault(hw::FaultKind::disconnected, device, "not connected");
+  banner_.clear();
+  if (auto s = write_locked("$I\n", device); !s) return s.fault();
+  pending_.push_back({"$I", '\0', false});
+  const double end = hw::steady_now_s() + o_.reply_timeout_s;
+  while (!pending_.empty()) {
+    if (hw::steady_now_s() > end) return fault(hw::FaultKind::timeout, device, "no reply to $I");
+    if (auto s = pump_locked(0.05, device); !s) return s.fault();
+  }
+  errors_.erase('\0');
+  return banner_.empty() ? std::string("GRBL (no build info)") : banner_;
 }
 
 long GrblController::garbage_lines() {

@@ -32,7 +32,8 @@ class GrblController {
   bool homed(char letter);
   hw::Status feed_hold_and_reset(const std::string& device);
   hw::Status unlock(const std::string& device);
-  std::string version();
+  // "Grbl 1.1h.20190825" from the controller's build info ($I).
+  hw::Result<std::string> build_info(const std::string& device);
   std::string describe() const;
   const GrblOptions& options() const { return o_; }
   long garbage_lines();
