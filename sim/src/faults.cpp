@@ -36,6 +36,13 @@ void FaultPlan::add(FaultSpec f) {
   specs_.push_back(std::move(f));
 }
 
+long FaultPlan::count(const std::string& device) {
+  std::lock_guard lock(mutex_);
+  for (const auto& [d, c] : counts_)
+    if (d == device) return c;
+  return 0;
+}
+
 std::string FaultPlan::next(const std::string& device) {
   std::lock_guard lock(mutex_);
   long* count = nullptr;

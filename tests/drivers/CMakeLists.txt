@@ -17,3 +17,11 @@ add_executable(test_cameras ../core/main.cpp test_cameras.cpp)
 target_link_libraries(test_cameras PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
 target_compile_definitions(test_cameras PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(test_cameras PROPERTIES LABELS loopback RESOURCE_LOCK gige)
+
+# One contract suite per interface, over the simulated devices and every driver through its peer (the
+# camera fixtures need the GigE Vision port: the whole suite holds the "gige" lock).
+add_executable(test_contract ../core/main.cpp test_contract.cpp)
+target_link_libraries(test_contract PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
+target_include_directories(test_contract PRIVATE ${CMAKE_SOURCE_DIR}/drivers/src)
+target_compile_definitions(test_contract PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+catch_discover_tests(test_contract PROPERTIES LABELS loopback RESOURCE_LOCK gige)

@@ -11,6 +11,8 @@ cannot share a misunderstanding of the register map. Written from the AZ series'
   0x0080/0x0081   present alarm code
   0x00CC/0x00CD   feedback position [step]
 
+0x00F0/0x00F1 is a test hook outside the AZ map: writing a code there raises that alarm.
+
 The motor moves at the commanded speed in real time. It stops by itself after --lifetime seconds or
 when the process that started it dies.
 """
@@ -25,6 +27,7 @@ from pymodbus.server import StartTcpServer
 
 DIRECT, METHOD, POSITION, SPEED, TRIGGER = 0x0058, 0x005A, 0x005C, 0x005E, 0x0066
 INPUT, OUTPUT, ALARM, FEEDBACK = 0x007C, 0x007E, 0x0080, 0x00CC
+TEST_ALARM = 0x00F0
 ZHOME, STOP, ALM_RST = 4, 5, 7
 HOME_END, READY, ALM_A, MOVE, IN_POS = 4, 5, 7, 13, 14
 ALARM_DEVIATION, ALARM_DATA = 0x10, 0x70
@@ -113,6 +116,10 @@ class Drive(ModbusSequentialDataBlock):
                 if rising & (1 << ZHOME) and not m.alarm:
                     m.homing, m.homed = True, False
                     m.go(0, 1000)
+            if address <= TEST_ALARM + 1 and end > TEST_ALARM and u32(regs, TEST_ALARM) != 0:
+                m.go(m.position(), m.speed)
+                m.alarm = u32(regs, TEST_ALARM)
+                super().setValues(TEST_ALARM, [0, 0])
             if address <= TRIGGER + 1 and end > TRIGGER and u32(regs, TRIGGER) != 0:
                 super().setValues(TRIGGER, [0, 0])
                 if m.alarm:

@@ -9,7 +9,7 @@
 #include "drivers/aravis_camera.h"
 #include "drivers/config/aravis_config.h"
 #include "drivers/pixel_unpack.h"
-#include "peer_rig.h"
+#include "gige_rig.h"
 #include "sim/peers/gige_camera_peer.h"
 #include "sim/sim_camera.h"
 #include "subprocess.h"
@@ -18,25 +18,10 @@ using Catch::Matchers::Contains;
 namespace hw = gantry::hw;
 namespace peers = gantry::sim::peers;
 
+using test::GigeRig;
+using test::aravis;
+
 namespace {
-
-std::unique_ptr<hw::Camera> aravis(const nlohmann::json& params, std::shared_ptr<hw::Clock> clock) {
-  nlohmann::json p = {{"type", "aravis"}, {"packet_size", 9000}};
-  for (auto& [k, v] : params.items()) p[k] = v;
-  return gantry::drivers::make_aravis_camera(
-      gantry::drivers::config::parse_aravis_camera(gantry::ConfigNode(p, "test.json", "/camera/backend")), std::move(clock));
-}
-
-struct GigeRig {
-  test::SimRig sim;
-  std::shared_ptr<gantry::sim::SimCamera> sensor = std::make_shared<gantry::sim::SimCamera>(sim.world, sim.config.camera);
-  peers::GigeCameraPeer peer{"127.0.0.1", "SIMCAM1", sensor, sim.config.camera};
-  std::unique_ptr<hw::Camera> cam;
-  explicit GigeRig(const nlohmann::json& params = {{"serial", "SIMCAM1"}}) {
-    peer.start();
-    cam = aravis(params, sim.clock());
-  }
-};
 
 double mean(const std::vector<std::uint16_t>& v) {
   double s = 0;

@@ -7,58 +7,16 @@
 #include "drivers/grbl.h"
 #include "drivers/grbl_protocol.h"
 #include "grbl/grbl_controller.h"
-#include "peer_rig.h"
+#include "grbl_rig.h"
 #include "sim/peers/grbl_peer.h"
 #include "sim/peers/pty_pair.h"
 
 using Catch::Matchers::Contains;
+using test::GrblRig;
 namespace hw = gantry::hw;
 namespace peers = gantry::sim::peers;
 namespace grbl = gantry::drivers::grbl;
 
-namespace {
-
-// A GRBL emulator on a pty pair moving tile_slide (X), light_el (Y) and cam_el (Z); the driver's
-// controller and its three axes.
-struct GrblRig {
-  test::SimRig sim;
-  peers::TempDir dir{"gantry-grbl"};
-  peers::PtyPair pty{dir.path(), "grbl"};
-  std::unique_ptr<peers::GrblPeer> peer;
-  std::shared_ptr<gantry::drivers::GrblController> controller;
-  std::unique_ptr<hw::Axis> x, y, z;
-
-  explicit GrblRig(const std::string& homing_command = "$H{axis}") {
-    gantry::drivers::CountScale unit;  // 1 machine unit per deg or mm
-    peer = std::make_unique<peers::GrblPeer>(
-        pty.peer().string(),
-        std::vector<peers::GrblPeerAxis>{{'X', sim.motor("tile_slide"), unit}, {'Y', sim.motor("light_el"), unit}, {'Z', sim.motor("cam_el"), unit}});
-    peer->start();
-    const nlohmann::json c = {{"type", "grbl"},
-                              {"serial", {{"device", pty.device().string()}, {"baud", 115200}, {"backend", "termios"}}},
-                              {"reply_timeout_s", 0.5},
-                              {"homing_command", homing_command}};
-    controller = gantry::drivers::make_grbl_controller(
-        gantry::drivers::config::parse_grbl_controller(gantry::ConfigNode(c, "test.json", "/controllers/grbl0")), "grbl0");
-    x = axis("tile_slide", "X");
-    y = axis("light_el", "Y");
-    z = axis("cam_el", "Z");
-  }
-  std::unique_ptr<hw::Axis> axis(const std::string& name, const char* letter) {
-    const nlohmann::json p = {{"type", "grbl"}, {"controller", "grbl0"}, {"axis", letter}};
-    const auto a = gantry::drivers::config::parse_grbl_axis(gantry::ConfigNode(p, "test.json", "/axes/0/backend"));
-    return gantry::drivers::make_grbl_axis(sim.config.axis(name), a.axis, controller, sim.clock());
-  }
-  void home(hw::Axis& a) {
-    REQUIRE(a.connect());
-    REQUIRE(a.start_homing());
-    const auto w = a.wait_idle(60);
-    INFO((w ? std::string("ok") : w.fault().describe()));
-    REQUIRE(w);
-  }
-};
-
-}  // namespace
 
 TEST_CASE("grbl status reports: fields parsed, malformed ones refused with the reason", "[grbl]") {
   std::array<double, 6> wco{}, out{};

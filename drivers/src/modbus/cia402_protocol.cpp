@@ -92,10 +92,12 @@ class Cia402 final : public DriveProtocol {
     if (c_.bit_homed >= 0) s.homed = bit(sw, c_.bit_homed);
     const bool reached = bit(sw, 10);
     if (mode == c_.mode_homing) {
-      s.homing = !(reached && bit(sw, 12)) && !bit(sw, 13);
+      // Homing status (bits 13, 12, 10): 000 in progress, 001 interrupted or not started, 010 attained
+      // but not yet at rest, 011 completed, 1x0 / 1x1 error while moving / at rest.
       s.homing_error = bit(sw, 13);
+      s.homing = !reached && !s.homing_error;
       if (reached && bit(sw, 12)) s.homed = true;
-      s.moving = s.homing;
+      s.moving = !reached;
     } else {
       s.moving = s.ready && !reached;
       s.in_position = reached && !bit(sw, 13);

@@ -33,6 +33,8 @@ class FaultPlan {
   std::string next(const std::string& device);
   void add(FaultSpec f);  // for tests building plans in code
   long injected() const { return injected_; }
+  // Operations of `device` counted so far (the next one is number count(device) + 1).
+  long count(const std::string& device);
 
  private:
   std::mutex mutex_;
