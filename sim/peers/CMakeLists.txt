@@ -17,3 +17,7 @@ add_library(gantry_sim_peers STATIC
 )
 target_include_directories(gantry_sim_peers PUBLIC include)
 target_link_libraries(gantry_sim_peers PUBLIC gantry_sim gantry_drivers PRIVATE gantry_driver_config PkgConfig::PEER_MODBUS PkgConfig::PEER_ARAVIS)
+
+# gantry-peer: one emulated drive in a process of its own (tests kill it mid-move).
+add_executable(gantry-peer tools/gantry_peer.cpp)
+target_link_libraries(gantry-peer PRIVATE gantry_sim_peers CLI11::CLI11)

@@ -5,11 +5,13 @@ add_executable(test_drivers
   test_pymodbus.cpp
   test_grbl.cpp
   test_light.cpp
+  test_peer_kill.cpp
 )
 target_link_libraries(test_drivers PRIVATE gantry_driver_config gantry_sim_peers Catch2::Catch2)
 # The GRBL stream test looks inside the controller (its send queue).
 target_include_directories(test_drivers PRIVATE ${CMAKE_SOURCE_DIR}/drivers/src)
-target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_drivers PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GANTRY_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_drivers gantry-peer)
 catch_discover_tests(test_drivers PROPERTIES LABELS loopback)
 
 # Cameras: one GigE Vision camera at a time on 127.0.0.1 (GVCP port 3956).

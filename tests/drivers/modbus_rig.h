@@ -38,8 +38,8 @@ struct ModbusRig {
     if (transport == "rtu") {
       dir = std::make_unique<peers::TempDir>("gantry-test");
       pty = std::make_unique<peers::PtyPair>(dir->path(), "drive");
-      server = std::make_unique<peers::ModbusServer>(peers::SerialDevice{pty->peer().string(), 115200, 'E', 8, 1}, peer_slave, drive);
-      p["rtu"] = {{"device", pty->device().string()}, {"baud", 115200}, {"parity", "even"}};
+      server = std::make_unique<peers::ModbusServer>(peers::SerialDevice{pty->peer().string(), 115200, 'N', 8, 1}, peer_slave, drive);
+      p["rtu"] = {{"device", pty->device().string()}, {"baud", 115200}, {"parity", "none"}};
     } else {
       server = std::make_unique<peers::ModbusServer>(peers::TcpListen{}, peer_slave, drive);
     }

@@ -101,8 +101,11 @@ struct ModbusLink::Impl {
     if (modbus_connect(ctx) != 0) {
       const int e = errno;
       drop();
-      return fault(hw::FaultKind::disconnected, std::string("cannot connect: ") + modbus_strerror(e));
+      const bool rtu_parity = std::holds_alternative<ModbusRtu>(o.transport) && std::get<ModbusRtu>(o.transport).parity != 'N';
+      return fault(hw::FaultKind::disconnected, std::string("cannot connect: ") + modbus_strerror(e) +
+                                                    (rtu_parity && e == EINVAL ? " (a pseudo-terminal keeps no parity bit: use parity none)" : ""));
     }
+    modbus_flush(ctx);  // replies to requests of a link that broke are not taken for new ones
     connected = true;
     return {};
   }

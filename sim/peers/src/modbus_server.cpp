@@ -82,7 +82,9 @@ void ModbusServer::start() {
     ctx_->ctx = modbus_new_rtu(s.path.c_str(), s.baud, s.parity, s.data_bits, s.stop_bits);
     if (!ctx_->ctx) throw std::runtime_error("modbus peer: " + std::string(modbus_strerror(errno)));
     if (modbus_connect(ctx_->ctx) != 0)
-      throw std::runtime_error("modbus peer: cannot open " + s.path + ": " + modbus_strerror(errno));
+      throw std::runtime_error("modbus peer: cannot open " + s.path + ": " + modbus_strerror(errno) +
+                               (s.parity != 'N' ? " (a pseudo-terminal keeps no parity bit: use parity none)" : ""));
+    modbus_flush(ctx_->ctx);  // requests sent while no drive listened are not answered late
   }
   modbus_set_slave(ctx_->ctx, slave_);
   stop_ = false;
