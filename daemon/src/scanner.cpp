@@ -138,6 +138,8 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
   const int homing_runs = motion_.homing_runs();
   auto fail = [&](const hw::Status& s, const std::string& what) {
     r.error = what + ": " + s.fault().describe();
+    // Every axis that still answers is stopped; one that does not is named beside the error.
+    if (const auto stopped = motion_.stop_all(); !stopped) *r.error += "; stopping the axes: " + stopped.fault().describe();
     r.total_s = clock.now_s() - start;
     r.homing_runs = motion_.homing_runs() - homing_runs;
     r.frames_retried = measurer_.frames_retried();

@@ -176,6 +176,50 @@ TEST_CASE("scan: a fault that keeps coming ends the scan with what failed, keepi
   }
 }
 
+namespace {
+
+// An axis whose moves never report done: a fault no recovery clears (FaultKind::failed).
+class NeverArrives final : public gantry::hw::Axis {
+ public:
+  explicit NeverArrives(std::unique_ptr<gantry::hw::Axis> a) : a_(std::move(a)) {}
+  const gantry::hw::AxisSpec& spec() const override { return a_->spec(); }
+  gantry::hw::Status connect() override { return a_->connect(); }
+  gantry::hw::Result<gantry::hw::DeviceInfo> info() override { return a_->info(); }
+  gantry::hw::Status start_homing() override { return a_->start_homing(); }
+  gantry::hw::Status start_move(double p) override {
+    moved_ = true;
+    return a_->start_move(p);
+  }
+  gantry::hw::Status wait_idle(double t) override {
+    if (moved_) return gantry::hw::Fault{gantry::hw::FaultKind::failed, a_->spec().name, "drive reports an internal error"};
+    return a_->wait_idle(t);
+  }
+  gantry::hw::Result<gantry::hw::AxisState> state() override { return a_->state(); }
+  gantry::hw::Status stop() override { return a_->stop(); }
+  gantry::hw::Status reset_alarm() override { return a_->reset_alarm(); }
+
+ private:
+  std::unique_ptr<gantry::hw::Axis> a_;
+  bool moved_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("scan: a fault that aborts the scan leaves every axis stopped", "[scan][faults]") {
+  test::Rig rig(test::sim_json());
+  auto material = std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(0, 5));
+  auto dev = gantry::daemon::make_devices(rig.config, {material, nullptr});
+  dev.axes[0] = std::make_unique<NeverArrives>(std::move(dev.axes[0]));  // light_az, the first to start
+  gantry::daemon::Scanner scanner(*rig.planner, dev);
+  const auto r = scanner.run(rig.planner->plan(brdf::table1_directions(5), rig.kin->home()));
+  REQUIRE(r.error);
+  CHECK_THAT(*r.error, Contains("light_az: failed: drive reports an internal error"));
+  for (const auto& a : dev.axes) {
+    CAPTURE(a->spec().name);
+    CHECK(!a->state()->moving);
+  }
+}
+
 TEST_CASE("scan: a mono 16-bit camera measures the luminance mix of the channels", "[scan]") {
   auto j = test::sim_json();
   j["camera"]["sensor"] = "mono";

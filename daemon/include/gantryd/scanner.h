@@ -3,8 +3,9 @@
 // light on and warm-up, white-tile calibration (only when none is valid: older than
 // white_tile.max_age_s or from another switch-on), then every pose: check the light, move (only axes
 // not in place), read back, measure, convert. The sample's direction is the one reached (read-back
-// FK), not the planned one. A fault that recovery cannot clear ends the scan with the error; the
-// samples measured so far are kept (and were handed to on_sample as they came).
+// FK), not the planned one. A fault that recovery cannot clear ends the scan with the error, every
+// axis that still answers is stopped, and the samples measured so far are kept (and were handed to
+// on_sample as they came).
 #include <functional>
 #include <optional>
 #include <string>
