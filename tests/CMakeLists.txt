@@ -30,3 +30,12 @@ target_compile_definitions(test_dry_run PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIX
                                                 GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME dry_run COMMAND test_dry_run)
 set_tests_properties(dry_run PROPERTIES FIXTURES_REQUIRED merl90)
+
+# The dry run with every device behind a real protocol, against the in-process simulation.
+add_executable(test_dry_run_protocols merl/test_dry_run_protocols.cpp)
+target_link_libraries(test_dry_run_protocols PRIVATE gantry_daemon Catch2::Catch2)
+target_compile_definitions(test_dry_run_protocols PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
+                                                          GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}"
+                                                          GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME dry_run_protocols COMMAND test_dry_run_protocols)
+set_tests_properties(dry_run_protocols PROPERTIES FIXTURES_REQUIRED merl90 LABELS loopback RESOURCE_LOCK gige)
