@@ -22,7 +22,7 @@ struct GigeRig {
   std::shared_ptr<gantry::sim::SimCamera> sensor = std::make_shared<gantry::sim::SimCamera>(sim.world, sim.config.camera);
   gantry::sim::peers::GigeCameraPeer peer{"127.0.0.1", "SIMCAM1", sensor, sim.config.camera};
   std::unique_ptr<gantry::hw::Camera> cam;
-  explicit GigeRig(const nlohmann::json& params = {{"serial", "SIMCAM1"}}) {
+  explicit GigeRig(const nlohmann::json& params = {{"serial", "SIMCAM1"}, {"address", "127.0.0.1"}}) {
     peer.start();
     cam = aravis(params, sim.clock());
   }

@@ -75,6 +75,13 @@ TEST_CASE("aravis + simulated GigE camera: open by serial, ranges from the camer
   CHECK_THAT(r.cam->set_gain_db(12).fault().message, Contains("Gain 12.000 dB outside [0, 10]"));
   CHECK_THAT(r.cam->set_region({1200, 0, 128, 64}).fault().message, Contains("outside the sensor 1280x1024"));
   CHECK(!r.cam->grab(1));  // nothing triggered
+  // The serial number is checked; binning beyond the camera's range is refused with the range.
+  const auto other = aravis(nlohmann::json{{"serial", "NOPE"}, {"address", "127.0.0.1"}}, r.sim.clock())->connect();
+  REQUIRE(!other);
+  CHECK_THAT(other.fault().message, Contains("the camera at 127.0.0.1 has serial number SIMCAM1, not NOPE"));
+  const auto binned = aravis(nlohmann::json{{"id", "127.0.0.1"}, {"binning", {32, 1}}}, r.sim.clock())->connect();
+  REQUIRE(!binned);
+  CHECK_THAT(binned.fault().message, Contains("binning 32 outside the camera's [1, 16]"));
   REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
   REQUIRE(r.cam->set_region({600, 480, 64, 48}));
   REQUIRE(r.cam->set_exposure_us(20000));
@@ -112,7 +119,7 @@ TEST_CASE("aravis: frame ids through the 16-bit wrap, no frame lost", "[camera][
 }
 
 TEST_CASE("aravis: lost packets are incomplete frames, retried; a camera that sends nothing is a timeout, not a hang", "[camera][gige][loopback]") {
-  GigeRig r(nlohmann::json{{"serial", "SIMCAM1"}, {"frame_retries", 8}, {"transport_latency_s", 0.2}});
+  GigeRig r(nlohmann::json{{"serial", "SIMCAM1"}, {"address", "127.0.0.1"}, {"frame_retries", 8}, {"transport_latency_s", 0.2}});
   REQUIRE(r.cam->connect());
   REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
   REQUIRE(r.cam->set_region({0, 0, 256, 128}));  // 8 packets of 9000 bytes
@@ -137,10 +144,10 @@ TEST_CASE("aravis: lost packets are incomplete frames, retried; a camera that se
   CHECK(dt < 9 * (0.2 + 0.5) + 1);
 }
 
-TEST_CASE("aravis against the stand-alone arv-fake-gv-camera-0.8: discovery by serial, its ranges, a frame", "[camera][gige][loopback]") {
+TEST_CASE("aravis against the stand-alone arv-fake-gv-camera-0.8: by serial at its address, its ranges, a frame", "[camera][gige][loopback]") {
   const auto log = std::filesystem::temp_directory_path() / "arv-fake-gv-camera-test.log";
   test::Subprocess fake({"arv-fake-gv-camera-0.8", "-i", "127.0.0.1", "-s", "EXT0042"}, log);
-  auto cam = aravis(nlohmann::json{{"serial", "EXT0042"}}, std::make_shared<hw::SteadyClock>());
+  auto cam = aravis(nlohmann::json{{"serial", "EXT0042"}, {"address", "127.0.0.1"}}, std::make_shared<hw::SteadyClock>());
   hw::Status c = cam->connect();
   for (int i = 0; i < 50 && !c; ++i) {  // until the process listens
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

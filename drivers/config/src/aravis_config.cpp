@@ -3,7 +3,7 @@
 namespace gantry::drivers::config {
 
 AravisCameraOptions parse_aravis_camera(const ConfigNode& b) {
-  b.only_keys({"type", "id", "serial", "binning", "gain_db_per_unit", "packet_size", "packet_socket", "buffers", "frame_retries",
+  b.only_keys({"type", "id", "serial", "address", "binning", "gain_db_per_unit", "packet_size", "packet_socket", "buffers", "frame_retries",
                "transport_latency_s"});
   AravisCameraOptions o;
   if (b.has("id") == b.has("serial")) b.fail("", "give exactly one of \"id\" (device id or address) and \"serial\"");
@@ -13,12 +13,18 @@ AravisCameraOptions parse_aravis_camera(const ConfigNode& b) {
   } else {
     o.serial = b.string("serial");
     if (o.serial.empty()) b.fail("serial", "must not be empty");
+    o.address = b.string("address", "");
   }
+  if (b.has("address") && b.has("id")) b.fail("address", "goes with \"serial\" (checked at that address), not with \"id\"");
   if (b.has("binning")) {
     const ConfigNode bin = b.child("binning");
     if (bin.size() != 2) b.fail("binning", "must be [horizontal, vertical]");
-    o.binning_x = static_cast<int>(ConfigNode(nlohmann::json{{"v", bin.json()[0]}}, b.file(), bin.pointer() + "/0").integer("v", 1, 16));
-    o.binning_y = static_cast<int>(ConfigNode(nlohmann::json{{"v", bin.json()[1]}}, b.file(), bin.pointer() + "/1").integer("v", 1, 16));
+    int* out[2] = {&o.binning_x, &o.binning_y};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto& v = bin.json()[i];
+      if (!v.is_number_integer() || v.get<long>() < 1 || v.get<long>() > 64) bin.at(i).fail("", "must be a whole number in [1, 64]");
+      *out[i] = static_cast<int>(v.get<long>());
+    }
   }
   o.gain_db_per_unit = b.at_most("gain_db_per_unit", b.above("gain_db_per_unit", b.number("gain_db_per_unit", 1), 0), 100);
   o.packet_size = static_cast<int>(b.integer("packet_size", 0, 0, 65000));

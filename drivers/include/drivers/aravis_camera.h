@@ -1,6 +1,6 @@
 #pragma once
 // A GigE Vision (or USB3 Vision) camera through Aravis 0.8, opened by device id ("Vendor-Model-Serial"
-// or its address) or by serial number (found by discovery). Exposure, gain, region, binning and pixel
+// or its address) or by serial number (found by discovery, or checked at a given address). Exposure, gain, region, binning and pixel
 // format are checked against the camera's own ranges and increments before they are set (Aravis does
 // not range-check). Acquisition is software triggered; grab() waits with a timeout, counts frames that
 // never arrive or arrive incomplete and triggers again up to frame_retries times; GigE Vision's 16-bit
@@ -15,7 +15,8 @@ namespace gantry::drivers {
 
 struct AravisCameraOptions {
   std::string id;                   // device id or address; or
-  std::string serial;               // the camera's serial number
+  std::string serial;               // the camera's serial number: found by discovery (broadcasts on every
+  std::string address;              // interface), or checked at this address (unicast only)
   int binning_x = 1, binning_y = 1;
   double gain_db_per_unit = 1;      // dB per unit of the camera's gain feature (1 for Gain in dB)
   int packet_size = 0;              // GigE Vision stream packet size [bytes]; 0: negotiated by Aravis

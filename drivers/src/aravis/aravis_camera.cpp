@@ -274,7 +274,8 @@ class AravisCamera final : public hw::Camera {
   // the ranges.
   hw::Status open() {
     std::string id = o_.id;
-    if (!o_.serial.empty()) {
+    if (!o_.serial.empty() && !o_.address.empty()) id = o_.address;
+    if (!o_.serial.empty() && o_.address.empty()) {
       arv_update_device_list();
       std::string seen;
       for (unsigned i = 0; i < arv_get_n_devices(); ++i) {
@@ -291,6 +292,15 @@ class AravisCamera final : public hw::Camera {
     if (const auto m = take(e)) {
       g_clear_object(&cam_);
       return fault(hw::FaultKind::disconnected, "cannot open camera \"" + id + "\": " + *m);
+    }
+    if (!o_.serial.empty()) {
+      const char* serial = arv_camera_get_device_serial_number(cam_, &e);
+      const std::string got = serial ? serial : "";
+      if (const auto m = take(e)) return lost("reading the serial number: " + *m);
+      if (got != o_.serial) {
+        drop();
+        return fault(hw::FaultKind::failed, "the camera at " + id + " has serial number " + got + ", not " + o_.serial);
+      }
     }
     if (arv_camera_is_gv_device(cam_)) {
       if (!o_.packet_socket) arv_camera_gv_set_stream_options(cam_, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
