@@ -60,6 +60,13 @@ TEST_CASE("frame ids: 16-bit GigE Vision ids wrap past 65535 to 1 as one increas
 
 TEST_CASE("aravis + simulated GigE camera: open by serial, ranges from the camera, validated settings", "[camera][gige][loopback]") {
   GigeRig r;
+  // The serial number is checked; binning beyond the camera's range is refused with the range.
+  const auto other = aravis(nlohmann::json{{"serial", "NOPE"}, {"address", "127.0.0.1"}}, r.sim.clock())->connect();
+  REQUIRE(!other);
+  CHECK_THAT(other.fault().message, Contains("the camera at 127.0.0.1 has serial number SIMCAM1, not NOPE"));
+  const auto binned = aravis(nlohmann::json{{"id", "127.0.0.1"}, {"binning", {32, 1}}}, r.sim.clock())->connect();
+  REQUIRE(!binned);
+  CHECK_THAT(binned.fault().message, Contains("binning 32 outside the camera's [1, 16]"));
   REQUIRE(r.cam->connect());
   const auto l = r.cam->limits().value();
   CHECK(l.width_px == 1280);
@@ -75,13 +82,6 @@ TEST_CASE("aravis + simulated GigE camera: open by serial, ranges from the camer
   CHECK_THAT(r.cam->set_gain_db(12).fault().message, Contains("Gain 12.000 dB outside [0, 10]"));
   CHECK_THAT(r.cam->set_region({1200, 0, 128, 64}).fault().message, Contains("outside the sensor 1280x1024"));
   CHECK(!r.cam->grab(1));  // nothing triggered
-  // The serial number is checked; binning beyond the camera's range is refused with the range.
-  const auto other = aravis(nlohmann::json{{"serial", "NOPE"}, {"address", "127.0.0.1"}}, r.sim.clock())->connect();
-  REQUIRE(!other);
-  CHECK_THAT(other.fault().message, Contains("the camera at 127.0.0.1 has serial number SIMCAM1, not NOPE"));
-  const auto binned = aravis(nlohmann::json{{"id", "127.0.0.1"}, {"binning", {32, 1}}}, r.sim.clock())->connect();
-  REQUIRE(!binned);
-  CHECK_THAT(binned.fault().message, Contains("binning 32 outside the camera's [1, 16]"));
   REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
   REQUIRE(r.cam->set_region({600, 480, 64, 48}));
   REQUIRE(r.cam->set_exposure_us(20000));
