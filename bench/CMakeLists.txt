@@ -5,3 +5,6 @@ target_compile_definitions(bench_decode PRIVATE GANTRY_SHARED_DATA_DIR="${GANTRY
 add_executable(bench_estimation bench_estimation.cpp)
 target_link_libraries(bench_estimation PRIVATE brdf_core)
 target_compile_definitions(bench_estimation PRIVATE GANTRY_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_executable(bench_protocols bench_protocols.cpp)
+target_link_libraries(bench_protocols PRIVATE gantry_daemon)
+target_compile_definitions(bench_protocols PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
