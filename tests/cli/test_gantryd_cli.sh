@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Command-line contract of `gantryd` (../shared/docs/interfaces.md): plan, reachable and dry-run, their
+# Command-line contract of `gantryd` (../shared/docs/interfaces.md): plan, reachable, dry-run and check, their
 # files, exit codes 0 / 2 / 1 and messages naming the problem. Usage: test_gantryd_cli.sh BIN_DIR SOURCE_DIR
 set -u
 bin="$1/gantryd"
@@ -88,6 +88,36 @@ PY
 expect 1 "lamp failure.*samples.json" -- "$bin" dry-run --config "$tmp/lamp.json" --samples 10 --restarts 4 --no-render --out "$tmp/lamp"
 check "j['status'] == 'failed' and 0 < len(j['samples']) < 10" "$tmp/lamp/report.json"
 check "len(j['samples']) > 0" "$tmp/lamp/samples.json"
+
+# check: every device answers on the simulated gantry; on a gantry whose devices are all absent, each
+# is named FAILED with its link within a few seconds (exit 1); bad backend parameters are exit 2.
+expect 0 "ok: 7 of 7 devices answer" -- "$bin" check --config "$cfg"
+"$bin" check --config "$cfg" --json >"$tmp/check.json"
+check "j['all_answer'] and [d['device'] for d in j['devices']] == ['light_az', 'light_el', 'cam_az', 'cam_el', 'tile_slide', 'camera', 'light']" "$tmp/check.json"
+python3 - "$src/config/sim-protocols.json" "$tmp" <<'PY'
+import json, os, sys
+j = json.load(open(sys.argv[1]))
+config_dir = os.path.abspath(os.path.dirname(sys.argv[1]))
+del j["simulation"]
+j["light"]["backend"]["protocol"] = os.path.join(config_dir, j["light"]["backend"]["protocol"])
+for i, a in enumerate(j["axes"]):
+    b = a["backend"]
+    if "register_map" in b: b["register_map"] = os.path.join(config_dir, b["register_map"])
+    if "tcp" in b: b["tcp"] = "127.0.0.1:1"
+    if "rtu" in b: b["rtu"]["device"] = sys.argv[2] + "/no-such-tty"
+j["controllers"]["grbl0"]["serial"]["device"] = sys.argv[2] + "/no-such-tty"
+j["light"]["backend"]["serial"]["device"] = sys.argv[2] + "/no-such-tty"
+j["camera"]["backend"]["address"] = "127.0.0.1"
+json.dump(j, open(sys.argv[2] + "/absent.json", "w"))
+j["axes"][0]["backend"]["slave"] = 300
+json.dump(j, open(sys.argv[2] + "/bad-slave.json", "w"))
+PY
+start=$(date +%s)
+expect 1 "FAILED: 0 of 7 devices answer" -- "$bin" check --config "$tmp/absent.json"
+took=$(( $(date +%s) - start ))
+[ "$took" -le 20 ] && echo "ok:   absent devices reported in ${took} s" || { echo "FAIL: check took ${took} s"; fails=$((fails + 1)); }
+expect 1 "light_az .*FAILED.*cannot connect.*127.0.0.1:1" -- "$bin" check --config "$tmp/absent.json"
+expect 2 "bad-slave.json: /axes/0/backend/slave = 300: must lie within \[1, 247\]" -- "$bin" check --config "$tmp/bad-slave.json"
 
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

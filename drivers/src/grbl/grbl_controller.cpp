@@ -17,7 +17,8 @@ GrblController::GrblController(const GrblOptions& o, std::string name)
     : o_(o), name_(std::move(name)), link_(make_serial_link(o.serial, name_)), reader_(std::make_unique<LineReader>(*link_)) {}
 
 hw::Fault GrblController::fault(hw::FaultKind k, const std::string& device, const std::string& m) const {
-  return {k, device, m + " (GRBL " + name_ + ", " + link_->describe() + ")"};
+  const bool has_link = m.find(link_->describe()) != std::string::npos;  // link faults name it already
+  return {k, device, m + " (GRBL " + name_ + (has_link ? "" : ", " + link_->describe()) + ")"};
 }
 
 std::string GrblController::describe() const { return "GRBL " + name_ + " on " + link_->describe(); }
