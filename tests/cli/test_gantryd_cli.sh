@@ -116,7 +116,7 @@ start=$(date +%s)
 expect 1 "FAILED: 0 of 7 devices answer" -- "$bin" check --config "$tmp/absent.json"
 took=$(( $(date +%s) - start ))
 [ "$took" -le 20 ] && echo "ok:   absent devices reported in ${took} s" || { echo "FAIL: check took ${took} s"; fails=$((fails + 1)); }
-expect 1 "light_az .*FAILED.*cannot connect.*127.0.0.1:1" -- "$bin" check --config "$tmp/absent.json"
+expect 1 "light_az: disconnected: cannot connect: Connection refused \\(modbus tcp 127.0.0.1:1 slave 1\\)" -- "$bin" check --config "$tmp/absent.json"
 expect 2 "bad-slave.json: /axes/0/backend/slave = 300: must lie within \[1, 247\]" -- "$bin" check --config "$tmp/bad-slave.json"
 
 echo "$fails failure(s)"
