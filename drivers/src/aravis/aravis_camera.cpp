@@ -8,22 +8,15 @@
 #include <mutex>
 
 #include "drivers/pixel_unpack.h"
+#include "../text.h"
 
 namespace gantry::drivers {
 namespace {
 
 constexpr const char* kDevice = "camera";
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3f", v);
-  return b;
-}
-std::string bound(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return fixed(v, 3); }
+std::string bound(double v) { return shortest(v); }
 
 // Takes an Aravis error: its message, or nullopt when there was none.
 std::optional<std::string> take(GError*& e) {

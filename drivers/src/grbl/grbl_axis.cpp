@@ -5,15 +5,12 @@
 #include <thread>
 
 #include "grbl_controller.h"
+#include "../text.h"
 
 namespace gantry::drivers {
 namespace {
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.4f", v);
-  return b;
-}
+std::string num(double v) { return fixed(v, 4); }
 
 class GrblAxis final : public hw::Axis {
  public:

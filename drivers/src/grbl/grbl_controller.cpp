@@ -1,4 +1,5 @@
 #include "grbl_controller.h"
+#include "../text.h"
 
 #include <chrono>
 #include <thread>
@@ -119,7 +120,7 @@ hw::Status GrblController::soft_reset_locked(const std::string& device) {
   if (auto s = write_locked(std::string(1, kSoftReset), device); !s) return s;
   const double end = hw::steady_now_s() + o_.reset_timeout_s;
   while (!banner_seen_) {
-    if (hw::steady_now_s() > end) return fault(hw::FaultKind::timeout, device, "no start-up banner within " + std::to_string(o_.reset_timeout_s) + " s of a soft reset");
+    if (hw::steady_now_s() > end) return fault(hw::FaultKind::timeout, device, "no start-up banner within " + shortest(o_.reset_timeout_s) + " s of a soft reset");
     if (auto s = pump_locked(0.05, device); !s) return s;
   }
   if (banner_.rfind("Grbl 1.1", 0) != 0) return fault(hw::FaultKind::failed, device, "not GRBL 1.1: \"" + banner_ + "\"");
@@ -159,7 +160,7 @@ hw::Result<grbl::StatusReport> GrblController::status_locked(const std::string& 
   while (!last_status_) {
     if (!bad_status_.empty()) return fault(hw::FaultKind::corrupt_data, device, "malformed reply: " + bad_status_);
     const double left = end - hw::steady_now_s();
-    if (left <= 0) return fault(hw::FaultKind::disconnected, device, "no status report within " + std::to_string(o_.reply_timeout_s) + " s");
+    if (left <= 0) return fault(hw::FaultKind::disconnected, device, "no status report within " + shortest(o_.reply_timeout_s) + " s");
     if (auto s = pump_locked(left, device); !s) return s.fault();
   }
   return *last_status_;
@@ -238,7 +239,7 @@ hw::Status GrblController::feed_hold_and_reset(const std::string& device) {
       st = status_locked(device);
       if (!st) return st.status();
       if ((st->state == grbl::State::hold && st->substate == 0) || st->state == grbl::State::idle) break;
-      if (hw::steady_now_s() > end) return fault(hw::FaultKind::timeout, device, "feed hold not complete within " + std::to_string(o_.reset_timeout_s) + " s");
+      if (hw::steady_now_s() > end) return fault(hw::FaultKind::timeout, device, "feed hold not complete within " + shortest(o_.reset_timeout_s) + " s");
       std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_interval_s));
     }
   }

@@ -1,4 +1,5 @@
 #include "drivers/serial_light.h"
+#include "../text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -71,11 +72,7 @@ class SerialLight final : public hw::Light {
   }
 
  private:
-  static std::string num(double v, int decimals) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%.*f", decimals, v);
-    return b;
-  }
+  static std::string num(double v, int decimals) { return fixed(v, decimals); }
   hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kDevice, m + " (" + link_->describe() + ")"}; }
 
   // Sends `text` and waits for a reply matching c.reply; an error reply is a fault with its code

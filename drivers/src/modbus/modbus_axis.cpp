@@ -7,15 +7,12 @@
 #include <thread>
 
 #include "drive_protocol.h"
+#include "../text.h"
 
 namespace gantry::drivers {
 namespace {
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.4f", v);
-  return b;
-}
+std::string num(double v) { return fixed(v, 4); }
 
 class ModbusAxis final : public hw::Axis {
  public:

@@ -1,4 +1,5 @@
 #include "drivers/modbus_link.h"
+#include "../text.h"
 
 #include <cerrno>
 #include <cmath>
@@ -37,11 +38,7 @@ ErrorClass classify(int e) {
   return ErrorClass::link;
 }
 
-std::string seconds(double s) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%g s", s);
-  return b;
-}
+std::string seconds(double s) { return shortest(s) + " s"; }
 
 void set_timeout(modbus_t* ctx, int (*setter)(modbus_t*, uint32_t, uint32_t), double s) {
   const double whole = std::floor(s);

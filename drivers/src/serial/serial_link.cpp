@@ -1,4 +1,5 @@
 #include "drivers/serial_link.h"
+#include "../text.h"
 
 #include <cstdio>
 
@@ -36,7 +37,7 @@ hw::Result<std::string> LineReader::read_line(double timeout_s) {
       return hw::Fault{hw::FaultKind::corrupt_data, "", "a line longer than " + std::to_string(max_) + " bytes (\"" + head + "...\")"};
     }
     const double left = end - hw::steady_now_s();
-    if (left <= 0) return hw::Fault{hw::FaultKind::timeout, "", "no complete line within " + std::to_string(timeout_s) + " s"};
+    if (left <= 0) return hw::Fault{hw::FaultKind::timeout, "", "no complete line within " + shortest(timeout_s) + " s"};
     auto got = link_.read_some(left);
     if (!got) return got.fault();
     buffer_ += got.value();

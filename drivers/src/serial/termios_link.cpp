@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "gantry/hw/clock.h"
+#include "../text.h"
 #include "serial_backends.h"
 
 namespace gantry::drivers {
@@ -85,7 +86,7 @@ class TermiosLink final : public SerialLink {
       }
       if (n < 0 && errno != EAGAIN && errno != EINTR) return lost(errno);
       const double left = end - hw::steady_now_s();
-      if (left <= 0) return fault(hw::FaultKind::timeout, "write not accepted within " + std::to_string(timeout_s) + " s");
+      if (left <= 0) return fault(hw::FaultKind::timeout, "write not accepted within " + shortest(timeout_s) + " s");
       pollfd p{fd_, POLLOUT, 0};
       poll(&p, 1, static_cast<int>(left * 1000) + 1);
     }

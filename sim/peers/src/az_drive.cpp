@@ -2,12 +2,13 @@
 // Modbus manual; 32-bit values, upper word at the lower address).
 #include <cmath>
 
+#include "register_words.h"
 #include "sim/peers/drive_peers.h"
 
 namespace gantry::sim::peers {
 namespace {
 
-constexpr int kOperation = 0x0058;  // 8 x 32-bit: No., method, position, speed, rate, stop rate, current, trigger
+// The direct data block from 0x0058, 8 x 32-bit: No., method, position, speed, rate, stop rate, current, trigger.
 constexpr int kMethod = 0x005A, kPosition = 0x005C, kSpeed = 0x005E, kTrigger = 0x0066;
 constexpr int kInput = 0x007C, kOutput = 0x007E, kAlarm = 0x0080, kCommandPosition = 0x00C6, kFeedback = 0x00CC;
 constexpr int kRegisters = 0x0100;
@@ -16,11 +17,6 @@ constexpr int kOutHomeEnd = 4, kOutReady = 5, kOutAlarm = 7, kOutMove = 13, kOut
 constexpr std::uint32_t kAlarmDeviation = 0x10, kAlarmHardOvertravel = 0x66, kAlarmSoftOvertravel = 0x67,
                         kAlarmOperationData = 0x70;
 
-std::uint32_t get32(const std::uint16_t* r, int a) { return (static_cast<std::uint32_t>(r[a]) << 16) | r[a + 1]; }
-void put32(std::uint16_t* r, int a, std::uint32_t v) {
-  r[a] = static_cast<std::uint16_t>(v >> 16);
-  r[a + 1] = static_cast<std::uint16_t>(v & 0xffff);
-}
 
 class AzDrive final : public DrivePeer {
  public:
@@ -77,7 +73,6 @@ class AzDrive final : public DrivePeer {
       put32(r, kTrigger, 0);
       start(r);
     }
-    (void)kOperation;
   }
 
  private:

@@ -2,6 +2,7 @@
 // machine, profile position mode 1 and homing mode 6; 32-bit objects upper word first).
 #include <cmath>
 
+#include "register_words.h"
 #include "sim/peers/drive_peers.h"
 
 namespace gantry::sim::peers {
@@ -14,11 +15,6 @@ constexpr int kRegisters = 0x0140;
 constexpr int kModeProfilePosition = 1, kModeHoming = 6;
 constexpr std::uint32_t kErrorFollowing = 0x8611, kErrorLimit = 0x8612, kErrorParameter = 0x6320;
 
-std::uint32_t get32(const std::uint16_t* r, int a) { return (static_cast<std::uint32_t>(r[a]) << 16) | r[a + 1]; }
-void put32(std::uint16_t* r, int a, std::uint32_t v) {
-  r[a] = static_cast<std::uint16_t>(v >> 16);
-  r[a + 1] = static_cast<std::uint16_t>(v & 0xffff);
-}
 
 enum class State { switch_on_disabled, ready_to_switch_on, switched_on, operation_enabled, quick_stop, fault };
 
