@@ -17,13 +17,9 @@ constexpr int kOutHomeEnd = 4, kOutReady = 5, kOutAlarm = 7, kOutMove = 13, kOut
 constexpr std::uint32_t kAlarmDeviation = 0x10, kAlarmHardOvertravel = 0x66, kAlarmSoftOvertravel = 0x67,
                         kAlarmOperationData = 0x70;
 
-
 class AzDrive final : public DrivePeer {
  public:
-  AzDrive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale) : axis_(std::move(axis)), scale_(scale) {
-    scale_.home_position = axis_->spec().home_position;
-    axis_->connect().ok();
-  }
+  AzDrive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
   int register_count() const override { return kRegisters; }
 
@@ -87,9 +83,6 @@ class AzDrive final : public DrivePeer {
     if (!s) alarm_ = s.fault().kind == hw::FaultKind::invalid_argument ? kAlarmSoftOvertravel : kAlarmOperationData;
   }
 
-  std::shared_ptr<hw::Axis> axis_;
-  drivers::CountScale scale_;
-  std::mutex mutex_;
   std::uint32_t alarm_ = 0, input_ = 0;
 };
 

@@ -20,10 +20,7 @@ enum class State { switch_on_disabled, ready_to_switch_on, switched_on, operatio
 
 class Cia402Drive final : public DrivePeer {
  public:
-  Cia402Drive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale) : axis_(std::move(axis)), scale_(scale) {
-    scale_.home_position = axis_->spec().home_position;
-    axis_->connect().ok();
-  }
+  Cia402Drive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
   int register_count() const override { return kRegisters; }
 
@@ -152,9 +149,6 @@ class Cia402Drive final : public DrivePeer {
     }
   }
 
-  std::shared_ptr<hw::Axis> axis_;
-  drivers::CountScale scale_;
-  std::mutex mutex_;
   State state_ = State::switch_on_disabled;
   std::uint16_t control_ = 0;
   std::uint32_t error_ = 0;

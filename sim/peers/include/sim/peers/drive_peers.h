@@ -21,6 +21,16 @@ class DrivePeer : public RegisterDevice {
  public:
   // Latches a drive alarm with the family's code (stops the axis).
   virtual void raise_alarm(std::uint32_t code) = 0;
+
+ protected:
+  // Connects the axis; counts convert by `scale`, whose home position is the axis's.
+  DrivePeer(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale) : axis_(std::move(axis)), scale_(scale) {
+    scale_.home_position = axis_->spec().home_position;
+    axis_->connect().ok();
+  }
+  std::shared_ptr<hw::Axis> axis_;
+  drivers::CountScale scale_;
+  std::mutex mutex_;
 };
 
 std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<hw::Axis> axis, drivers::CountScale scale);
