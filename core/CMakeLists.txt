@@ -1,6 +1,8 @@
 # The reflectance core: pure maths and data. Eigen, OpenMP, and the file formats' libraries
-# (nlohmann-json, libpng) only.
+# (nlohmann-json, libpng, libxxhash) only.
 add_library(brdf_core STATIC
+  src/input_file.cpp
+  src/output_file.cpp
   src/rusinkiewicz.cpp
   src/merl_grid.cpp
   src/merl_binary.cpp
@@ -30,7 +32,9 @@ add_library(brdf_core STATIC
   src/analytic/ward.cpp
 )
 target_include_directories(brdf_core PUBLIC include)
-target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+target_link_libraries(brdf_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE PNG::PNG PkgConfig::XXHASH)
 
 # Gantry kinematics, constraints, motion and scan planning: pure maths and config, on top of the
 # reflectance core and the hardware interfaces' plain types (hw/).

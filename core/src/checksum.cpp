@@ -1,7 +1,10 @@
 #include "brdf/checksum.h"
 
-#include <cstring>
+#include <xxhash.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 namespace brdf {
 namespace {
@@ -40,6 +43,14 @@ std::uint64_t checksum64(const void* data, std::size_t bytes) {
   c.update(data, bytes);
   return c.value();
 }
+
+Xxh3::Xxh3() : state_(XXH3_createState()) {
+  if (!state_ || XXH3_64bits_reset(static_cast<XXH3_state_t*>(state_)) != XXH_OK) std::abort();
+}
+Xxh3::~Xxh3() { XXH3_freeState(static_cast<XXH3_state_t*>(state_)); }
+void Xxh3::update(const void* data, std::size_t bytes) { XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), data, bytes); }
+std::uint64_t Xxh3::value() const { return XXH3_64bits_digest(static_cast<const XXH3_state_t*>(state_)); }
+std::uint64_t xxh3_64(const void* data, std::size_t bytes) { return XXH3_64bits(data, bytes); }
 
 std::string hex64(std::uint64_t v) {
   char buf[17];

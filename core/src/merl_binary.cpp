@@ -4,10 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include "brdf/error.h"
+#include "brdf/input_file.h"
+#include "brdf/output_file.h"
 
 static_assert(std::endian::native == std::endian::little, "MERL files are little-endian");
 
@@ -23,20 +24,18 @@ std::string channel_name(std::size_t c) { return c == 0 ? "red" : c == 1 ? "gree
 
 MerlTable read_merl_binary(const std::filesystem::path& path) {
   const std::string where = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where + ": cannot open MERL .binary file");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  in.seekg(0, std::ios::beg);
+  const std::size_t expected = kHeaderBytes + kPayloadBytes;
+  // Up to twice the size is read so that an oversized file is named as such.
+  const std::string data = read_input_file(path, 2 * expected, "MERL .binary file");
+  const std::size_t size = data.size();
   if (size < kHeaderBytes) throw InputError(where + ": truncated MERL file: " + std::to_string(size) +
                                             " bytes, the header alone is 12");
 
   std::int32_t dims[3];
-  in.read(reinterpret_cast<char*>(dims), sizeof dims);
+  std::memcpy(dims, data.data(), sizeof dims);
   if (dims[0] != merl::kThetaHBins || dims[1] != merl::kThetaDBins || dims[2] != merl::kPhiDBins)
     throw InputError(where + ": MERL header dimensions are " + std::to_string(dims[0]) + " x " +
                      std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + ", expected 90 x 90 x 180");
-  const std::size_t expected = kHeaderBytes + kPayloadBytes;
   if (size < expected)
     throw InputError(where + ": truncated MERL file: " + std::to_string(size) + " bytes, expected " +
                      std::to_string(expected));
@@ -45,8 +44,7 @@ MerlTable read_merl_binary(const std::filesystem::path& path) {
                      std::to_string(expected));
 
   MerlTable t;
-  in.read(reinterpret_cast<char*>(t.raw.data()), kPayloadBytes);
-  if (!in) throw InputError(where + ": read error in MERL payload");
+  std::memcpy(t.raw.data(), data.data() + kHeaderBytes, kPayloadBytes);
   for (std::size_t n = 0; n < t.raw.size(); ++n) {
     if (!std::isfinite(t.raw[n])) {
       const std::size_t c = n / merl::kCells, l = n % merl::kCells;
@@ -66,13 +64,11 @@ void write_merl_binary(const std::filesystem::path& path, const MerlTable& table
   for (std::size_t n = 0; n < table.raw.size(); ++n)
     if (!std::isfinite(table.raw[n]))
       throw InputError(path.string() + ": refusing to write a non-finite value at index " + std::to_string(n));
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot create file");
+  OutputFile out(path, "MERL .binary file");
   const std::int32_t dims[3] = {merl::kThetaHBins, merl::kThetaDBins, merl::kPhiDBins};
-  out.write(reinterpret_cast<const char*>(dims), sizeof dims);
-  out.write(reinterpret_cast<const char*>(table.raw.data()), kPayloadBytes);
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  out.write(dims, sizeof dims);
+  out.write(table.raw.data(), kPayloadBytes);
+  out.commit();
 }
 
 }  // namespace brdf

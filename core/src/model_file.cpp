@@ -8,13 +8,14 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "brdf/checksum.h"
 #include "brdf/error.h"
+#include "brdf/input_file.h"
 #include "brdf/merl_grid.h"
+#include "brdf/output_file.h"
 #include "brdf/units.h"
 
 namespace brdf {
@@ -43,9 +44,9 @@ struct Header {
   double cos_clip;
   std::uint64_t file_bytes;
   Section sections[kSectionCount];
-  std::uint64_t payload_checksum;
+  std::uint64_t payload_checksum;  // XXH3-64 of the sections in order
   std::uint8_t pad[280];
-  std::uint64_t header_checksum;  // Checksum64 of the 504 bytes before it
+  std::uint64_t header_checksum;  // XXH3-64 of the 504 bytes before it
 };
 static_assert(sizeof(Header) == 512);
 constexpr char kMagic[8] = {'G', 'N', 'T', 'R', 'Y', 'P', 'C', 'A'};
@@ -91,7 +92,7 @@ std::string meta_json(const TrainedModel& m) {
 }
 
 ModelInfo info_from_json(const std::string& text) {
-  const Json j = Json::parse(text);
+  const Json j = parse_json_input(text, "metadata");
   ModelInfo info;
   info.role = j.at("role").get<std::string>();
   info.source = j.at("source").get<std::string>();
@@ -137,7 +138,7 @@ std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel&
   h.eps = m.mapping.eps;
   h.cos_clip = m.mapping.cos_clip;
   std::uint64_t off = sizeof(Header);
-  Checksum64 payload;
+  Xxh3 payload;
   for (int s = 0; s < kSectionCount; ++s) {
     off = align_up(off);
     h.sections[s] = {off, bytes[s]};
@@ -146,27 +147,18 @@ std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel&
   }
   h.file_bytes = off;
   h.payload_checksum = payload.value();
-  h.header_checksum = checksum64(&h, offsetof(Header, header_checksum));
+  h.header_checksum = xxh3_64(&h, offsetof(Header, header_checksum));
 
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot create model file");
-    out.write(reinterpret_cast<const char*>(&h), sizeof h);
-    std::uint64_t pos = sizeof h;
-    static const char zeros[kAlign] = {};
-    for (int s = 0; s < kSectionCount; ++s) {
-      out.write(zeros, static_cast<std::streamsize>(h.sections[s].offset - pos));
-      out.write(static_cast<const char*>(data[s]), static_cast<std::streamsize>(bytes[s]));
-      pos = h.sections[s].offset + bytes[s];
-    }
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(tmp.string() + ": write failed (disk full?)");
-    }
+  OutputFile out(path, "model file");
+  out.write(&h, sizeof h);
+  std::uint64_t pos = sizeof h;
+  static const char zeros[kAlign] = {};
+  for (int s = 0; s < kSectionCount; ++s) {
+    out.write(zeros, static_cast<std::size_t>(h.sections[s].offset - pos));
+    out.write(data[s], static_cast<std::size_t>(bytes[s]));
+    pos = h.sections[s].offset + bytes[s];
   }
-  std::filesystem::rename(tmp, path);
+  out.commit();
   return h.payload_checksum;
 }
 
@@ -211,15 +203,16 @@ Eigen::Map<const Eigen::MatrixXd> Model::u() const {
   return {u_, static_cast<Eigen::Index>(observations_), static_cast<Eigen::Index>(sigma_.size())};
 }
 
-Model Model::open(const std::filesystem::path& path, Verify verify) {
+Model Model::open(const std::filesystem::path& path) {
   const std::string where = path.string();
   auto bad = [&](const std::string& what) { return InputError(where + ": not a valid model file: " + what); };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  check_input_file(path, kMaxModelBytes, "model file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) throw InputError(where + ": cannot open model file: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    throw InputError(where + ": not a regular file");
+    throw InputError(where + ": model file: not a regular file");
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size < sizeof(Header)) {
@@ -238,10 +231,13 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
   Header h;
   std::memcpy(&h, bytes, sizeof h);
   if (std::memcmp(h.magic, kMagic, 8) != 0) throw bad("wrong magic (not a gantry PCA model)");
+  if (h.version < kModelFormatVersion)
+    throw bad("format version " + std::to_string(h.version) + ", written by an older build; this build reads version " +
+              std::to_string(kModelFormatVersion) + ": train it again (brdf train)");
   if (h.version != kModelFormatVersion)
     throw bad("format version " + std::to_string(h.version) + ", this build reads version " +
               std::to_string(kModelFormatVersion));
-  if (h.header_checksum != checksum64(&h, offsetof(Header, header_checksum))) throw bad("header checksum mismatch");
+  if (h.header_checksum != xxh3_64(&h, offsetof(Header, header_checksum))) throw bad("header checksum mismatch");
   if (h.header_bytes != sizeof(Header)) throw bad("header size " + std::to_string(h.header_bytes));
   if (h.grid[0] != merl::kThetaHBins || h.grid[1] != merl::kThetaDBins || h.grid[2] != merl::kPhiDBins)
     throw bad("grid " + std::to_string(h.grid[0]) + " x " + std::to_string(h.grid[1]) + " x " +
@@ -265,8 +261,8 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
       throw bad(std::string("section ") + kSectionNames[s] + " has " + std::to_string(sec.bytes) + " bytes, expected " +
                 std::to_string(want[s]));
   }
-  if (verify == Verify::full) {
-    Checksum64 c;
+  {
+    Xxh3 c;
     for (int s = 0; s < kSectionCount; ++s) c.update(bytes + h.sections[s].offset, h.sections[s].bytes);
     if (c.value() != h.payload_checksum) throw bad("payload checksum mismatch (corrupt data)");
   }
@@ -276,9 +272,18 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
   } catch (const std::exception& e) {
     throw bad(std::string("metadata: ") + e.what());
   }
-  if (model.info_.materials.size() * 3 != h.observations)
-    throw bad("metadata lists " + std::to_string(model.info_.materials.size()) + " materials for " +
+  const ModelInfo& info = model.info_;
+  if (info.materials.size() * 3 != h.observations)
+    throw bad("metadata lists " + std::to_string(info.materials.size()) + " materials for " +
               std::to_string(h.observations) + " observations");
+  if (info.peak_ratio.size() != info.materials.size())
+    throw bad("metadata has " + std::to_string(info.peak_ratio.size()) + " peak ratios for " +
+              std::to_string(info.materials.size()) + " materials");
+  if (info.explained_variance.size() != k)
+    throw bad("metadata has " + std::to_string(info.explained_variance.size()) + " explained variances for " +
+              std::to_string(k) + " components");
+  for (const auto& ho : info.holdout)
+    if (ho.rmse_by_k.size() > k + 1) throw bad("metadata: held-out errors of " + ho.material + " beyond the components");
   model.mapping_ = {h.eps, h.cos_clip};
   model.checksum_ = h.payload_checksum;
   model.observations_ = static_cast<int>(h.observations);
@@ -303,8 +308,13 @@ Model Model::open(const std::filesystem::path& path, Verify verify) {
       throw bad("cell table inconsistent at row " + std::to_string(r));
   }
   for (std::uint64_t i = 0; i < k; ++i)
-    if (!(model.sigma_[i] > 0) || (i > 0 && model.sigma_[i] > model.sigma_[i - 1]))
-      throw bad("singular values not positive and descending at " + std::to_string(i));
+    if (!(model.sigma_[i] > 0) || !std::isfinite(model.sigma_[i]) || (i > 0 && model.sigma_[i] > model.sigma_[i - 1]))
+      throw bad("singular values not positive, finite and descending at " + std::to_string(i));
+  for (std::size_t r = 0; r < p; ++r)
+    if (!(model.ref_[r] >= 0) || !std::isfinite(model.ref_[r]) || !(model.cw_[r] > 0) || !std::isfinite(model.cw_[r]) ||
+        !std::isfinite(model.mean_[r]))
+      throw bad("reference, weight or mean out of range at row " + std::to_string(r));
+  note_input(path);
   return model;
 }
 

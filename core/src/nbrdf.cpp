@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brdf/error.h"
+#include "brdf/input_file.h"
 #include "brdf/merl_grid.h"
 
 namespace brdf {
@@ -57,14 +58,7 @@ std::array<float, 6> NbrdfMaterial::features(const HalfDiff& hd) {
 }
 
 NbrdfMaterial NbrdfMaterial::load(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open NBRDF file");
-  Json doc;
-  try {
-    doc = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  const Json doc = read_json_input(path, "NBRDF file");
   const Json& format = member(path, doc, "", "format");
   if (format != "nbrdf-mlp-1") fail(path, "/format", "expected \"nbrdf-mlp-1\", got " + format.dump());
   const Json& material = member(path, doc, "", "material");

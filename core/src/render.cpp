@@ -1,5 +1,7 @@
 #include "brdf/render.h"
 
+#include "brdf/output_file.h"
+
 #include <png.h>
 
 #include <Eigen/Geometry>
@@ -73,8 +75,14 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   p.width = static_cast<png_uint_32>(image.width);
   p.height = static_cast<png_uint_32>(image.height);
   p.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_file(&p, path.c_str(), 0, image.rgb.data(), 3 * image.width, nullptr))
-    throw std::runtime_error(path.string() + ": cannot write PNG: " + p.message);
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&p, nullptr, &size, 0, image.rgb.data(), 3 * image.width, nullptr))
+    throw std::runtime_error(path.string() + ": cannot encode PNG: " + p.message);
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&p, bytes.data(), &size, 0, image.rgb.data(), 3 * image.width, nullptr))
+    throw std::runtime_error(path.string() + ": cannot encode PNG: " + p.message);
+  bytes.resize(size);
+  write_output_file(path, bytes, "PNG image");
 }
 
 }  // namespace brdf

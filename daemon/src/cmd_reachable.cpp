@@ -1,8 +1,8 @@
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "brdf/merl_grid.h"
+#include "brdf/output_file.h"
 #include "commands.h"
 #include "gantry/reachability.h"
 #include "gantryd/gantry_model.h"
@@ -20,9 +20,7 @@ Action add_reachable(CLI::App& app) {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
     const auto mask = reachable_mask(*g.planner);
-    std::ofstream f(a->out, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(mask.data()), static_cast<std::streamsize>(mask.size()));
-    if (!f) throw std::runtime_error(a->out + ": cannot write");
+    brdf::write_output_file(a->out, std::string_view(reinterpret_cast<const char*>(mask.data()), mask.size()), "MASK.bin");
     long n = 0;
     for (auto m : mask) n += m;
     std::printf("%s: %ld of %zu horizon-valid cells reachable (%.1f %%) -> %s\n", cfg.name.c_str(), n,

@@ -17,7 +17,7 @@ expect 2 "no such material" -- "$bin" train --materials "$tmp/none" --out "$tmp/
 expect 2 "at least 2 materials" -- "$bin" train --builtin 1 --out "$tmp/x.model"
 expect 2 "not among the given materials" -- "$bin" train --builtin 4 --holdout paper10 --out "$tmp/x.model"
 expect 2 "the only split" -- "$bin" train --builtin 4 --split halves --out "$tmp/x.model"
-expect 2 "cannot open model" -- "$bin" info "$tmp/missing.model"
+expect 2 "missing.model: model file: no such file" -- "$bin" info "$tmp/missing.model"
 printf 'not a model at all, just text that is long enough to read a header from..........' >"$tmp/text.model"
 expect 2 "text.model.*(header alone|magic)" -- "$bin" info "$tmp/text.model"
 

@@ -124,7 +124,7 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
   const auto dir = test::scratch_dir("model");
   const fs::path path = dir / "m.model";
   const std::uint64_t sum = brdf::write_model(path, f.tm);
-  const auto model = brdf::Model::open(path, brdf::Model::Verify::full);
+  const auto model = brdf::Model::open(path);
   CHECK(model.checksum() == sum);
   CHECK(model.checksum_hex() == brdf::hex64(sum));
   CHECK(model.cell_count() == f.tm.cells.size());
@@ -149,11 +149,11 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
     std::ifstream in(path, std::ios::binary);
     return std::vector<char>(std::istreambuf_iterator<char>(in), {});
   }();
-  auto expect = [&](const std::vector<char>& b, const std::string& what, brdf::Model::Verify v) {
+  auto expect = [&](const std::vector<char>& b, const std::string& what) {
     const fs::path bad = dir / "bad.model";
     std::ofstream(bad, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
     try {
-      brdf::Model::open(bad, v);
+      brdf::Model::open(bad);
       FAIL("accepted: " << what);
     } catch (const brdf::InputError& e) {
       CAPTURE(e.what());
@@ -161,19 +161,19 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
       CHECK(std::string(e.what()).find(what) != std::string::npos);
     }
   };
-  expect({bytes.begin(), bytes.end() - 100}, "truncated", brdf::Model::Verify::header);
-  expect({bytes.begin(), bytes.begin() + 100}, "header alone", brdf::Model::Verify::header);
+  expect({bytes.begin(), bytes.end() - 100}, "truncated");
+  expect({bytes.begin(), bytes.begin() + 100}, "header alone");
   auto flipped = bytes;
   flipped[bytes.size() - 5] ^= 0x40;
-  expect(flipped, "payload checksum", brdf::Model::Verify::full);
+  expect(flipped, "payload checksum");
   auto magic = bytes;
   magic[0] = 'X';
-  expect(magic, "magic", brdf::Model::Verify::header);
+  expect(magic, "magic");
   auto header = bytes;
   header[60] ^= 1;
-  expect(header, "header checksum", brdf::Model::Verify::header);
+  expect(header, "header checksum");
   std::vector<char> merl_like(12 + 3 * merl::kCells * 8, 0);
-  expect(merl_like, "magic", brdf::Model::Verify::header);
+  expect(merl_like, "magic");
   CHECK_THROWS_AS(brdf::Model::open(dir / "missing.model"), brdf::InputError);
   fs::remove_all(dir);
 }

@@ -15,7 +15,7 @@ namespace {
 std::string fixture_path(const char* suffix) { return std::string(GANTRY_FIXTURE_DIR) + "/merl90" + suffix; }
 
 const brdf::Model& merl90() {
-  static const brdf::Model m = brdf::Model::open(fixture_path(".model"), brdf::Model::Verify::full);
+  static const brdf::Model m = brdf::Model::open(fixture_path(".model"));
   return m;
 }
 

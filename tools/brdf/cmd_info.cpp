@@ -12,17 +12,16 @@ namespace {
 
 struct InfoArgs {
   std::string model;
-  bool no_verify = false;
 };
 
 int run_info(const InfoArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Model m = Model::open(a.model, a.no_verify ? Model::Verify::header : Model::Verify::full);
+  const Model m = Model::open(a.model);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const ModelInfo& info = m.info();
   std::printf("model        %s\n", a.model.c_str());
-  std::printf("format       gantry PCA model v%u, %zu bytes, checksum %s (%s, %.1f ms)\n", kModelFormatVersion,
-              m.file_bytes(), m.checksum_hex().c_str(), a.no_verify ? "header checked" : "payload verified", load_ms);
+  std::printf("format       gantry PCA model v%u, %zu bytes, hash %s (payload verified, %.1f ms)\n", kModelFormatVersion,
+              m.file_bytes(), m.checksum_hex().c_str(), load_ms);
   std::printf("grid         90 x 90 x 180 (theta_h, theta_d, phi_d), %zu cells in the model\n", m.cell_count());
   std::printf("mapping      log-relative, eps %.6g, cosine clip %.6g, reference = per-cell median\n", m.mapping().eps,
               m.mapping().cos_clip);
@@ -75,7 +74,6 @@ int run_info(const InfoArgs& a) {
 Action add_info(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   app.add_option("MODEL", a->model, "The model file")->required();
-  app.add_flag("--no-verify", a->no_verify, "Check the header only, not the payload checksum");
   return [a] { return run_info(*a); };
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "brdf/error.h"
 #include "brdf/material_source.h"
 #include "brdf/render.h"
+#include "brdf/output_file.h"
 #include "commands.h"
 #include "dirs_file.h"
 #include "eval_runner.h"
@@ -134,16 +136,14 @@ int run_report(const ReportArgs& a) {
 
   // Plots.
   {
-    std::ofstream dat(out / "error_vs_n.dat");
+    std::ostringstream dat, tdat, gp;
     for (const auto& [label, byn] : table) {
       dat << "\"" << label << "\"\n";
       for (const auto& [n, e] : byn) dat << n << " " << e << "\n";
       dat << "\n\n";
     }
-    std::ofstream tdat(out / "error_vs_time.dat");
     for (const auto& p : timing) tdat << p["seconds"].get<double>() << " " << p["mean_mapped_rmse"].get<double>() << " "
                                       << p["restarts"].get<int>() << "\n";
-    std::ofstream gp(out / "plots.gp");
     gp << "set terminal pngcairo size 900,600\nset grid\nset key outside right\n"
        << "set output 'error_vs_n.png'\nset xlabel 'samples n'\nset ylabel 'mapped RMSE (mean over materials x channels)'\n"
        << "set logscale y\nplot for [i=0:" << table.size() - 1
@@ -151,12 +151,15 @@ int run_report(const ReportArgs& a) {
        << "unset logscale y\nset output 'error_vs_time.png'\nset xlabel 'optimiser run time [s] (n = " << nt
        << ", 1 to 50 restarts)'\nset ylabel 'mapped RMSE'\n"
        << "plot 'error_vs_time.dat' using 1:2 with linespoints title 'optimised, best', '' using 1:2:3 with labels offset 0,1 notitle\n";
+    write_output_file(out / "error_vs_n.dat", dat.str(), "plot data");
+    write_output_file(out / "error_vs_time.dat", tdat.str(), "plot data");
+    write_output_file(out / "plots.gp", gp.str(), "gnuplot script");
   }
   const std::string cmd = "cd '" + out.string() + "' && gnuplot plots.gp";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + (out / "plots.gp").string());
 
   // accuracy.md
-  std::ofstream md(out / "accuracy.md");
+  std::ostringstream md;
   md << "# Accuracy report\n\nModel `" << a.model << "` (checksum " << model.checksum_hex() << "), " << tests.size()
      << " test materials, seed " << a.seed << ", " << a.restarts << " restarts. Mapped RMSE over every model cell, mean over "
      << "materials x channels. Projection onto all components: " << proj << ".\n\n| n |";
@@ -185,6 +188,7 @@ int run_report(const ReportArgs& a) {
   md << "\n## Renderings\n\nOptimised directions, best reconstruction (left) beside the reference (right): "
      << "`render-MATERIAL-nN.png` (point mode, n = 5, 10, 20) and `render-sphere-MATERIAL-nN.png` (sphere mode, "
      << "optimised slices, n = 1, 2, 5).\n";
+  write_output_file(out / "accuracy.md", md.str(), "accuracy report");
   write_json(out / "report.json", report);
   std::printf("report written to %s (accuracy.md, report.json, error_vs_n.png, error_vs_time.png, renderings)\n", out.c_str());
   return 0;

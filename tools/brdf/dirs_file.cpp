@@ -1,10 +1,12 @@
 #include "dirs_file.h"
 
 #include <cmath>
-#include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "brdf/error.h"
+#include "brdf/input_file.h"
+#include "brdf/output_file.h"
 #include "brdf/units.h"
 
 namespace brdf::cli {
@@ -12,24 +14,26 @@ namespace {
 
 using Json = nlohmann::json;
 
-Json parse_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open");
-  try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+Json parse_file(const std::filesystem::path& path, const char* what) {
+  Json j = read_json_input(path, what);
+  if (!j.is_object()) throw InputError(path.string() + ": /: expected an object, got " + std::string(j.type_name()));
+  return j;
+}
+
+// A value as it stands in the file, cut short.
+std::string show(const Json& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
 double number(const std::filesystem::path& path, const Json& obj, const std::string& ptr, const char* key, double lo,
               double hi) {
   if (!obj.is_object() || !obj.contains(key)) throw InputError(path.string() + ": " + ptr + ": missing \"" + key + "\"");
   const Json& v = obj.at(key);
-  if (!v.is_number()) throw InputError(path.string() + ": " + ptr + "/" + key + ": expected a number, got " + v.dump());
+  if (!v.is_number()) throw InputError(path.string() + ": " + ptr + "/" + key + ": expected a number, got " + show(v));
   const double d = v.get<double>();
   if (!std::isfinite(d) || d < lo || d > hi)
-    throw InputError(path.string() + ": " + ptr + "/" + key + " = " + v.dump() + " outside [" + std::to_string(lo) +
+    throw InputError(path.string() + ": " + ptr + "/" + key + " = " + show(v) + " outside [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "]");
   return d;
 }
@@ -37,8 +41,10 @@ double number(const std::filesystem::path& path, const Json& obj, const std::str
 }  // namespace
 
 DirsFile read_dirs(const std::filesystem::path& path) {
-  const Json j = parse_file(path);
+  const Json j = parse_file(path, "DIRS.json");
   DirsFile d;
+  if (j.contains("mode") && !j.at("mode").is_string())
+    throw InputError(path.string() + ": /mode = " + show(j.at("mode")) + ": expected \"point\" or \"sphere\"");
   d.mode = j.value("mode", "point");
   if (d.mode != "point" && d.mode != "sphere")
     throw InputError(path.string() + ": /mode = \"" + d.mode + "\": expected \"point\" or \"sphere\"");
@@ -56,11 +62,22 @@ DirsFile read_dirs(const std::filesystem::path& path) {
                             number(path, dirs[i], ptr, "phi_d_deg", -360, 360) * brdf::kRadPerDeg});
   }
   if (j.contains("n") && j.at("n") != Json(dirs.size()))
-    throw InputError(path.string() + ": /n = " + j.at("n").dump() + " but /directions has " +
+    throw InputError(path.string() + ": /n = " + show(j.at("n")) + " but /directions has " +
                      std::to_string(dirs.size()) + " entries");
-  d.condition_number = j.value("condition_number", 0.0);
-  d.components_used = j.value("components_used", 0);
-  d.model_checksum = j.value("model_checksum", "");
+  // A singular set's condition number is infinite, which JSON writes as null.
+  if (j.contains("condition_number") && j.at("condition_number").is_null()) d.condition_number = std::numeric_limits<double>::infinity();
+  else if (j.contains("condition_number")) d.condition_number = number(path, j, "", "condition_number", 1, std::numeric_limits<double>::max());
+  if (j.contains("components_used")) {
+    const Json& c = j.at("components_used");
+    if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<long long>() > 100000)
+      throw InputError(path.string() + ": /components_used = " + show(c) + ": expected a whole number in [0, 100000]");
+    d.components_used = c.get<int>();
+  }
+  if (j.contains("model_checksum")) {
+    if (!j.at("model_checksum").is_string())
+      throw InputError(path.string() + ": /model_checksum = " + show(j.at("model_checksum")) + ": expected a string");
+    d.model_checksum = j.at("model_checksum").get<std::string>();
+  }
   return d;
 }
 
@@ -86,7 +103,7 @@ Json dirs_json(const Model& model, const DirectionSet& set, const Json& extra) {
 }
 
 std::vector<Sample> read_samples(const std::filesystem::path& path) {
-  const Json j = parse_file(path);
+  const Json j = parse_file(path, "SAMPLES.json");
   if (!j.contains("samples") || !j.at("samples").is_array() || j.at("samples").empty())
     throw InputError(path.string() + ": /samples: expected a non-empty array");
   std::vector<Sample> out;
@@ -100,7 +117,7 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
       if (!s[i].contains(key)) continue;
       const Json& v = s[i].at(key);
       if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-        throw InputError(path.string() + ": " + ptr + "/" + key + ": expected 3 numbers, got " + v.dump());
+        throw InputError(path.string() + ": " + ptr + "/" + key + ": expected 3 numbers, got " + show(v));
       const Rgb rgb{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
       if (std::string(key) == "rgb")
         smp.rgb = rgb;
@@ -113,24 +130,14 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
   return out;
 }
 
-void write_json(const std::filesystem::path& path, const Json& j) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot create");
-    out << j.dump(1) << "\n";
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_json(const std::filesystem::path& path, const Json& j) { write_output_file(path, j.dump(1) + "\n", "JSON output"); }
 
 }  // namespace brdf::cli
 
 namespace brdf::cli {
 std::vector<std::uint8_t> read_mask(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open mask");
-  std::vector<std::uint8_t> m((std::istreambuf_iterator<char>(in)), {});
+  const std::string bytes = read_input_file(path, 2 * merl::kCells, "MASK.bin");
+  std::vector<std::uint8_t> m(bytes.begin(), bytes.end());
   if (m.size() != merl::kCells)
     throw InputError(path.string() + ": mask has " + std::to_string(m.size()) + " bytes, expected 1458000");
   for (std::size_t i = 0; i < m.size(); ++i)

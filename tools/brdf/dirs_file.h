@@ -15,7 +15,7 @@ struct DirsFile {
   std::string mode = "point";
   std::vector<HalfDiff> directions;  // point mode
   std::vector<int> slices;           // sphere mode: theta_d bins
-  double condition_number = 0;
+  double condition_number = 0;      // +inf for a singular set (null in the file)
   int components_used = 0;
   std::string model_checksum;
 };
@@ -29,7 +29,8 @@ nlohmann::json dirs_json(const Model& model, const DirectionSet& set, const nloh
 
 std::vector<Sample> read_samples(const std::filesystem::path& path);
 
-// Writes through PATH.tmp and a rename, so a reader (or a crash) never sees half a file.
+// Writes through the output layer (brdf/output_file.h): a reader or a crash never sees half a file,
+// and no input is replaced.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
 }  // namespace brdf::cli

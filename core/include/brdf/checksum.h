@@ -1,6 +1,6 @@
 #pragma once
-// A fast 64-bit content checksum (not cryptographic): identifies a model file's payload and detects
-// corruption. Processes 8-byte words with a multiply-xorshift mix; the byte order is little-endian.
+// Fast 64-bit content checksums (not cryptographic). Checksum64: 8-byte words with a multiply-xorshift
+// mix, little-endian (config hashes, seeds). Xxh3: XXH3 for model files, verified on every load.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -18,6 +18,21 @@ class Checksum64 {
 };
 
 std::uint64_t checksum64(const void* data, std::size_t bytes);
+
+// XXH3 64-bit (libxxhash), at memory speed: model files' payload and header hashes.
+class Xxh3 {
+ public:
+  Xxh3();
+  ~Xxh3();
+  Xxh3(const Xxh3&) = delete;
+  Xxh3& operator=(const Xxh3&) = delete;
+  void update(const void* data, std::size_t bytes);
+  std::uint64_t value() const;
+
+ private:
+  void* state_;
+};
+std::uint64_t xxh3_64(const void* data, std::size_t bytes);
 std::string hex64(std::uint64_t v);  // 16 lowercase hex digits
 
 }  // namespace brdf

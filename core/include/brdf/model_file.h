@@ -2,7 +2,7 @@
 // The model file: a versioned little-endian binary with a fixed 512-byte header, then 64-byte aligned
 // sections, memory-mapped read-only on load (milliseconds, whatever its size):
 //   header   magic "GNTRYPCA", version, grid dims, observations m, components k, cells p, eps, cos clip,
-//            section table, payload checksum (Checksum64 over every section), header checksum
+//            section table, payload hash (XXH3-64 over every section in order), header hash (XXH3-64)
 //   meta     JSON: role, source, training materials, explained variance, held-out projection errors,
 //            soft/specular rule and each material's peak ratio
 //   cells    p x uint32  MERL linear index of each model row, ascending
@@ -13,8 +13,11 @@
 //   sigma    k x float64 singular values
 //   q        p x k float32, row-major: Q = V S, row = cell
 //   u        m x k float64, column-major: U, the training observations' coordinates (X_j - mu = Q U_j^T)
-// Opening checks magic, version, header checksum, file size, section bounds and consistency; with
-// Verify::full also the payload checksum. Any failure is an InputError naming the file and the problem.
+// Opening checks, every time: a regular file (before it is opened), magic, version, header hash, file
+// size, section bounds, the payload hash (at memory speed), and that the metadata and the tables agree
+// (materials for observations, one peak ratio per material, one explained variance per component,
+// cells and rows, descending singular values, finite reference, weights and mean). Any failure is an
+// InputError naming the file and the problem. Version 1 files (Checksum64) are refused with the fix.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -31,7 +34,7 @@
 
 namespace brdf {
 
-inline constexpr std::uint32_t kModelFormatVersion = 1;
+inline constexpr std::uint32_t kModelFormatVersion = 2;
 
 struct ModelInfo {
   std::string role;    // "all", "soft", "specular"
@@ -45,9 +48,7 @@ struct ModelInfo {
 
 class Model {
  public:
-  enum class Verify { header, full };
-
-  static Model open(const std::filesystem::path& path, Verify verify = Verify::header);
+  static Model open(const std::filesystem::path& path);
   Model(Model&&) noexcept;
   Model& operator=(Model&&) noexcept;
   ~Model();
@@ -95,7 +96,7 @@ class Model {
   const double* u_ = nullptr;
 };
 
-// Writes atomically (temporary file, then rename). Returns the payload checksum. The file holds no
+// Writes through the output layer (brdf/output_file.h). Returns the payload hash. The file holds no
 // timestamps or timings: the same training gives the same bytes.
 std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel& model);
 

@@ -1,5 +1,7 @@
 #include "gantry/config_reader.h"
 
+#include "brdf/input_file.h"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -155,12 +157,10 @@ void ConfigNode::only_keys(const std::vector<std::string>& known) const {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open");
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+    return brdf::read_json_input(path, "JSON file");
+  } catch (const brdf::InputError& e) {
+    throw ConfigError(e.what());
   }
 }
 

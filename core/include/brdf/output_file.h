@@ -1,0 +1,44 @@
+#pragma once
+// The one output layer for every file the tools write (docs/reliability.md): the bytes go to a
+// temporary file beside the target; every write is checked (a full disk is an error, never a short
+// file), the file is flushed, fsynced and closed, and only then renamed over the target, which must be
+// a regular file or absent (a device, a directory or a FIFO at the target is refused, /dev/null
+// included). A target that is the same file as anything this process has read (an input) is refused.
+// On any failure the earlier file stays as it was and the temporary is removed.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace brdf {
+
+class OutputFile {
+ public:
+  // Checks the target and creates the temporary; InputError for a refused target, runtime_error for
+  // a folder that cannot take the file.
+  OutputFile(const std::filesystem::path& target, const std::string& what);
+  ~OutputFile();  // removes the temporary unless committed
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void write(const void* data, std::size_t bytes);  // runtime_error naming the target on a failed write
+  void write(std::string_view s) { write(s.data(), s.size()); }
+  // fsync, close, rename over the target, fsync the folder.
+  void commit();
+
+ private:
+  [[noreturn]] void fail(const std::string& why);
+  std::filesystem::path target_, temp_;
+  std::string what_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+// The whole file at once.
+void write_output_file(const std::filesystem::path& target, std::string_view bytes, const std::string& what);
+
+// Remembers a file this process read, so that no output replaces it (called by the input layer and
+// by the model loader). `path` must exist.
+void note_input(const std::filesystem::path& path);
+
+}  // namespace brdf
