@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -72,6 +73,22 @@ std::string read_input_file(const std::filesystem::path& path, std::uint64_t max
   }
   ::close(fd);
   note_input(path);
+  return data;
+}
+
+std::string read_input_prefix(const std::filesystem::path& path, std::size_t bytes, const std::string& what, std::uint64_t max_bytes) {
+  struct stat st {};
+  const int fd = open_checked(path, max_bytes, what, &st);
+  std::string data(std::min<std::size_t>(bytes, static_cast<std::size_t>(st.st_size)), '\0');
+  std::size_t off = 0;
+  while (off < data.size()) {
+    const ssize_t n = ::read(fd, data.data() + off, data.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  data.resize(off);
   return data;
 }
 

@@ -18,7 +18,9 @@ void Material::decode(std::span<const std::uint32_t> cells, float* out) const {
 }
 
 MerlFileMaterial::MerlFileMaterial(std::filesystem::path path)
-    : path_(std::move(path)), name_(path_.stem().string()) {}
+    : path_(std::move(path)), name_(path_.stem().string()) {
+  check_merl_binary(path_);
+}
 
 MerlFileMaterial::MerlFileMaterial(std::string name, MerlTable table)
     : name_(std::move(name)), table_(std::make_shared<const MerlTable>(std::move(table))) {}
@@ -75,8 +77,8 @@ std::vector<std::unique_ptr<Material>> open_materials(const std::vector<std::fil
       if (files.empty()) throw InputError(p.string() + ": folder holds no .binary or .json material");
       std::sort(files.begin(), files.end());
       for (const auto& f : files) open_file(f, out);
-    } else if (std::filesystem::is_regular_file(p, ec)) {
-      open_file(p, out);
+    } else if (std::filesystem::exists(p, ec)) {
+      open_file(p, out);  // the input layer refuses what is not a regular file
     } else {
       throw InputError(p.string() + ": no such material file or folder");
     }

@@ -17,32 +17,46 @@ namespace {
 
 constexpr std::size_t kHeaderBytes = 3 * sizeof(std::int32_t);
 constexpr std::size_t kPayloadBytes = 3 * merl::kCells * sizeof(double);
+constexpr std::size_t kFileBytes = kHeaderBytes + kPayloadBytes;
 
 std::string channel_name(std::size_t c) { return c == 0 ? "red" : c == 1 ? "green" : "blue"; }
 
-}  // namespace
-
-MerlTable read_merl_binary(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  const std::size_t expected = kHeaderBytes + kPayloadBytes;
-  // Up to twice the size is read so that an oversized file is named as such.
-  const std::string data = read_input_file(path, 2 * expected, "MERL .binary file");
+void check_header(const std::string& data, const std::string& where) {
   const std::size_t size = data.size();
   if (size < kHeaderBytes) throw InputError(where + ": truncated MERL file: " + std::to_string(size) +
                                             " bytes, the header alone is 12");
-
   std::int32_t dims[3];
   std::memcpy(dims, data.data(), sizeof dims);
   if (dims[0] != merl::kThetaHBins || dims[1] != merl::kThetaDBins || dims[2] != merl::kPhiDBins)
     throw InputError(where + ": MERL header dimensions are " + std::to_string(dims[0]) + " x " +
                      std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + ", expected 90 x 90 x 180");
-  if (size < expected)
-    throw InputError(where + ": truncated MERL file: " + std::to_string(size) + " bytes, expected " +
-                     std::to_string(expected));
-  if (size > expected)
-    throw InputError(where + ": oversized MERL file: " + std::to_string(size) + " bytes, expected " +
-                     std::to_string(expected));
+}
 
+void check_size(std::size_t size, const std::string& where) {
+  if (size < kFileBytes)
+    throw InputError(where + ": truncated MERL file: " + std::to_string(size) + " bytes, expected " + std::to_string(kFileBytes));
+  if (size > kFileBytes)
+    throw InputError(where + ": oversized MERL file: " + std::to_string(size) + " bytes, expected " + std::to_string(kFileBytes));
+}
+
+}  // namespace
+
+void check_merl_binary(const std::filesystem::path& path) {
+  const std::uint64_t size = check_input_file(path, 2 * kFileBytes, "MERL .binary file");
+  if (size < kHeaderBytes) check_size(size, path.string());
+  std::string head = read_input_prefix(path, kHeaderBytes, "MERL .binary file");
+  check_header(head, path.string());
+  check_size(size, path.string());
+}
+
+MerlTable read_merl_binary(const std::filesystem::path& path) {
+  // Up to twice the size is read so that an oversized file is named as such.
+  return parse_merl_binary(read_input_file(path, 2 * kFileBytes, "MERL .binary file"), path.string());
+}
+
+MerlTable parse_merl_binary(const std::string& data, const std::string& where) {
+  check_header(data, where);
+  check_size(data.size(), where);
   MerlTable t;
   std::memcpy(t.raw.data(), data.data() + kHeaderBytes, kPayloadBytes);
   for (std::size_t n = 0; n < t.raw.size(); ++n) {

@@ -1,7 +1,5 @@
 #include "brdf/render.h"
 
-#include "brdf/output_file.h"
-
 #include <png.h>
 
 #include <Eigen/Geometry>
@@ -9,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "brdf/output_file.h"
 
 namespace brdf {
 namespace {
@@ -21,6 +21,7 @@ double srgb(double v) {
 }  // namespace
 
 Image render_sphere(const Material& m, const RenderOptions& o) {
+  m.prepare();  // errors here, not in the parallel loop
   Image img;
   img.width = img.height = o.size_px;
   img.rgb.assign(static_cast<std::size_t>(3 * o.size_px * o.size_px), 0);

@@ -26,9 +26,10 @@ std::shared_ptr<const brdf::Material> open_truth_material(const std::string& spe
       throw brdf::InputError("--material \"" + spec + "\": expected analytic:INDEX[:SEED] with whole numbers >= 0");
     }
   }
-  if (!std::filesystem::is_regular_file(spec))
+  if (!std::filesystem::exists(spec))
     throw brdf::InputError("--material \"" + spec + "\": no such file (a .binary or .json material, or analytic:INDEX)");
   auto mats = brdf::open_materials({spec});
+  mats.front()->prepare();
   return std::shared_ptr<const brdf::Material>(std::move(mats.front()));
 }
 

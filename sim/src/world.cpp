@@ -50,11 +50,14 @@ SimWorld::SimWorld(const GantryConfig& config, std::shared_ptr<const brdf::Mater
       clock_(settings_.time_scale),
       faults_(config, settings_.seed),
       truth_(std::move(truth)),
-      physics_(config, std::move(physics)) {}
+      physics_(config, std::move(physics)) {
+  if (truth_) truth_->prepare();  // the radiance loop is parallel: nothing may fail in it
+}
 
 SimWorld::~SimWorld() = default;
 
 void SimWorld::set_material(std::shared_ptr<const brdf::Material> truth) {
+  if (truth) truth->prepare();
   std::lock_guard lock(cache_mutex_);
   truth_ = std::move(truth);
   cache_.clear();

@@ -22,6 +22,9 @@ inline constexpr int kMaxJsonDepth = 64;
 std::uint64_t check_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what);
 // The whole of such a file.
 std::string read_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what);
+// Its first `bytes` bytes (fewer if it is shorter); the file is checked as above.
+std::string read_input_prefix(const std::filesystem::path& path, std::size_t bytes, const std::string& what,
+                              std::uint64_t max_bytes = kMaxModelBytes);
 // A JSON document of such a file, nested at most max_depth deep.
 nlohmann::json read_json_input(const std::filesystem::path& path, const std::string& what,
                                std::uint64_t max_bytes = kMaxJsonBytes, int max_depth = kMaxJsonDepth);

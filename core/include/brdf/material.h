@@ -29,6 +29,9 @@ class Material {
 
   // Drops any cached table (sources read from large files); the next call reloads it.
   virtual void release() const {}
+  // Loads what eval() needs, so that eval() cannot fail later (inside a parallel loop, where an error
+  // could not be reported): call before evaluating from several threads. Throws InputError.
+  virtual void prepare() const {}
 };
 
 }  // namespace brdf

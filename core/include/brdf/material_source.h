@@ -12,6 +12,7 @@ namespace brdf {
 
 // A MERL `.binary` file, read when first needed (a table is 35 MB; training streams 100 of them) and
 // released again by release(). Name = file stem. eval() returns the value of the containing cell.
+// The constructor checks the file (a regular file of the right size and header); prepare() loads it.
 class MerlFileMaterial final : public Material {
  public:
   explicit MerlFileMaterial(std::filesystem::path path);
@@ -21,6 +22,7 @@ class MerlFileMaterial final : public Material {
   Rgb eval(const HalfDiff& hd) const override;
   void decode(std::span<const std::uint32_t> cells, float* out) const override;
   void release() const override;
+  void prepare() const override { table(); }
 
  private:
   std::shared_ptr<const MerlTable> table() const;

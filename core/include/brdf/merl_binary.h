@@ -4,6 +4,7 @@
 // in "MERL units": f_r [1/sr] = raw * kMerlScale[channel]. Negative values mark unmeasured cells.
 #include <array>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "brdf/merl_grid.h"
@@ -28,6 +29,10 @@ struct MerlTable {
 // Throws InputError naming the file and the problem: unreadable, wrong dimensions, truncated,
 // oversized, or a non-finite value (with its channel and cell).
 MerlTable read_merl_binary(const std::filesystem::path& path);
+// The same checks without the payload's values: a regular file, the right size, the right header.
+void check_merl_binary(const std::filesystem::path& path);
+// The same parse of bytes in memory (`where` names them).
+MerlTable parse_merl_binary(const std::string& bytes, const std::string& where);
 
 // Writes exactly the bytes read_merl_binary() accepts; write-then-read is bit-exact.
 // Throws InputError for a non-finite value, std::runtime_error if the file cannot be written.
