@@ -21,7 +21,7 @@ TEST_CASE("config/sim.json parses into a complete gantry", "[gantry][config]") {
 TEST_CASE("config errors name the JSON pointer, the value and the bound", "[gantry][config]") {
   auto j = test::sim_json();
   j["axes"][2]["max_velocity"] = -3;
-  CHECK_THAT(test::config_error(j), Contains("/axes/2/max_velocity = -3: must be above 0"));
+  CHECK_THAT(test::config_error(j), Contains("/axes/2/max_velocity = -3: must lie within [0.001, 100000]"));
 
   j = test::sim_json();
   j["constraints"]["max_zenith_deg"] = 95;
@@ -71,9 +71,30 @@ TEST_CASE("config errors name the JSON pointer, the value and the bound", "[gant
   CHECK_THAT(test::config_error(j), Contains("/axes/1/home/position = 100: must lie within the axis limits"));
 }
 
+TEST_CASE("physical bounds, not \"above 0\": denormal speeds, overflowing integers, endless exposures", "[gantry][config]") {
+  auto j = test::sim_json();
+  j["axes"][0]["acceleration"] = 5e-324;
+  CHECK_THAT(test::config_error(j), Contains("/axes/0/acceleration = 5e-324: must lie within [0.001, 1e+07]"));
+  j = test::sim_json();
+  j["axes"][1]["max_velocity"] = 5e-324;
+  CHECK_THAT(test::config_error(j), Contains("/axes/1/max_velocity = 5e-324: must lie within [0.001, 100000]"));
+  j = test::sim_json();
+  j["camera"]["min_roi_pixels"] = 1e10;  // was cast to an int: the constraint switched off
+  CHECK_THAT(test::config_error(j), Contains("/camera/min_roi_pixels = 10000000000.0: must lie within [1, 1310720]"));
+  j = test::sim_json();
+  j["camera"]["min_roi_pixels"] = 300.5;
+  CHECK_THAT(test::config_error(j), Contains("/camera/min_roi_pixels = 300.5: must be a whole number"));
+  j = test::sim_json();
+  j["measurement"]["planning_exposure_s"] = 1e308;  // wrote null times into PLAN.json
+  CHECK_THAT(test::config_error(j), Contains("/measurement/planning_exposure_s = 1e+308: must lie within [0, 600]"));
+  j = test::sim_json();
+  j["camera"]["width_px"] = 1280.5;
+  CHECK_THAT(test::config_error(j), Contains("/camera/width_px = 1280.5: must be a whole number"));
+}
+
 TEST_CASE("a footprint that cannot hold the region of interest is a config error", "[gantry][config]") {
   auto j = test::sim_json();
-  j["camera"]["min_roi_pixels"] = 1e7;
+  j["camera"]["min_roi_pixels"] = 1e6;
   const auto g = gantry::parse_gantry_config(j, "t.json");
   const gantry::Kinematics k(g);
   CHECK_THROWS_WITH(gantry::Constraints(k), Contains("/camera/min_roi_pixels"));

@@ -35,6 +35,9 @@ class ConfigNode {
   // Required numbers with bounds; `above` excludes the bound, `min`/`max` include it.
   double number(const std::string& key) const;
   double number(const std::string& key, double fallback) const;
+  // A number within [lo, hi] (physical bounds: a speed above 0 but 5e-324 is no speed).
+  double range(const std::string& key, double lo, double hi) const;
+  double range(const std::string& key, double fallback, double lo, double hi) const;
   // A whole number within [lo, hi], refused (with the bounds) if fractional or outside.
   long integer(const std::string& key, long lo, long hi) const;
   long integer(const std::string& key, long fallback, long lo, long hi) const;

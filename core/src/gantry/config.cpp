@@ -35,9 +35,10 @@ AxisConfig parse_axis(const ConfigNode& n) {
     n.fail("limits", "rotary limits are degrees and must lie within [-720, 720] (radians given?)");
   a.min = lim[0];
   a.max = lim[1];
-  a.max_velocity = n.above("max_velocity", n.number("max_velocity"), 0);
-  a.acceleration = n.above("acceleration", n.number("acceleration"), 0);
-  a.tolerance = n.above("tolerance", n.number("tolerance", 0.01), 0);
+  // Physical bounds: a slower or softer axis than this would take days for a move.
+  a.max_velocity = n.range("max_velocity", 1e-3, 1e5);
+  a.acceleration = n.range("acceleration", 1e-3, 1e7);
+  a.tolerance = n.range("tolerance", 0.01, 1e-6, 10);
   const ConfigNode h = n.child("home");
   h.only_keys({"position", "direction"});
   a.home_position = h.number("position");
@@ -119,9 +120,9 @@ ConstraintConfig parse_constraints(const ConfigNode& n) {
 SampleConfig parse_sample(const ConfigNode& n) {
   n.only_keys({"width_mm", "height_mm", "roi_radius_mm"});
   SampleConfig s;
-  s.width_mm = n.above("width_mm", n.number("width_mm"), 0);
-  s.height_mm = n.above("height_mm", n.number("height_mm"), 0);
-  s.roi_radius_mm = n.above("roi_radius_mm", n.number("roi_radius_mm"), 0);
+  s.width_mm = n.range("width_mm", 0.1, 1e4);
+  s.height_mm = n.range("height_mm", 0.1, 1e4);
+  s.roi_radius_mm = n.range("roi_radius_mm", 0.01, 1e4);
   n.at_most("roi_radius_mm", s.roi_radius_mm, std::min(s.width_mm, s.height_mm) / 2);
   return s;
 }
@@ -129,14 +130,14 @@ SampleConfig parse_sample(const ConfigNode& n) {
 LightConfig parse_light(const ConfigNode& n) {
   n.only_keys({"distance_mm", "source_radius_mm", "beam_half_angle_deg", "warmup_s", "backend"});
   LightConfig l;
-  l.distance_mm = n.above("distance_mm", n.number("distance_mm"), 0);
+  l.distance_mm = n.range("distance_mm", 1, 1e5);
   l.source_radius_mm = n.at_least("source_radius_mm", n.number("source_radius_mm"), 0);
   n.at_most("source_radius_mm", l.source_radius_mm, l.distance_mm / 4);
   const double b = n.number("beam_half_angle_deg");
   n.above("beam_half_angle_deg", b, 0);
   n.at_most("beam_half_angle_deg", b, 89);
   l.beam_half_angle_rad = b * brdf::kRadPerDeg;
-  l.warmup_s = n.at_least("warmup_s", n.number("warmup_s", 0), 0);
+  l.warmup_s = n.range("warmup_s", 0, 0, 86400);
   l.backend = parse_backend(n);
   return l;
 }
@@ -145,30 +146,22 @@ CameraConfig parse_camera(const ConfigNode& n) {
   n.only_keys({"distance_mm", "focal_length_mm", "f_number", "pixel_pitch_um", "width_px", "height_px", "sensor",
                "bits", "min_roi_pixels", "exposure_us", "gain_max_db", "backend"});
   CameraConfig c;
-  c.distance_mm = n.above("distance_mm", n.number("distance_mm"), 0);
-  c.focal_length_mm = n.above("focal_length_mm", n.number("focal_length_mm"), 0);
+  c.distance_mm = n.range("distance_mm", 1, 1e5);
+  c.focal_length_mm = n.range("focal_length_mm", 0.1, 1e4);
   n.at_most("focal_length_mm", c.focal_length_mm, c.distance_mm / 2);
-  c.f_number = n.above("f_number", n.number("f_number"), 0);
-  c.pixel_pitch_um = n.above("pixel_pitch_um", n.number("pixel_pitch_um"), 0);
-  const double w = n.number("width_px"), h = n.number("height_px");
-  n.at_least("width_px", w, 16);
-  n.at_most("width_px", w, 16384);
-  n.at_least("height_px", h, 16);
-  n.at_most("height_px", h, 16384);
-  if (w != std::floor(w)) n.fail("width_px", "must be an integer");
-  if (h != std::floor(h)) n.fail("height_px", "must be an integer");
-  c.width_px = static_cast<int>(w);
-  c.height_px = static_cast<int>(h);
+  c.f_number = n.range("f_number", 0.5, 1000);
+  c.pixel_pitch_um = n.range("pixel_pitch_um", 0.1, 1000);
+  c.width_px = static_cast<int>(n.integer("width_px", 16, 16384));
+  c.height_px = static_cast<int>(n.integer("height_px", 16, 16384));
   c.sensor = n.one_of("sensor", n.string("sensor"), {"mono", "bayer_rggb"}) == "mono" ? SensorKind::mono : SensorKind::bayer_rggb;
-  const double bits = n.number("bits");
-  if (bits != 8 && bits != 12 && bits != 16) n.fail("bits", "must be 8, 12 or 16");
-  c.bits = static_cast<int>(bits);
-  c.min_roi_pixels = static_cast<int>(n.at_least("min_roi_pixels", n.number("min_roi_pixels"), 1));
+  c.bits = static_cast<int>(n.integer("bits", 8, 16));
+  if (c.bits != 8 && c.bits != 12 && c.bits != 16) n.fail("bits", "must be 8, 12 or 16");
+  c.min_roi_pixels = static_cast<int>(n.integer("min_roi_pixels", 1, static_cast<long>(c.width_px) * c.height_px));
   const auto e = n.numbers("exposure_us", 2);
-  if (!(e[0] > 0 && e[0] < e[1])) n.fail("exposure_us", "must be [min, max] with 0 < min < max");
+  if (!(e[0] >= 0.001 && e[0] < e[1] && e[1] <= 1e9)) n.fail("exposure_us", "must be [min, max] with 0.001 <= min < max <= 1e9");
   c.exposure_min_us = e[0];
   c.exposure_max_us = e[1];
-  c.gain_max_db = n.at_least("gain_max_db", n.number("gain_max_db"), 0);
+  c.gain_max_db = n.range("gain_max_db", 0, 100);
   c.backend = parse_backend(n);
   return c;
 }
@@ -208,7 +201,7 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
     n.fail("in_position", "must differ from out_position");
   t.light_zenith_rad = n.at_most("light_zenith_deg", n.at_least("light_zenith_deg", n.number("light_zenith_deg"), 0), 80) * brdf::kRadPerDeg;
   t.camera_zenith_rad = n.at_most("camera_zenith_deg", n.at_least("camera_zenith_deg", n.number("camera_zenith_deg"), 0), 80) * brdf::kRadPerDeg;
-  t.max_age_s = n.above("max_age_s", n.number("max_age_s"), 0);
+  t.max_age_s = n.range("max_age_s", 1, 1e7);
   return t;
 }
 
@@ -223,13 +216,13 @@ MeasurementConfig parse_measurement(const ConfigNode& n, const CameraConfig& cam
   m.low_fraction = n.above("low_fraction", n.number("low_fraction", 0.25), 0);
   m.high_fraction = n.at_most("high_fraction", n.number("high_fraction", 0.9), 1);
   if (!(m.low_fraction < m.high_fraction)) n.fail("low_fraction", "must be below high_fraction");
-  m.max_brackets = static_cast<int>(n.at_most("max_brackets", n.at_least("max_brackets", n.number("max_brackets", 6), 1), 16));
-  m.dark_frames = static_cast<int>(n.at_most("dark_frames", n.at_least("dark_frames", n.number("dark_frames", 4), 1), 64));
-  m.settle_s = n.at_least("settle_s", n.number("settle_s", 0), 0);
-  m.planning_exposure_s = n.at_least("planning_exposure_s", n.number("planning_exposure_s", 0), 0);
-  m.move_retries = static_cast<int>(n.at_most("move_retries", n.at_least("move_retries", n.number("move_retries", 2), 0), 10));
-  m.grab_retries = static_cast<int>(n.at_most("grab_retries", n.at_least("grab_retries", n.number("grab_retries", 3), 0), 10));
-  m.move_timeout_margin_s = n.above("move_timeout_margin_s", n.number("move_timeout_margin_s", 5), 0);
+  m.max_brackets = static_cast<int>(n.integer("max_brackets", 6, 1, 16));
+  m.dark_frames = static_cast<int>(n.integer("dark_frames", 4, 1, 64));
+  m.settle_s = n.range("settle_s", 0, 0, 600);
+  m.planning_exposure_s = n.range("planning_exposure_s", 0, 0, 600);
+  m.move_retries = static_cast<int>(n.integer("move_retries", 2, 0, 10));
+  m.grab_retries = static_cast<int>(n.integer("grab_retries", 3, 0, 10));
+  m.move_timeout_margin_s = n.range("move_timeout_margin_s", 5, 0.001, 3600);
   return m;
 }
 

@@ -83,6 +83,16 @@ double ConfigNode::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
 }
 
+double ConfigNode::range(const std::string& key, double lo, double hi) const {
+  const double v = number(key);
+  if (!(v >= lo && v <= hi)) fail(key, "must lie within [" + show_number(lo) + ", " + show_number(hi) + "]");
+  return v;
+}
+
+double ConfigNode::range(const std::string& key, double fallback, double lo, double hi) const {
+  return has(key) ? range(key, lo, hi) : fallback;
+}
+
 long ConfigNode::integer(const std::string& key, long lo, long hi) const {
   const double v = number(key);
   if (v != std::floor(v)) fail(key, "must be a whole number");
