@@ -24,6 +24,9 @@ add_library(brdf_core STATIC
   src/render.cpp
   src/sphere_mode.cpp
   src/stress.cpp
+  src/dirs_file.cpp
+  src/direction_source.cpp
+  src/holdout_sets.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
   src/analytic/lobes.cpp

@@ -15,8 +15,8 @@ add_library(gantry_daemon STATIC
   src/device_check.cpp
 )
 target_include_directories(gantry_daemon PUBLIC include)
-target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config brdf_files spdlog::spdlog)
+target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
 add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp)
-target_link_libraries(gantryd PRIVATE gantry_daemon CLI11::CLI11)
+target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli)

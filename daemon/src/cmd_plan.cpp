@@ -4,7 +4,7 @@
 
 #include "brdf/error.h"
 #include "commands.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 #include "gantryd/dry_run.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
@@ -25,7 +25,7 @@ Action add_plan(CLI::App& app) {
   app.add_option("--directions", a->set, "optimized | table1 | industry | random | DIRS.json")->required();
   app.add_option("-n", a->n, "Number of directions (default 20; a DIRS.json gives its own)");
   app.add_option("--seed", a->seed, "Optimiser / random seed")->capture_default_str();
-  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
+  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--json", a->json, "PLAN.json to write")->required();
   return [a] {
     const auto g = GantryModel::load(a->config);
@@ -34,16 +34,16 @@ Action add_plan(CLI::App& app) {
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);
     int n = a->n;
-    if (n == 0) n = brdf::cli::file_direction_count(a->set);
+    if (n == 0) n = brdf::file_direction_count(a->set);
     if (n == 0) n = 20;
     if (n < 1 || n > 200) throw brdf::InputError("-n " + std::to_string(n) + " outside [1, 200]");
-    brdf::cli::DirectionRequest req;
+    brdf::DirectionRequest req;
     req.set = a->set;
     req.seed = a->seed;
     req.restarts = a->restarts;
     const ScanPlan s = plan_scan(g, model, req, n);
     const Plan& plan = s.plan;
-    brdf::cli::write_json(a->json, s.json);
+    brdf::write_json(a->json, s.json);
     std::printf("%s: %zu poses, %zu unreachable; planned %.1f s, table order %.1f s (%.0f %% faster)\n",
                 cfg.name.c_str(), plan.poses.size(), plan.unreachable.size(), plan.planned_time_s,
                 plan.table_order_time_s,

@@ -4,7 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/run_tool.h"
+
 namespace gantry::daemon::cli {
+
+using ::cli::finite_in;
+using ::cli::finite_positive;
 
 using Action = std::function<int()>;
 

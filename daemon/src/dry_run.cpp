@@ -9,8 +9,8 @@
 #include "brdf/evaluation.h"
 #include "brdf/merl_binary.h"
 #include "brdf/render.h"
-#include "direction_source.h"
-#include "dirs_file.h"
+#include "brdf/direction_source.h"
+#include "brdf/dirs_file.h"
 #include "gantryd/backends.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
@@ -72,21 +72,21 @@ DryRunResult dry_run(const DryRunOptions& o) {
   std::filesystem::create_directories(o.out);
   // Directions: the optimiser sees only the cells this gantry reaches.
   spdlog::info("directions: {} n = {} on {}", o.directions, o.samples, cfg.name);
-  brdf::cli::DirectionRequest req;
+  brdf::DirectionRequest req;
   req.set = o.directions;
   req.seed = o.seed;
   req.restarts = o.restarts;
   const ScanPlan sp = plan_scan(g, model, req, o.samples);
   const Plan& plan = sp.plan;
   const auto& draw = sp.draw;
-  brdf::cli::write_json(o.out / "plan.json", sp.json);
+  brdf::write_json(o.out / "plan.json", sp.json);
 
   spdlog::info("scanning {} poses", plan.poses.size());
   Scanner scanner(planner, dev);
   std::vector<ScanSample> journal;
   const ScanResult scan = scanner.run(plan, [&](const ScanSample& s) {
     journal.push_back(s);
-    brdf::cli::write_json(o.out / "samples.json", samples_json(journal));
+    brdf::write_json(o.out / "samples.json", samples_json(journal));
   });
 
   DryRunResult res;
@@ -131,7 +131,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
   if (scan.error || scan.samples.empty()) {
     rep["status"] = "failed";
     rep["error"] = scan.error.value_or("no sample measured");
-    brdf::cli::write_json(o.out / "report.json", rep);
+    brdf::write_json(o.out / "report.json", rep);
     return res;
   }
 
@@ -166,7 +166,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
     rep["renderings"] = {"truth.png", "reconstruction.png", "comparison.png"};
   }
   rep["status"] = "complete";
-  brdf::cli::write_json(o.out / "report.json", rep);
+  brdf::write_json(o.out / "report.json", rep);
   res.complete = true;
   return res;
 }

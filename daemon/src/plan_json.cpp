@@ -75,13 +75,13 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
           {"model_checksum", model.checksum_hex()}};
 }
 
-ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::cli::DirectionRequest req, int n) {
+ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n) {
   ScanPlan s;
   if (req.set == "optimized") {
     s.mask = reachable_mask(*g.planner);
     req.mask = &s.mask;
   }
-  s.draw = brdf::cli::resolve_directions(model, req, n).front();
+  s.draw = brdf::resolve_directions(model, req, n).front();
   for (const auto& c : s.draw.cells) s.directions.push_back(brdf::merl::cell_angles(c));
   s.plan = g.planner->plan(s.directions, g.kinematics->home());
   if (!s.plan.unreachable.empty() && s.mask.empty()) s.mask = reachable_mask(*g.planner);

@@ -75,7 +75,12 @@ grep -q '"ok": false' "$tmp/stress.json" && { echo "FAIL: a stress case failed";
 mkdir -p "$tmp/cv"
 for i in 1 2 3 4 5 6; do cp "$tmp/r.binary" "$tmp/cv/m$i.binary"; done
 expect 0 "cross-validated mean mapped RMSE" -- "$bin" crossval --materials "$tmp/cv" --folds 3 -n 4 --directions random --scratch "$tmp"
-expect 2 "--folds 1 outside" -- "$bin" crossval --materials "$tmp/cv" --folds 1 --scratch "$tmp"
+expect 2 "--folds: Value 1 not in range 2 to 1000" -- "$bin" crossval --materials "$tmp/cv" --folds 1 --scratch "$tmp"
+# Options are range-checked, NaN included (they were replaced by defaults), and zero draws refused.
+expect 2 "--eta: value nan is not a finite number above 0" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/none.json" --out "$tmp/x.binary" --eta nan
+expect 2 "--components: Value -5 not in range" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/none.json" --out "$tmp/x.binary" --components -5
+expect 2 "--exposure: value nan is not a finite number above 0" -- "$bin" render --brdf "$tmp/none.binary" --out "$tmp/x.png" --exposure nan
+expect 2 "--random-draws: Value 0 not in range" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/none.binary" --directions random --random-draws 0
 
 # The whole report, reduced: every file it promises.
 expect 0 "report written" -- "$bin" report --model "$tmp/b7.model" --test "$tmp/r.binary" --out "$tmp/report" --max-n 5 --restarts 1

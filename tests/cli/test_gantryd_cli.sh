@@ -37,9 +37,9 @@ j = json.load(open(sys.argv[1]))
 j["constraints"]["min_separation_deg"] = 13
 json.dump(j, open(sys.argv[2] + "/wide.json", "w"))
 PY
-expect 2 "bad-accel.json: /axes/1/acceleration = 0: must be above 0" -- "$bin" reachable --config "$tmp/bad-accel.json" --out "$tmp/m.bin"
+expect 2 "bad-accel.json: /axes/1/acceleration = 0: must lie within \\[0.001, 1e\\+07\\]" -- "$bin" reachable --config "$tmp/bad-accel.json" --out "$tmp/m.bin"
 expect 2 "/geometry/type = \"hexapod\": unknown geometry" -- "$bin" plan --config "$tmp/bad-geometry.json" --directions table1 --json "$tmp/p.json"
-expect 2 "cannot open" -- "$bin" plan --config "$tmp/none.json" --directions table1 --json "$tmp/p.json"
+expect 2 "none.json: JSON file: no such file" -- "$bin" plan --config "$tmp/none.json" --directions table1 --json "$tmp/p.json"
 echo '{"name": ' >"$tmp/broken.json"
 expect 2 "broken.json: not valid JSON" -- "$bin" plan --config "$tmp/broken.json" --directions table1 --json "$tmp/p.json"
 expect 2 "no n = 7 variant|table1" -- "$bin" plan --config "$cfg" --directions table1 -n 7 --json "$tmp/p.json"

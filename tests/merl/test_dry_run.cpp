@@ -12,7 +12,7 @@
 
 #include "brdf/merl_binary.h"
 #include "brdf/units.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 #include "gantry/geometry.h"
 #include "gantryd/dry_run.h"
 
@@ -121,7 +121,7 @@ TEST_CASE("dry run: 20 samples of a MERL material are as good as noise-free samp
   const fs::path out = options("reference").out;
   CHECK(brdf::read_merl_binary(out / "reconstruction.binary").raw.size() == 3 * 1458000);
   // The journal is a SAMPLES.json `brdf reconstruct` reads.
-  CHECK(brdf::cli::read_samples(out / "samples.json").size() == 20);
+  CHECK(brdf::read_samples(out / "samples.json").size() == 20);
   const auto plan = nlohmann::json::parse(slurp(out / "plan.json"));
   CHECK(plan["planned_time_s"].get<double>() < plan["table_order_time_s"].get<double>());
 }
@@ -182,7 +182,7 @@ TEST_CASE("dry run: a lamp failure mid-scan keeps the samples measured so far", 
   CHECK(!r.complete);
   CHECK(r.report["status"] == "failed");
   CHECK(r.report["error"].get<std::string>().find("lamp failure") != std::string::npos);
-  const auto kept = brdf::cli::read_samples(o.out / "samples.json");
+  const auto kept = brdf::read_samples(o.out / "samples.json");
   CHECK(kept.size() == r.report["samples"].size());
   CHECK(!kept.empty());
   CHECK(kept.size() < 20);

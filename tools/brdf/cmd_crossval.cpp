@@ -14,9 +14,9 @@
 #include "brdf/material_source.h"
 #include "brdf/training.h"
 #include "commands.h"
-#include "direction_source.h"
-#include "dirs_file.h"
-#include "holdout_sets.h"
+#include "brdf/direction_source.h"
+#include "brdf/dirs_file.h"
+#include "brdf/holdout_sets.h"
 #include "pipeline_args.h"
 
 namespace brdf::cli {
@@ -97,11 +97,11 @@ int run_crossval(const CrossvalArgs& a) {
 Action add_crossval(CLI::App& app) {
   auto a = std::make_shared<CrossvalArgs>();
   app.add_option("--materials", a->materials, "The whole material set (files or folders)")->required();
-  app.add_option("--folds", a->folds, "Number of folds")->capture_default_str();
+  app.add_option("--folds", a->folds, "Number of folds")->capture_default_str()->check(CLI::Range(2, 1000));
   app.add_option("--directions", a->directions, "table1, industry, random, optimized (re-run per fold)")->capture_default_str();
   app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
   app.add_option("-n", a->ns, "Comma-separated sample counts")->capture_default_str();
-  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
+  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--seed", a->seed, "Seed")->capture_default_str();
   app.add_option("--scratch", a->scratch, "Folder for the temporary fold models (default: the temp folder)");
   app.add_option("--json", a->json, "Write the per-fold and summary results");

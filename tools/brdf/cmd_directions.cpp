@@ -5,7 +5,7 @@
 #include "brdf/error.h"
 #include "commands.h"
 #include "brdf/sphere_mode.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 
 namespace brdf::cli {
 namespace {

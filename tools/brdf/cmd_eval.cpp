@@ -5,9 +5,9 @@
 #include "brdf/evaluation.h"
 #include "brdf/material_source.h"
 #include "commands.h"
-#include "direction_source.h"
-#include "dirs_file.h"
-#include "holdout_sets.h"
+#include "brdf/direction_source.h"
+#include "brdf/dirs_file.h"
+#include "brdf/holdout_sets.h"
 #include "eval_runner.h"
 #include "pipeline_args.h"
 
@@ -118,12 +118,12 @@ Action add_eval(CLI::App& app) {
   app.add_option("--directions", a->directions, "table1, industry, random, optimized, or a DIRS.json file")->required();
   app.add_option("-n", a->ns, "Comma-separated sample counts (default 1,2,5,10,20; industry 5; a file its own n)");
   app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40), best, or ward (an isotropic Ward fit per channel)")->capture_default_str();
-  app.add_option("--components", a->components, "Override k, the number of components used");
-  app.add_option("--eta", a->eta, "Override the ridge parameter eta");
-  app.add_option("--restarts", a->restarts, "Optimiser restarts (optimized)")->capture_default_str();
-  app.add_option("--candidates", a->candidates, "Random candidates per added point (optimized)")->capture_default_str();
+  app.add_option("--components", a->components, "Override k, the number of components used")->check(CLI::Range(1, 100000));
+  app.add_option("--eta", a->eta, "Override the ridge parameter eta")->check(finite_positive());
+  app.add_option("--restarts", a->restarts, "Optimiser restarts (optimized)")->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--candidates", a->candidates, "Random candidates per added point (optimized)")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--seed", a->seed, "Seed of the optimiser and of random directions")->capture_default_str();
-  app.add_option("--random-draws", a->random_draws, "Draws averaged for random directions")->capture_default_str();
+  app.add_option("--random-draws", a->random_draws, "Draws averaged for random directions")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--mask", a->mask, "MASK.bin: only these cells may be chosen (optimized, random)");
   app.add_option("--objective", a->objective,
                  "optimized: replay (expected error over the training set) or condition (the paper's kappa)")

@@ -5,7 +5,7 @@
 #include "brdf/error.h"
 #include "brdf/merl_binary.h"
 #include "commands.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 #include "model_paths.h"
 #include "pipeline_args.h"
 #include "brdf/units.h"
@@ -88,8 +88,8 @@ Action add_reconstruct(CLI::App& app) {
   app.add_option("--samples", a->samples, "SAMPLES.json")->required();
   app.add_option("--out", a->out, "The MERL .binary to write")->required();
   app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
-  app.add_option("--components", a->components, "Override k");
-  app.add_option("--eta", a->eta, "Override eta");
+  app.add_option("--components", a->components, "Override k")->check(CLI::Range(1, 100000));
+  app.add_option("--eta", a->eta, "Override eta")->check(finite_positive());
   app.add_option("--json", a->json, "Write a summary: settings, residuals, uncertainty, albedo");
   app.add_flag("--soft-specular", a->soft_specular,
                "Sec. 8: choose between MODEL's .soft and .specular siblings (from train --split soft-specular)");

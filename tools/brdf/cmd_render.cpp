@@ -37,8 +37,7 @@ Action add_render(CLI::App& app) {
   app.add_option("--reference", a->reference, "A second material rendered to its right");
   app.add_option("--out", a->out, "PNG to write")->required();
   app.add_option("--size", a->size, "Sphere size in pixels")->capture_default_str()->check(CLI::Range(8, 4096));
-  app.add_option("--exposure", a->exposure, "Radiance scale before the sRGB curve")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  app.add_option("--exposure", a->exposure, "Radiance scale before the sRGB curve")->capture_default_str()->check(finite_positive());
   return [a] { return run_render(*a); };
 }
 

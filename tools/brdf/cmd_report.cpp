@@ -16,7 +16,7 @@
 #include "brdf/render.h"
 #include "brdf/output_file.h"
 #include "commands.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 #include "eval_runner.h"
 #include "pipeline_args.h"
 
@@ -202,7 +202,7 @@ Action add_report(CLI::App& app) {
   app.add_option("--test", a->test, "Test materials")->required();
   app.add_option("--out", a->out, "Folder for the report")->required();
   app.add_option("--max-n", a->max_n, "Largest sample count")->capture_default_str()->check(CLI::Range(1, 50));
-  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str();
+  app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--seed", a->seed, "Seed")->capture_default_str();
   return [a] { return run_report(*a); };
 }

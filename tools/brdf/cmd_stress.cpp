@@ -3,7 +3,7 @@
 
 #include "brdf/stress.h"
 #include "commands.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 #include "pipeline_args.h"
 
 namespace brdf::cli {

@@ -15,7 +15,7 @@
 #include "brdf/model_file.h"
 #include "brdf/training.h"
 #include "commands.h"
-#include "holdout_sets.h"
+#include "brdf/holdout_sets.h"
 #include "model_paths.h"
 
 namespace brdf::cli {
@@ -144,19 +144,19 @@ int run_train(const TrainArgs& a) {
 Action add_train(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   app.add_option("--materials", a->materials, "MERL .binary files, nbrdf-mlp-1 .json files, or folders of them");
-  app.add_option("--builtin", a->builtin, "Train on N materials of the built-in analytic database instead");
+  app.add_option("--builtin", a->builtin, "Train on N materials of the built-in analytic database instead")->check(CLI::Range(1, 100000));
   app.add_option("--seed", a->seed, "Seed of the built-in database")->capture_default_str();
   app.add_option("--exclude", a->exclude, "Comma-separated material names to leave out");
   app.add_option("--holdout", a->holdout,
                  "Materials kept out of training and reported as projection errors: paper10 or NAME,...");
   app.add_option("--out", a->out, "The model file to write")->required();
-  app.add_option("--components", a->components, "Keep at most K components (default: all non-null)");
-  app.add_option("--eps", a->eps, "eps of the log-relative mapping (eq. 1)")->capture_default_str();
-  app.add_option("--cos-clip", a->cos_clip, "Lower clip of the cosine weight (eq. 2)")->capture_default_str();
+  app.add_option("--components", a->components, "Keep at most K components (default: all non-null)")->check(CLI::Range(1, 100000));
+  app.add_option("--eps", a->eps, "eps of the log-relative mapping (eq. 1)")->capture_default_str()->check(finite_positive());
+  app.add_option("--cos-clip", a->cos_clip, "Lower clip of the cosine weight (eq. 2)")->capture_default_str()->check(finite_in(1e-9, 1));
   app.add_option("--split", a->split,
                  "soft-specular: also train the Sec. 8 soft and specular models (MODEL.soft.ext, MODEL.specular.ext)");
   app.add_option("--split-threshold", a->split_threshold, "Peak ratio above which a material is specular")
-      ->capture_default_str();
+      ->capture_default_str()->check(finite_positive());
   return [a] { return run_train(*a); };
 }
 

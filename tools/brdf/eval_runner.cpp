@@ -2,7 +2,7 @@
 
 #include "brdf/direction_sets.h"
 #include "brdf/error.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 
 namespace brdf::cli {
 

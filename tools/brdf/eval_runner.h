@@ -8,7 +8,7 @@
 
 #include "brdf/evaluation.h"
 #include "brdf/sphere_mode.h"
-#include "direction_source.h"
+#include "brdf/direction_source.h"
 
 namespace brdf::cli {
 

@@ -1,10 +1,10 @@
 // brdf: learn reflectance models and inspect them (docs/cli.md).
-#include "cli_main.h"
+#include "cli/run_tool.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
   namespace c = brdf::cli;
-  return c::run_tool(
+  return ::cli::run_tool(
       "brdf", "brdf - reflectance estimation toolkit (Nielsen, Jensen and Ramamoorthi 2015)",
       {{"train", "Learn the PCA model from MERL, NBRDF or built-in analytic materials", c::add_train},
        {"info", "Print a model's grid, training set, components and explained variance", c::add_info},

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brdf/model_file.h"
-#include "direction_source.h"
+#include "brdf/direction_source.h"
 #include "gantry/pose_planner.h"
 #include "gantryd/gantry_model.h"
 
@@ -19,12 +19,12 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
 // A direction set resolved on the model and planned on the gantry: the optimiser only sees the cells
 // this gantry measures; the reachable mask is computed only when the optimiser or a substitute needs it.
 struct ScanPlan {
-  brdf::cli::DirectionDraw draw;
+  brdf::DirectionDraw draw;
   std::vector<brdf::HalfDiff> directions;  // the cells' bin-start angles, in the set's order
   Plan plan;
   std::vector<std::uint8_t> mask;          // empty if not needed
   nlohmann::json json;                     // PLAN.json, with the direction set
 };
-ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::cli::DirectionRequest req, int n);
+ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n);
 
 }  // namespace gantry::daemon

@@ -1,8 +1,10 @@
 #pragma once
-// The shared main() of the command-line tools: subcommands registered by name, parsed with CLI11,
+// The shared main() of the command-line tools (brdf, gantryd): subcommands registered by name, parsed with CLI11,
 // errors mapped to the exit codes of ../shared/docs/interfaces.md (0 success, 2 bad usage or input,
 // 1 other failures), with the tool and subcommand in the message.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <string>
@@ -14,7 +16,31 @@
 
 #include "brdf/error.h"
 
-namespace brdf::cli {
+namespace cli {
+
+// A number option that must be finite and within [lo, hi] (CLI11's own checks let NaN through).
+inline CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+          return "value " + s + " is not a finite number within [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+        return {};
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+// ... and above 0.
+inline CLI::Validator finite_positive() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0)) return "value " + s + " is not a finite number above 0";
+        return {};
+      },
+      "FINITE > 0");
+}
 
 struct Subcommand {
   const char* name;
@@ -50,7 +76,7 @@ inline int run_tool(const char* tool, const char* description, const std::vector
     if (!sub->parsed()) continue;
     try {
       return action();
-    } catch (const InputError& e) {
+    } catch (const brdf::InputError& e) {
       std::fprintf(stderr, "%s %s: error: %s\n", tool, sub->get_name().c_str(), e.what());
       return 2;
     } catch (const std::exception& e) {
@@ -61,4 +87,4 @@ inline int run_tool(const char* tool, const char* description, const std::vector
   return 2;
 }
 
-}  // namespace brdf::cli
+}  // namespace cli

@@ -1,8 +1,8 @@
-#include "holdout_sets.h"
+#include "brdf/holdout_sets.h"
 
 #include "brdf/error.h"
 
-namespace brdf::cli {
+namespace brdf {
 
 const std::vector<std::string>& paper10() {
   static const std::vector<std::string> names = {
@@ -48,4 +48,4 @@ std::vector<int> parse_ns(const std::string& s) {
   return out;
 }
 
-}  // namespace brdf::cli
+}  // namespace brdf

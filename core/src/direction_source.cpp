@@ -1,13 +1,13 @@
-#include "direction_source.h"
+#include "brdf/direction_source.h"
 
 #include <filesystem>
 
 #include "brdf/direction_sets.h"
 #include "brdf/error.h"
 #include "brdf/rng.h"
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 
-namespace brdf::cli {
+namespace brdf {
 namespace {
 
 DirectionDraw from_directions(const Model& model, const std::vector<HalfDiff>& dirs, const std::string& what) {
@@ -92,4 +92,4 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
   return {from_directions(model, f.directions, req.set)};
 }
 
-}  // namespace brdf::cli
+}  // namespace brdf

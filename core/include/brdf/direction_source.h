@@ -9,7 +9,7 @@
 #include "brdf/directions.h"
 #include "brdf/model_lookup.h"
 
-namespace brdf::cli {
+namespace brdf {
 
 struct DirectionDraw {
   std::vector<RowBlend> rows;
@@ -35,4 +35,4 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
 // The n a DIRS.json file holds (0 for the named sets).
 int file_direction_count(const std::string& set);
 
-}  // namespace brdf::cli
+}  // namespace brdf

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-namespace brdf::cli {
+namespace brdf {
 
 // The 10 test materials of Nielsen et al. 2015, Sec. 6.
 const std::vector<std::string>& paper10();
@@ -16,4 +16,4 @@ std::vector<std::string> split_commas(const std::string& s);
 // A `-n` value: comma-separated integers in [1, 1000]. Throws InputError naming the bad entry.
 std::vector<int> parse_ns(const std::string& s);
 
-}  // namespace brdf::cli
+}  // namespace brdf

@@ -9,7 +9,7 @@
 #include "brdf/directions.h"
 #include "brdf/reconstruction.h"
 
-namespace brdf::cli {
+namespace brdf {
 
 struct DirsFile {
   std::string mode = "point";
@@ -33,10 +33,10 @@ std::vector<Sample> read_samples(const std::filesystem::path& path);
 // and no input is replaced.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
-}  // namespace brdf::cli
+}  // namespace brdf
 
-namespace brdf::cli {
+namespace brdf {
 // MASK.bin: 1,458,000 bytes, one per MERL cell, 1 = measurable. Throws InputError for another size or
 // a byte other than 0 and 1.
 std::vector<std::uint8_t> read_mask(const std::filesystem::path& path);
-}  // namespace brdf::cli
+}  // namespace brdf

@@ -1,4 +1,4 @@
-#include "dirs_file.h"
+#include "brdf/dirs_file.h"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,7 @@
 #include "brdf/output_file.h"
 #include "brdf/units.h"
 
-namespace brdf::cli {
+namespace brdf {
 namespace {
 
 using Json = nlohmann::json;
@@ -132,9 +132,9 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
 
 void write_json(const std::filesystem::path& path, const Json& j) { write_output_file(path, j.dump(1) + "\n", "JSON output"); }
 
-}  // namespace brdf::cli
+}  // namespace brdf
 
-namespace brdf::cli {
+namespace brdf {
 std::vector<std::uint8_t> read_mask(const std::filesystem::path& path) {
   const std::string bytes = read_input_file(path, 2 * merl::kCells, "MASK.bin");
   std::vector<std::uint8_t> m(bytes.begin(), bytes.end());
@@ -144,4 +144,4 @@ std::vector<std::uint8_t> read_mask(const std::filesystem::path& path) {
     if (m[i] > 1) throw InputError(path.string() + ": byte " + std::to_string(i) + " = " + std::to_string(m[i]) + ", expected 0 or 1");
   return m;
 }
-}  // namespace brdf::cli
+}  // namespace brdf
