@@ -17,11 +17,17 @@ ArmDirections rotated(const ArmDirections& a, double psi) {
   return {rotate_about_normal(a.light, psi), rotate_about_normal(a.camera, psi)};
 }
 
+// Work bounds of the tour search (cost evaluations): the cheap phase is O(n) per evaluation, the exact
+// one O(n c^2) for c candidates per direction. n = 20 stays far inside both; n = 200 plans in seconds.
+constexpr long kCheapEvaluations = 2'000'000;
+constexpr long kExactEvaluations = 6'000;
+
 // Pairwise candidate move times between consecutive layers, computed on demand and cached.
 class MoveTable {
  public:
   MoveTable(const GantryConfig& g, const AxisValues& start, const std::vector<std::vector<PoseCandidate>>& layers)
-      : g_(g), start_(start), layers_(layers), n_(layers.size()), cache_(n_ * n_), from_start_(n_) {
+      : g_(g), start_(start), layers_(layers), n_(layers.size()), cache_(n_ * n_),
+        cheapest_(n_ * n_, std::numeric_limits<double>::quiet_NaN()), from_start_(n_) {
     for (std::size_t a = 0; a < n_; ++a)
       for (const auto& c : layers[a]) from_start_[a].push_back(move_time_s(g, start, c.axes));
     to_start_ = from_start_;
@@ -39,8 +45,12 @@ class MoveTable {
     return m;
   }
   double cheapest(std::size_t a, std::size_t b) {
-    const auto& m = between(a, b);
-    return *std::min_element(m.begin(), m.end());
+    double& c = cheapest_[a * n_ + b];
+    if (std::isnan(c)) {
+      const auto& m = between(a, b);
+      c = *std::min_element(m.begin(), m.end());
+    }
+    return c;
   }
   double cheapest_start(std::size_t a) const { return *std::min_element(from_start_[a].begin(), from_start_[a].end()); }
 
@@ -131,37 +141,44 @@ class MoveTable {
   const std::vector<std::vector<PoseCandidate>>& layers_;
   std::size_t n_;
   std::vector<std::vector<double>> cache_;
+  std::vector<double> cheapest_;  // the least time of each pair of layers, NaN until asked for
   std::vector<std::vector<double>> from_start_, to_start_;
 };
 
 // Improves an open path start -> order -> start by 2-opt reversals and or-opt moves of 1..3 nodes
-// until no move helps; `cost` gives the time of a whole order.
+// until no move helps, `max_passes` passes or `max_evaluations` calls of `cost` (the time of a whole
+// order): a bound on the work, not on the clock, so that the same input gives the same plan.
 template <class Cost>
-void improve(std::vector<int>& order, Cost&& cost, int max_passes) {
-  double best = cost(order);
-  for (int pass = 0; pass < max_passes; ++pass) {
+void improve(std::vector<int>& order, Cost&& cost, int max_passes, long max_evaluations) {
+  long evaluations = 0;
+  auto counted = [&](const std::vector<int>& o) {
+    ++evaluations;
+    return cost(o);
+  };
+  double best = counted(order);
+  for (int pass = 0; pass < max_passes && evaluations < max_evaluations; ++pass) {
     bool better = false;
     const int n = static_cast<int>(order.size());
-    for (int i = 0; i + 1 < n; ++i)
+    for (int i = 0; i + 1 < n && evaluations < max_evaluations; ++i)
       for (int j = i + 1; j < n; ++j) {
         std::vector<int> t = order;
         std::reverse(t.begin() + i, t.begin() + j + 1);
-        const double c = cost(t);
+        const double c = counted(t);
         if (c < best - 1e-9) {
           best = c;
           order = std::move(t);
           better = true;
         }
       }
-    for (int len = 1; len <= 3; ++len)
-      for (int i = 0; i + len <= n; ++i)
+    for (int len = 1; len <= 3 && evaluations < max_evaluations; ++len)
+      for (int i = 0; i + len <= n && evaluations < max_evaluations; ++i)
         for (int j = 0; j + len <= n; ++j) {
           if (j == i) continue;
           std::vector<int> t = order;
           std::vector<int> seg(t.begin() + i, t.begin() + i + len);
           t.erase(t.begin() + i, t.begin() + i + len);
           t.insert(t.begin() + std::min<int>(j, static_cast<int>(t.size())), seg.begin(), seg.end());
-          const double c = cost(t);
+          const double c = counted(t);
           if (c < best - 1e-9) {
             best = c;
             order = std::move(t);
@@ -305,15 +322,16 @@ Plan PosePlanner::plan(std::span<const brdf::HalfDiff> directions, const AxisVal
     double t = table.cheapest_start(o.front()) + table.cheapest_start(o.back());
     for (std::size_t s = 1; s < o.size(); ++s) t += table.cheapest(o[s - 1], o[s]);
     return t;
-  }, 50);
-  improve(order, [&](const std::vector<int>& o) { return table.tour(o, nullptr); }, o_.exact_passes);
+  }, 50, kCheapEvaluations);
+  improve(order, [&](const std::vector<int>& o) { return table.tour(o, nullptr); }, o_.exact_passes, kExactEvaluations);
 
   const double exposure = o_.exposure_s_per_pose * n;
   std::vector<int> choice;
   double tour = table.repair(order, *c_, o_.path_margin_rad, &choice);
   if (!std::isfinite(tour)) {
     // This order has no clear choice of poses: search orders again on the path-checked cost.
-    improve(order, [&](const std::vector<int>& o) { return table.repair(o, *c_, o_.path_margin_rad, nullptr); }, 2);
+    improve(order, [&](const std::vector<int>& o) { return table.repair(o, *c_, o_.path_margin_rad, nullptr); }, 2,
+            kExactEvaluations / 4);
     tour = table.repair(order, *c_, o_.path_margin_rad, &choice);
   }
   if (!std::isfinite(tour)) {
