@@ -41,6 +41,10 @@ class Constraints {
   Check check_path(const AxisValues& from, const AxisValues& to, int samples = 16, double margin_rad = 0) const;
   // Soft limits only.
   Check check_limits(const AxisValues& axes) const;
+  // Forbidden zones only, for arm directions (rotation about the normal moves the arms in azimuth).
+  Check check_zones(const ArmDirections& a, double margin_rad = 0) const;
+  // The zones that span every azimuth, which no rotation about the normal escapes.
+  Check check_full_circle_zones(const ArmDirections& a) const;
 
   // Zenith limits with the footprint conditions folded in [rad].
   double light_zenith_limit_rad() const { return light_limit_rad_; }
@@ -51,7 +55,6 @@ class Constraints {
   const Kinematics& kinematics() const { return *k_; }
 
  private:
-  Check check_zones(const ArmDirections& a, double margin_rad = 0) const;
   const Kinematics* k_;
   double light_limit_rad_ = 0, camera_limit_rad_ = 0, min_theta_h_rad_ = 0;
 };

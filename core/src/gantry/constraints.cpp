@@ -105,6 +105,16 @@ Check Constraints::check_zones(const ArmDirections& a, double margin) const {
   return {};
 }
 
+Check Constraints::check_full_circle_zones(const ArmDirections& a) const {
+  for (const auto& z : k_->config().constraints.forbidden) {
+    if (z.azimuth_max_rad - z.azimuth_min_rad < 2 * std::numbers::pi) continue;
+    const double zen = zenith_rad(z.arm == "light" ? a.light : a.camera);
+    if (zen >= z.zenith_min_rad && zen <= z.zenith_max_rad)
+      return {false, z.arm + " in forbidden zone \"" + z.reason + "\" at every azimuth (zenith " + deg(zen) + ")"};
+  }
+  return {};
+}
+
 Check Constraints::check_limits(const AxisValues& axes) const {
   const auto& cfg = k_->config();
   for (std::size_t i = 0; i < cfg.axes.size(); ++i) {

@@ -201,13 +201,16 @@ bool PosePlanner::for_each_pose(const ArmDirections& a0, bool swapped, bool allo
   const Kinematics& k = c_->kinematics();
   const GantryConfig& g = k.config();
   const ArmDirections a = swapped ? ArmDirections{a0.camera, a0.light} : a0;
-  if (!c_->check_directions(a)) return false;
+  if (!c_->check_directions(a) || !c_->check_full_circle_zones(a)) return false;
   const std::vector<double> psis =
       allow_rotation ? k.geometry().isotropic_rotations_rad(a, o_.rotation_samples) : std::vector<double>{0.0};
   const auto roles = k.geometry().roles();
   const auto& joint_axes = k.joint_axes();
   for (const double psi : psis) {
     const ArmDirections r = rotated(a, psi);
+    // Zones depend on the arm directions alone: a rotation that puts an arm in one is not solved for
+    // (check_axes below stays the authority on every pose).
+    if (!c_->check_zones(r)) continue;
     for (const Joints& q : k.geometry().inverse(r)) {
       // Every combination of whole turns on the periodic joints that stays within the soft limits.
       std::vector<std::vector<double>> values(roles.size());
