@@ -3,6 +3,7 @@
 #include "gantryd/backends.h"
 
 #include "backends/context.h"
+#include "brdf/analytic/generator.h"
 #include "sim/peers/peer_set.h"
 #include "sim/world.h"
 
@@ -94,7 +95,7 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
   Devices d;
   BackendContext ctx{g, options, nullptr, nullptr, nullptr, {}, {}};
   if (peers) {
-    d.peers = std::make_shared<sim::peers::PeerSet>(g, options.sim_material, std::move(options.sim_physics));
+    d.peers = std::make_shared<sim::peers::PeerSet>(g, options.sim_material, std::move(options.sim_physics), !options.check_only);
     ctx.peers = d.peers;
     ctx.world = d.peers->world();
   }
@@ -107,6 +108,13 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
   d.sim_world = ctx.world;
   d.clock = ctx.clock;
   return d;
+}
+
+void validate_devices(const GantryConfig& g) {
+  BackendOptions o;
+  o.sim_material = std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(0, 1));
+  o.check_only = true;
+  make_devices(g, std::move(o));
 }
 
 }  // namespace gantry::daemon

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "brdf/dirs_file.h"
 #include "gantryd/dry_run.h"
+#include "gantryd/backends.h"
 #include "gantryd/gantry_model.h"
 #include "gantryd/plan_json.h"
 #include "brdf/units.h"
@@ -30,6 +31,7 @@ Action add_plan(CLI::App& app) {
   return [a] {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
+    validate_devices(cfg);  // the whole description, as dry-run and the service read it
     const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);

@@ -5,6 +5,7 @@
 #include "brdf/output_file.h"
 #include "commands.h"
 #include "gantry/reachability.h"
+#include "gantryd/backends.h"
 #include "gantryd/gantry_model.h"
 
 namespace gantry::daemon::cli {
@@ -19,6 +20,7 @@ Action add_reachable(CLI::App& app) {
   return [a] {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
+    validate_devices(cfg);  // the whole description, as dry-run and the service read it
     const auto mask = reachable_mask(*g.planner);
     brdf::write_output_file(a->out, std::string_view(reinterpret_cast<const char*>(mask.data()), mask.size()), "MASK.bin");
     long n = 0;

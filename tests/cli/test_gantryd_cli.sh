@@ -37,6 +37,19 @@ j = json.load(open(sys.argv[1]))
 j["constraints"]["min_separation_deg"] = 13
 json.dump(j, open(sys.argv[2] + "/wide.json", "w"))
 PY
+python3 - "$cfg" "$tmp" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["axes"][0]["backend"]["positioning_error_sd"] = -1
+json.dump(j, open(sys.argv[2] + "/bad-sim.json", "w"))
+j = json.load(open(sys.argv[1]))
+j["simulation"]["time_scale"] = -3
+json.dump(j, open(sys.argv[2] + "/bad-time.json", "w"))
+PY
+# plan and reachable read the whole description as dry-run does (backend and /simulation settings).
+expect 2 "bad-sim.json: /axes/0/backend/positioning_error_sd = -1: must be at least 0" -- "$bin" plan --config "$tmp/bad-sim.json" --directions table1 --json "$tmp/p.json"
+expect 2 "bad-time.json: /simulation/time_scale = -3: must be at least 0" -- "$bin" reachable --config "$tmp/bad-time.json" --out "$tmp/m.bin"
+expect 0 "20 poses" -- "$bin" plan --config "$src/config/sim-protocols.json" --directions table1 -n 20 --json "$tmp/pp.json"
 expect 2 "bad-accel.json: /axes/1/acceleration = 0: must lie within \\[0.001, 1e\\+07\\]" -- "$bin" reachable --config "$tmp/bad-accel.json" --out "$tmp/m.bin"
 expect 2 "/geometry/type = \"hexapod\": unknown geometry" -- "$bin" plan --config "$tmp/bad-geometry.json" --directions table1 --json "$tmp/p.json"
 expect 2 "none.json: JSON file: no such file" -- "$bin" plan --config "$tmp/none.json" --directions table1 --json "$tmp/p.json"

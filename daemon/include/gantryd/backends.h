@@ -28,6 +28,9 @@ struct BackendOptions {
   // For "sim" devices: the geometry the simulated world uses for its physics, when it should differ
   // from the configured one (tests that a miswired gantry is caught).
   std::unique_ptr<Geometry> sim_physics;
+  // Build the devices to check their parameters only: protocol peers are not started (no socket,
+  // pty or camera opened) and no driver connects.
+  bool check_only = false;
 };
 
 struct Devices {
@@ -43,8 +46,11 @@ struct Devices {
 // and real devices are mixed (the simulation runs on its own clock). With /simulation/peers, starts
 // the protocol peers first and builds the drivers against them (sim/peers/peer_set.h).
 Devices make_devices(const GantryConfig& config, BackendOptions options);
-// The backend checks of make_devices without building anything (for commands that move nothing).
+// The backend checks of make_devices without building anything.
 void check_backends(const GantryConfig& config);
+// Every device's parameters checked as make_devices would, without starting or connecting anything
+// (plan and reachable accept exactly the descriptions dry-run and the service accept).
+void validate_devices(const GantryConfig& config);
 
 std::vector<std::string> backend_names();
 

@@ -44,6 +44,7 @@ struct PeerSet::Impl {
     std::shared_ptr<SimCamera> sensor;
   };
   const GantryConfig* config = nullptr;
+  bool start = true;
   std::unique_ptr<TempDir> dir;
   // Copies of the device configs with the simulated devices' parameters (the devices keep references).
   std::deque<AxisConfig> axes;
@@ -94,7 +95,10 @@ struct PeerSet::Impl {
     e.motors.push_back(motor);
     e.drive = family == "az" ? make_az_drive(motor, drivers::config::parse_count_scale(b)) : make_cia402_drive(motor, drivers::config::parse_count_scale(b));
     const int slave = static_cast<int>(b.integer("slave", 1, 1, 247));
-    if (transport == "tcp") {
+    if (transport == "rtu") drivers::config::parse_rtu(b.child("rtu"));
+    if (!start) {
+      e.endpoint = transport == "tcp" ? "127.0.0.1:1" : "/dev/null";
+    } else if (transport == "tcp") {
       e.server = std::make_unique<ModbusServer>(TcpListen{}, slave, e.drive);
     } else {
       const auto line = drivers::config::parse_rtu(b.child("rtu"));
@@ -102,8 +106,10 @@ struct PeerSet::Impl {
       e.server = std::make_unique<ModbusServer>(SerialDevice{e.pty->peer().string(), line.baud, line.parity, line.data_bits, line.stop_bits},
                                                 slave, e.drive);
     }
-    e.server->start();
-    e.endpoint = transport == "tcp" ? e.server->endpoint() : e.pty->device().string();
+    if (start) {
+      e.server->start();
+      e.endpoint = transport == "tcp" ? e.server->endpoint() : e.pty->device().string();
+    }
     entries.push_back(std::move(e));
   }
 
@@ -126,6 +132,11 @@ struct PeerSet::Impl {
       served.push_back({c.axis.letter, motor, c.axis.scale});
     }
     if (served.empty()) p.fail("", "no axis names controller " + controller);
+    if (!start) {
+      e.endpoint = "/dev/null";
+      entries.push_back(std::move(e));
+      return;
+    }
     e.pty = std::make_unique<PtyPair>(dir->path(), controller);
     e.grbl = std::make_unique<GrblPeer>(e.pty->peer().string(), served);
     e.grbl->start();
@@ -142,6 +153,11 @@ struct PeerSet::Impl {
     e.name = "light";
     e.kind = "light_controller";
     e.lamp = std::make_shared<SimLight>(world, lights.emplace_back(sim));
+    if (!start) {
+      e.endpoint = "/dev/null";
+      entries.push_back(std::move(e));
+      return;
+    }
     e.pty = std::make_unique<PtyPair>(dir->path(), "light");
     e.light = std::make_unique<LightPeer>(e.pty->peer().string(), e.lamp);
     e.light->start();
@@ -159,6 +175,11 @@ struct PeerSet::Impl {
     e.name = "camera";
     e.kind = "gige_camera";
     e.sensor = std::make_shared<SimCamera>(world, cameras.emplace_back(sim));
+    e.endpoint = "127.0.0.1";
+    if (!start) {
+      entries.push_back(std::move(e));
+      return;
+    }
     e.camera = std::make_unique<GigeCameraPeer>("127.0.0.1", o.serial.empty() ? "SIMCAM0001" : o.serial, e.sensor, sim, o.gain_db_per_unit);
     e.camera->start();
     e.endpoint = "127.0.0.1";
@@ -170,14 +191,16 @@ bool PeerSet::described(const GantryConfig& config) {
   return config.raw.contains("simulation") && config.raw["simulation"].is_object() && config.raw["simulation"].contains("peers");
 }
 
-PeerSet::PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth, std::unique_ptr<Geometry> physics)
+PeerSet::PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth, std::unique_ptr<Geometry> physics,
+                 bool start)
     : impl_(std::make_unique<Impl>()) {
   impl_->config = &config;
+  impl_->start = start;
   const ConfigNode peers = ConfigNode(config.raw, config.file).child("simulation").child("peers");
   world_ = std::make_shared<SimWorld>(config, std::move(truth), std::move(physics));
   if (!(world_->settings().time_scale > 0))
     ConfigNode(config.raw, config.file).child("simulation").fail("time_scale", "must be above 0 when protocol peers serve the simulation (they run on their own threads)");
-  impl_->dir = std::make_unique<TempDir>("gantry-peers");
+  if (start) impl_->dir = std::make_unique<TempDir>("gantry-peers");
   auto need = [&](const std::string& name) {
     if (!peers.has(name)) peers.fail(name, "missing: every device needs a peer when /simulation/peers is given");
   };

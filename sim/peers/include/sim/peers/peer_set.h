@@ -34,7 +34,10 @@ class PeerSet {
  public:
   // Throws ConfigError naming the pointer for a bad description, std::runtime_error when a peer
   // cannot start (socat missing, address in use).
-  PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth, std::unique_ptr<Geometry> physics = nullptr);
+  // With start false, only reads and checks the description (the simulated devices are built, no
+  // socket, pty or camera is opened) and gives placeholder endpoints: for commands that move nothing.
+  PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Material> truth, std::unique_ptr<Geometry> physics = nullptr,
+          bool start = true);
   ~PeerSet();
   PeerSet(const PeerSet&) = delete;
   PeerSet& operator=(const PeerSet&) = delete;
