@@ -6,6 +6,9 @@ add_subdirectory(drivers)
 # Command-line contract.
 add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 add_test(NAME gantryd_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_gantryd_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
+# Hostile files: outputs at inputs or devices, a full disk, FIFOs, reused run folders.
+add_test(NAME hostile_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile_files.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                                        ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL})
 
 # The shared 90-material MERL model (paper's hold-out), trained once through the CLI.
 set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)

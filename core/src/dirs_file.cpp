@@ -20,6 +20,8 @@ Json parse_file(const std::filesystem::path& path, const char* what) {
   return j;
 }
 
+constexpr double kMaxBrdf = 1e7;
+
 // A value as it stands in the file, cut short.
 std::string show(const Json& v) {
   std::string s = v.dump();
@@ -119,6 +121,11 @@ std::vector<Sample> read_samples(const std::filesystem::path& path) {
       if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
         throw InputError(path.string() + ": " + ptr + "/" + key + ": expected 3 numbers, got " + show(v));
       const Rgb rgb{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+      // Physical bounds [1/sr]: no measured BRDF comes near 1e7 (the brightest MERL peaks are about 1e4).
+      for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(rgb[c]) || std::abs(rgb[c]) > kMaxBrdf)
+          throw InputError(path.string() + ": " + ptr + "/" + key + "/" + std::to_string(c) + " = " + show(v[c]) +
+                           " outside [-1e7, 1e7] 1/sr");
       if (std::string(key) == "rgb")
         smp.rgb = rgb;
       else

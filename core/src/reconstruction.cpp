@@ -312,7 +312,17 @@ MerlTable Reconstruction::to_merl_table() const {
   std::vector<float> f(3 * p);
   volume(f.data());
   for (int c = 0; c < 3; ++c)
-    for (std::size_t r = 0; r < p; ++r) t.set_fr(c, model_->cells()[r], f[c * p + r]);
+    for (std::size_t r = 0; r < p; ++r) {
+      const float v = f[c * p + r];
+      if (!std::isfinite(v)) {
+        const merl::Cell cell = merl::cell_of(model_->cells()[r]);
+        throw InputError("the reconstruction is not finite (" + std::to_string(v) + " at cell [" + std::to_string(cell.theta_h) +
+                         ", " + std::to_string(cell.theta_d) + ", " + std::to_string(cell.phi_d) +
+                         "]): the samples lie far outside what the model can represent (check their values and units), "
+                         "or --eta / --components extrapolate too far");
+      }
+      t.set_fr(c, model_->cells()[r], v);
+    }
   return t;
 }
 

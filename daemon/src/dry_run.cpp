@@ -1,11 +1,16 @@
 #include "gantryd/dry_run.h"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 
 #include <spdlog/spdlog.h>
 
 #include "brdf/error.h"
+#include "brdf/input_file.h"
 #include "brdf/evaluation.h"
 #include "brdf/merl_binary.h"
 #include "brdf/render.h"
@@ -32,6 +37,36 @@ nlohmann::json samples_json(const std::vector<ScanSample>& s) {
                  {"rgb", x.value.f},
                  {"sigma", x.value.sigma}});
   return {{"samples", a}};
+}
+
+// The files a dry run writes into its folder.
+const std::vector<std::string> kRunFiles = {"run.json", "plan.json", "samples.json", "reconstruction.binary", "report.json",
+                                           "truth.png", "reconstruction.png", "comparison.png"};
+
+// The folder holds one run: what a previous dry run listed in its run.json is removed first (only
+// plain file names of that list), then run.json names this run. Returns the run id.
+std::string begin_run(const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  if (fs::exists(out) && !fs::is_directory(out)) throw brdf::InputError("--out " + out.string() + ": exists and is not a folder");
+  fs::create_directories(out);
+  const fs::path marker = out / "run.json";
+  if (fs::exists(marker)) {
+    const nlohmann::json prev = brdf::read_json_input(marker, "run.json of an earlier run");
+    if (prev.is_object() && prev.contains("files") && prev["files"].is_array())
+      for (const auto& f : prev["files"]) {
+        if (!f.is_string()) continue;
+        const std::string name = f.get<std::string>();
+        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") continue;
+        if (fs::is_regular_file(fs::symlink_status(out / name))) fs::remove(out / name);
+      }
+  }
+  const auto now = std::chrono::system_clock::now();
+  char id[64];
+  std::snprintf(id, sizeof id, "dry-run-%lld-%d",
+                static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count()),
+                static_cast<int>(::getpid()));
+  brdf::write_json(marker, {{"run", id}, {"command", "gantryd dry-run"}, {"files", kRunFiles}});
+  return id;
 }
 
 std::vector<brdf::Sample> to_samples(const std::vector<ScanSample>& s, bool with_sigma) {
@@ -69,7 +104,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
   if (o.wrap_axis)
     for (auto& a : dev.axes) a = o.wrap_axis(std::move(a));
 
-  std::filesystem::create_directories(o.out);
+  const std::string run = begin_run(o.out);
   // Directions: the optimiser sees only the cells this gantry reaches.
   spdlog::info("directions: {} n = {} on {}", o.directions, o.samples, cfg.name);
   brdf::DirectionRequest req;
@@ -91,6 +126,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
 
   DryRunResult res;
   nlohmann::json& rep = res.report;
+  rep["run"] = run;
   rep["config"] = {{"file", cfg.file}, {"name", cfg.name}, {"hash", cfg.hash}};
   rep["model"] = {{"file", o.model.string()}, {"checksum", model.checksum_hex()}, {"components", model.components()}};
   rep["material"] = {{"spec", spec}, {"name", truth->name()}};

@@ -2,6 +2,8 @@
 // `gantryd dry-run`: a whole scan in one process on the simulated gantry. Plans the directions (the
 // optimiser restricted to the cells this gantry reaches, or a named set), scans the simulated sample,
 // reconstructs, and writes into the output folder:
+//   run.json             the run's id and the files it writes (a later run into the folder removes them
+//                        first, so the folder never mixes two runs; report.json carries the id too)
 //   samples.json         the measured samples (SAMPLES.json), rewritten after every sample (journal)
 //   plan.json            PLAN.json of the scan
 //   reconstruction.binary  the full BRDF (MERL format)

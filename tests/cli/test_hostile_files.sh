@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Hostile inputs and outputs through the command line (docs/reliability.md): outputs pointed at inputs
+# or at devices, a full disk (a 256 KiB tmpfs, when this test may mount one), FIFOs and devices as
+# inputs, a dry run into a folder of an earlier run. Usage: test_hostile_files.sh BIN_DIR SOURCE_DIR MODEL
+set -u
+brdf="$1/brdf"
+gantryd="$1/gantryd"
+src="$2"
+model="$3"
+tmp=$(mktemp -d)
+full="$tmp/full"
+cleanup() { mountpoint -q "$full" && umount "$full"; rm -rf "$tmp"; }
+trap cleanup EXIT
+source "$(dirname "$0")/lib.sh"
+
+python3 - "$tmp" <<'PY'
+import json, sys
+s = [{"theta_h_deg": 2 + 3 * i, "theta_d_deg": 10 + 2 * i, "phi_d_deg": 90, "rgb": [0.2, 0.15, 0.1]} for i in range(8)]
+json.dump({"samples": s}, open(sys.argv[1] + "/samples.json", "w"))
+PY
+cp "$model" "$tmp/m.model"
+expect 0 "reconstructed" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/r.binary"
+
+# Outputs that are inputs, devices or folders are refused before anything is replaced.
+cp "$tmp/m.model" "$tmp/m.copy"
+expect 2 "the same file as an input" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/m.model"
+cmp -s "$tmp/m.model" "$tmp/m.copy" && echo "ok:   model kept" || { echo "FAIL: model changed"; fails=$((fails + 1)); }
+expect 2 "the same file as an input" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/samples.json"
+ln "$tmp/samples.json" "$tmp/hardlink.json"
+expect 2 "the same file as an input" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/hardlink.json"
+expect 2 "the same file as an input" -- "$brdf" render --brdf "$tmp/r.binary" --out "$tmp/r.binary"
+expect 2 "/dev/null: .*not a regular file; refusing to replace it" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out /dev/null
+[ -c /dev/null ] && echo "ok:   /dev/null is still a device" || { echo "FAIL: /dev/null replaced"; fails=$((fails + 1)); }
+mkdir "$tmp/adir"
+expect 2 "adir: .*not a regular file" -- "$brdf" render --brdf "$tmp/r.binary" --out "$tmp/adir"
+
+# Inputs that are not regular files are refused before they are opened: nothing blocks.
+mkfifo "$tmp/fifo"
+expect 2 "fifo: model file: a FIFO, not a regular file" -- timeout 10 "$brdf" info "$tmp/fifo"
+expect 2 "/dev/zero: MASK.bin: a character device" -- timeout 10 "$brdf" directions --model "$tmp/m.model" -n 5 --mask /dev/zero --out "$tmp/d.json"
+expect 2 "fifo: JSON file: a FIFO" -- timeout 10 "$gantryd" plan --config "$tmp/fifo" --directions table1 --json "$tmp/p.json"
+expect 2 "${tmp}: SAMPLES.json: a directory" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp" --out "$tmp/x.binary"
+
+# A DIRS.json with a singular set (condition number null) reads back.
+python3 - "$tmp" <<'PY'
+import json, sys
+d = {"mode": "point", "n": 2, "directions": [{"theta_h_deg": 1, "theta_d_deg": 1, "phi_d_deg": 0}] * 2,
+     "condition_number": None, "components_used": 2, "model_checksum": "x"}
+json.dump(d, open(sys.argv[1] + "/singular.json", "w"))
+PY
+expect 0 "file +2 .* inf" -- "$brdf" eval --model "$tmp/m.model" --test "$tmp/r.binary" --directions "$tmp/singular.json" --json "$tmp/e.json"
+
+# A full disk: the command fails (exit 1, naming the file), the earlier file stays, nothing is left.
+mkdir -p "$full"
+if mount -t tmpfs -o size=256k tmpfs "$full" 2>/dev/null; then
+  expect 0 "condition number" -- "$brdf" directions --model "$tmp/m.model" -n 5 --restarts 2 --out "$full/dirs.json"
+  cp "$full/dirs.json" "$tmp/dirs.before"
+  printf 'x' >"$full/small.png"
+  cp "$full/small.png" "$tmp/png.before"
+  dd if=/dev/zero of="$full/filler" bs=1k count=1024 2>/dev/null
+  expect 1 "dirs.json: JSON output: write failed: No space left on device" -- "$brdf" directions --model "$tmp/m.model" -n 6 --restarts 2 --out "$full/dirs.json"
+  cmp -s "$full/dirs.json" "$tmp/dirs.before" && echo "ok:   earlier DIRS.json kept" || { echo "FAIL: DIRS.json changed"; fails=$((fails + 1)); }
+  expect 1 "r2.binary: MERL .binary file: write failed: No space left on device" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$full/r2.binary"
+  [ ! -e "$full/r2.binary" ] && echo "ok:   no partial .binary" || { echo "FAIL: partial .binary"; fails=$((fails + 1)); }
+  expect 1 "small.png: PNG image: write failed: No space left on device" -- "$brdf" render --brdf "$tmp/r.binary" --out "$full/small.png" --size 256
+  cmp -s "$full/small.png" "$tmp/png.before" && echo "ok:   earlier PNG kept" || { echo "FAIL: PNG changed"; fails=$((fails + 1)); }
+  expect 1 "mask.bin: MASK.bin: write failed" -- "$gantryd" reachable --config "$src/config/sim.json" --out "$full/mask.bin"
+  left=$(find "$full" -name '*.tmp.*' | wc -l)
+  [ "$left" -eq 0 ] && echo "ok:   no temporary files left" || { echo "FAIL: $left temporary files left"; fails=$((fails + 1)); }
+else
+  echo "skip: cannot mount a tmpfs here (not root?): the full-disk checks did not run"
+fi
+
+# A dry run into the folder of an earlier one replaces that run's files: no stale report beside a new plan.
+expect 0 "mapped RMSE" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/dry"
+python3 - "$src/config/sim.json" "$tmp" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["simulation"]["faults"] = [{"device": "light", "kind": "failure", "at": 12}]
+json.dump(j, open(sys.argv[2] + "/lamp.json", "w"))
+PY
+expect 1 "lamp failure" -- "$gantryd" dry-run --config "$tmp/lamp.json" --samples 10 --restarts 2 --out "$tmp/dry"
+[ ! -e "$tmp/dry/reconstruction.binary" ] && [ ! -e "$tmp/dry/truth.png" ] && echo "ok:   the earlier run's files are gone" || { echo "FAIL: stale files of the earlier run"; fails=$((fails + 1)); }
+python3 -c "import json,sys; r=json.load(open(sys.argv[1]+'/report.json')); m=json.load(open(sys.argv[1]+'/run.json')); sys.exit(0 if r['run']==m['run'] and r['status']=='failed' else 1)" "$tmp/dry" \
+  && echo "ok:   report.json belongs to run.json's run" || { echo "FAIL: report and run marker disagree"; fails=$((fails + 1)); }
+
+echo "$fails failure(s)"
+[ "$fails" -eq 0 ]
