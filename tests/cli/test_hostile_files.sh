@@ -41,6 +41,28 @@ expect 2 "/dev/zero: MASK.bin: a character device" -- timeout 10 "$brdf" directi
 expect 2 "fifo: JSON file: a FIFO" -- timeout 10 "$gantryd" plan --config "$tmp/fifo" --directions table1 --json "$tmp/p.json"
 expect 2 "${tmp}: SAMPLES.json: a directory" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp" --out "$tmp/x.binary"
 
+# Hostile JSON and models: a number beyond double, nesting 150,000 deep, a flipped byte, an old version.
+python3 - "$src/config/sim.json" "$tmp" <<'PY'
+import json, sys
+t = open(sys.argv[1]).read().replace('"max_velocity": 20', '"max_velocity": 1e400', 1)
+open(sys.argv[2] + "/huge-number.json", "w").write(t)
+open(sys.argv[2] + "/deep.json", "w").write('{"name": ' + "[" * 150000 + "]" * 150000 + "}")
+PY
+expect 2 "huge-number.json: number overflow parsing '1e400'" -- "$gantryd" plan --config "$tmp/huge-number.json" --directions table1 --json "$tmp/p.json"
+expect 2 "deep.json: nested deeper than 64 levels" -- "$gantryd" reachable --config "$tmp/deep.json" --out "$tmp/m.bin"
+python3 - "$tmp/m.model" "$tmp" <<'PY'
+import sys
+b = bytearray(open(sys.argv[1], "rb").read())
+f = bytearray(b); f[len(f) // 2] ^= 0x01
+open(sys.argv[2] + "/flipped.model", "wb").write(f)
+v = bytearray(b); v[8] = 1  # format version 1
+open(sys.argv[2] + "/v1.model", "wb").write(v)
+open(sys.argv[2] + "/short.model", "wb").write(b[: len(b) - 4096])
+PY
+expect 2 "flipped.model: not a valid model file: payload checksum mismatch" -- "$brdf" reconstruct --model "$tmp/flipped.model" --samples "$tmp/samples.json" --out "$tmp/f.binary"
+expect 2 "v1.model: not a valid model file: format version 1, written by an older build.*train it again" -- "$brdf" info "$tmp/v1.model"
+expect 2 "short.model: not a valid model file: .*truncated" -- "$gantryd" plan --config "$src/config/sim.json" --model "$tmp/short.model" --directions table1 --json "$tmp/p.json"
+
 # A DIRS.json with a singular set (condition number null) reads back.
 python3 - "$tmp" <<'PY'
 import json, sys
