@@ -14,8 +14,8 @@ namespace {
 
 using Json = nlohmann::json;
 
-Json parse_file(const std::filesystem::path& path, const char* what) {
-  Json j = read_json_input(path, what);
+Json parse_object(const std::string& text, const std::filesystem::path& path) {
+  Json j = parse_json_input(text, path.string());
   if (!j.is_object()) throw InputError(path.string() + ": /: expected an object, got " + std::string(j.type_name()));
   return j;
 }
@@ -42,8 +42,10 @@ double number(const std::filesystem::path& path, const Json& obj, const std::str
 
 }  // namespace
 
-DirsFile read_dirs(const std::filesystem::path& path) {
-  const Json j = parse_file(path, "DIRS.json");
+DirsFile read_dirs(const std::filesystem::path& path) { return parse_dirs(read_input_file(path, kMaxJsonBytes, "DIRS.json"), path); }
+
+DirsFile parse_dirs(const std::string& text, const std::filesystem::path& path) {
+  const Json j = parse_object(text, path);
   DirsFile d;
   if (j.contains("mode") && !j.at("mode").is_string())
     throw InputError(path.string() + ": /mode = " + show(j.at("mode")) + ": expected \"point\" or \"sphere\"");
@@ -105,7 +107,11 @@ Json dirs_json(const Model& model, const DirectionSet& set, const Json& extra) {
 }
 
 std::vector<Sample> read_samples(const std::filesystem::path& path) {
-  const Json j = parse_file(path, "SAMPLES.json");
+  return parse_samples(read_input_file(path, kMaxJsonBytes, "SAMPLES.json"), path);
+}
+
+std::vector<Sample> parse_samples(const std::string& text, const std::filesystem::path& path) {
+  const Json j = parse_object(text, path);
   if (!j.contains("samples") || !j.at("samples").is_array() || j.at("samples").empty())
     throw InputError(path.string() + ": /samples: expected a non-empty array");
   std::vector<Sample> out;
@@ -143,7 +149,10 @@ void write_json(const std::filesystem::path& path, const Json& j) { write_output
 
 namespace brdf {
 std::vector<std::uint8_t> read_mask(const std::filesystem::path& path) {
-  const std::string bytes = read_input_file(path, 2 * merl::kCells, "MASK.bin");
+  return parse_mask(read_input_file(path, 2 * merl::kCells, "MASK.bin"), path);
+}
+
+std::vector<std::uint8_t> parse_mask(const std::string& bytes, const std::filesystem::path& path) {
   std::vector<std::uint8_t> m(bytes.begin(), bytes.end());
   if (m.size() != merl::kCells)
     throw InputError(path.string() + ": mask has " + std::to_string(m.size()) + " bytes, expected 1458000");

@@ -162,6 +162,21 @@ std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel&
   return h.payload_checksum;
 }
 
+std::string reseal_model_bytes(std::string bytes) {
+  if (bytes.size() < sizeof(Header)) return bytes;
+  Header h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  Xxh3 payload;
+  for (int s = 0; s < kSectionCount; ++s) {
+    const Section& sec = h.sections[s];
+    if (sec.offset <= bytes.size() && sec.bytes <= bytes.size() - sec.offset) payload.update(bytes.data() + sec.offset, sec.bytes);
+  }
+  h.payload_checksum = payload.value();
+  h.header_checksum = xxh3_64(&h, offsetof(Header, header_checksum));
+  std::memcpy(bytes.data(), &h, sizeof h);
+  return bytes;
+}
+
 Model::Model(Model&& o) noexcept { *this = std::move(o); }
 
 Model& Model::operator=(Model&& o) noexcept {

@@ -58,7 +58,11 @@ std::array<float, 6> NbrdfMaterial::features(const HalfDiff& hd) {
 }
 
 NbrdfMaterial NbrdfMaterial::load(const std::filesystem::path& path) {
-  const Json doc = read_json_input(path, "NBRDF file");
+  return parse(read_input_file(path, kMaxJsonBytes, "NBRDF file"), path);
+}
+
+NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesystem::path& path) {
+  const Json doc = parse_json_input(text, path.string());
   const Json& format = member(path, doc, "", "format");
   if (format != "nbrdf-mlp-1") fail(path, "/format", "expected \"nbrdf-mlp-1\", got " + format.dump());
   const Json& material = member(path, doc, "", "material");

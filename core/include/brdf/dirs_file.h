@@ -22,12 +22,14 @@ struct DirsFile {
 
 // Throws InputError naming the file and the JSON pointer of a bad field.
 DirsFile read_dirs(const std::filesystem::path& path);
+DirsFile parse_dirs(const std::string& text, const std::filesystem::path& where);
 
 // One point-mode direction as written: angles of the cell's bin start and the cell.
 nlohmann::json direction_json(const merl::Cell& cell);
 nlohmann::json dirs_json(const Model& model, const DirectionSet& set, const nlohmann::json& extra);
 
 std::vector<Sample> read_samples(const std::filesystem::path& path);
+std::vector<Sample> parse_samples(const std::string& text, const std::filesystem::path& where);
 
 // Writes through the output layer (brdf/output_file.h): a reader or a crash never sees half a file,
 // and no input is replaced.
@@ -39,4 +41,5 @@ namespace brdf {
 // MASK.bin: 1,458,000 bytes, one per MERL cell, 1 = measurable. Throws InputError for another size or
 // a byte other than 0 and 1.
 std::vector<std::uint8_t> read_mask(const std::filesystem::path& path);
+std::vector<std::uint8_t> parse_mask(const std::string& bytes, const std::filesystem::path& where);
 }  // namespace brdf

@@ -96,6 +96,11 @@ class Model {
   const double* u_ = nullptr;
 };
 
+// For the fuzz target (tests/fuzz/): the bytes with the payload and header hashes made to match what
+// the header describes, so that a mutated file reaches the structural checks instead of stopping at
+// the hash. Bytes too short for a header are returned as they are.
+std::string reseal_model_bytes(std::string bytes);
+
 // Writes through the output layer (brdf/output_file.h). Returns the payload hash. The file holds no
 // timestamps or timings: the same training gives the same bytes.
 std::uint64_t write_model(const std::filesystem::path& path, const TrainedModel& model);

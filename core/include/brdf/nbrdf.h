@@ -25,6 +25,8 @@ class NbrdfMaterial final : public Material {
 
   // Throws InputError naming the file and the JSON pointer of a malformed field.
   static NbrdfMaterial load(const std::filesystem::path& path);
+  // The same from the file's text (`where` names it in messages).
+  static NbrdfMaterial parse(const std::string& text, const std::filesystem::path& where);
 
   const std::string& name() const override { return name_; }
   Rgb eval(const HalfDiff& hd) const override;

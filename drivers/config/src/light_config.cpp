@@ -30,8 +30,9 @@ int group(const ConfigNode& n, const std::string& key) { return n.has(key) ? sta
 
 }  // namespace
 
-LightProtocol read_light_protocol(const std::filesystem::path& file) {
-  const nlohmann::json j = read_json_file(file.string());
+LightProtocol read_light_protocol(const std::filesystem::path& file) { return parse_light_protocol(read_json_file(file.string()), file); }
+
+LightProtocol parse_light_protocol(const nlohmann::json& j, const std::filesystem::path& file) {
   const ConfigNode root(j, file.string());
   root.only_keys({"name", "description", "line_end", "commands", "identify_fields", "status_fields", "on_value", "error_reply", "faults"});
   LightProtocol p;

@@ -42,8 +42,9 @@ int bit(const ConfigNode& bits, const std::string& name, const Register& r) {
 
 }  // namespace
 
-RegisterMap read_register_map(const std::filesystem::path& file) {
-  const nlohmann::json j = read_json_file(file.string());
+RegisterMap read_register_map(const std::filesystem::path& file) { return parse_register_map(read_json_file(file.string()), file); }
+
+RegisterMap parse_register_map(const nlohmann::json& j, const std::filesystem::path& file) {
   const ConfigNode root(j, file.string());
   root.only_keys({"name", "description", "protocol", "word_order", "velocity_scale", "acceleration_scale", "registers",
                   "direct_data", "cia402", "alarms"});

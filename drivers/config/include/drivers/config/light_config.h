@@ -10,6 +10,7 @@
 namespace gantry::drivers::config {
 
 LightProtocol read_light_protocol(const std::filesystem::path& file);
+LightProtocol parse_light_protocol(const nlohmann::json& doc, const std::filesystem::path& file);
 
 struct SerialLightConfig {
   SerialLightOptions options;

@@ -12,6 +12,7 @@
 namespace gantry::drivers::config {
 
 RegisterMap read_register_map(const std::filesystem::path& file);
+RegisterMap parse_register_map(const nlohmann::json& doc, const std::filesystem::path& file);
 
 struct ModbusAxisConfig {
   ModbusLinkOptions link;

@@ -1,0 +1,11 @@
+#include "brdf/dirs_file.h"
+#include "brdf/error.h"
+#include "fuzz_target.h"
+
+FUZZ_TARGET(samples_json) {
+  try {
+    brdf::parse_samples(fuzz_bytes(data, size), "fuzz.json");
+  } catch (const brdf::InputError&) {
+  }
+  return 0;
+}
