@@ -13,8 +13,24 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GANTRY_WERROR "Treat warnings as errors" ON)
 option(GANTRY_AVX2 "Use AVX2/FMA (x86-64-v3) when the build machine has them" ON)
+option(GANTRY_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The fuzz build (scripts/fuzz): clang, libFuzzer and both sanitizers; only the libraries the parsers
+# live in and tests/fuzz are built.
+option(GANTRY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(GANTRY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GANTRY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(GANTRY_WERROR OFF)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -Wno-unknown-pragmas)
+  add_link_options(-fsanitize=address,undefined)
+elseif(GANTRY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(GANTRY_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -29,7 +45,12 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+if(GANTRY_FUZZ)
+  # One input at a time: the parallel loops run serially (OpenMP pragmas ignored).
+  add_library(OpenMP::OpenMP_CXX INTERFACE IMPORTED)
+else()
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Catch2 2 REQUIRED)
@@ -40,6 +61,14 @@ set(GANTRY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "The 
 
 # The built-in default model: trained by the build on the project's own analytic database.
 set(GANTRY_DEFAULT_MODEL "${CMAKE_BINARY_DIR}/default.model")
+
+if(GANTRY_FUZZ)
+  add_subdirectory(hw)
+  add_subdirectory(core)
+  add_subdirectory(drivers)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(hw)
 add_subdirectory(core)

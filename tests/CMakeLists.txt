@@ -2,6 +2,7 @@ include(Catch)
 add_subdirectory(core)
 add_subdirectory(gantry)
 add_subdirectory(drivers)
+add_subdirectory(fuzz)
 
 # Command-line contract.
 add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
