@@ -33,7 +33,7 @@ void note_input(const std::filesystem::path& path) {
   g_inputs.insert({st.st_dev, st.st_ino});
 }
 
-OutputFile::OutputFile(const std::filesystem::path& target, const std::string& what) : target_(target), what_(what) {
+void check_output_target(const std::filesystem::path& target, const std::string& what) {
   struct stat st {};
   if (::stat(target.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
@@ -42,6 +42,10 @@ OutputFile::OutputFile(const std::filesystem::path& target, const std::string& w
   } else if (errno != ENOENT) {
     throw InputError(target.string() + ": " + what + ": " + std::strerror(errno));
   }
+}
+
+OutputFile::OutputFile(const std::filesystem::path& target, const std::string& what) : target_(target), what_(what) {
+  check_output_target(target, what);
   const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   std::string name = ".";
   name += target.filename().string();

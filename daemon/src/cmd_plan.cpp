@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "brdf/error.h"
+#include "brdf/output_file.h"
 #include "commands.h"
 #include "brdf/dirs_file.h"
 #include "gantryd/dry_run.h"
@@ -35,6 +36,7 @@ Action add_plan(CLI::App& app) {
     const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);
+    brdf::check_output_target(a->json, "PLAN.json");
     int n = a->n;
     if (n == 0) n = brdf::file_direction_count(a->set);
     if (n == 0) n = 20;

@@ -21,6 +21,7 @@ Action add_reachable(CLI::App& app) {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
     validate_devices(cfg);  // the whole description, as dry-run and the service read it
+    brdf::check_output_target(a->out, "MASK.bin");
     const auto mask = reachable_mask(*g.planner);
     brdf::write_output_file(a->out, std::string_view(reinterpret_cast<const char*>(mask.data()), mask.size()), "MASK.bin");
     long n = 0;

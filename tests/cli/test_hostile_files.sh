@@ -29,6 +29,10 @@ expect 2 "the same file as an input" -- "$brdf" reconstruct --model "$tmp/m.mode
 ln "$tmp/samples.json" "$tmp/hardlink.json"
 expect 2 "the same file as an input" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/hardlink.json"
 expect 2 "the same file as an input" -- "$brdf" render --brdf "$tmp/r.binary" --out "$tmp/r.binary"
+# ... and before the long work: the optimiser and the reachability sweep never start.
+expect 2 "m.model: DIRS.json: the same file as an input" -- timeout 5 "$brdf" directions --model "$tmp/m.model" -n 20 --restarts 1000 --out "$tmp/m.model"
+cp "$src/config/sim.json" "$tmp/sim.json"
+expect 2 "sim.json: MASK.bin: the same file as an input" -- timeout 5 "$gantryd" reachable --config "$tmp/sim.json" --out "$tmp/sim.json"
 expect 2 "/dev/null: .*not a regular file; refusing to replace it" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out /dev/null
 [ -c /dev/null ] && echo "ok:   /dev/null is still a device" || { echo "FAIL: /dev/null replaced"; fails=$((fails + 1)); }
 mkdir "$tmp/adir"

@@ -172,6 +172,26 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
   auto header = bytes;
   header[60] ^= 1;
   expect(header, "header checksum");
+  // Metadata that disagrees with the tables, its hashes made to match: the last element of a
+  // metadata array blanked out (JSON whitespace keeps every section where it was).
+  auto shortened = [&](const std::string& key) {
+    std::string b(bytes.begin(), bytes.end());
+    const std::size_t open = b.find("\"" + key + "\":[");
+    REQUIRE(open != std::string::npos);
+    const std::size_t close = b.find(']', open);
+    const std::size_t comma = b.rfind(',', close);
+    REQUIRE(comma > open);
+    std::fill(b.begin() + static_cast<std::ptrdiff_t>(comma), b.begin() + static_cast<std::ptrdiff_t>(close), ' ');
+    b = brdf::reseal_model_bytes(b);
+    return std::vector<char>(b.begin(), b.end());
+  };
+  expect(shortened("explained_variance"), "explained variances");
+  expect(shortened("peak_ratio"), "peak ratios");
+  {
+    // Resealing alone changes nothing: the untouched file still loads.
+    const std::string same = brdf::reseal_model_bytes(std::string(bytes.begin(), bytes.end()));
+    CHECK(same == std::string(bytes.begin(), bytes.end()));
+  }
   std::vector<char> merl_like(12 + 3 * merl::kCells * 8, 0);
   expect(merl_like, "magic");
   CHECK_THROWS_AS(brdf::Model::open(dir / "missing.model"), brdf::InputError);

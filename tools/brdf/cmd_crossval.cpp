@@ -1,6 +1,7 @@
 // k-fold cross-validation over a whole material set: fold f holds out every k-th material (sorted by
 // name, starting at f), trains a model on the rest, and evaluates a direction set and reconstruction
 // on the held-out ones. Nothing is tuned to one fixed split of 10 test materials.
+#include "brdf/output_file.h"
 #include <unistd.h>
 
 #include <chrono>
@@ -34,6 +35,7 @@ struct CrossvalArgs {
 int run_crossval(const CrossvalArgs& a) {
   std::vector<std::filesystem::path> paths(a.materials.begin(), a.materials.end());
   const auto owned = open_materials(paths);
+  if (!a.json.empty()) check_output_target(a.json, "cross-validation results");
   if (a.folds < 2 || a.folds > static_cast<int>(owned.size()))
     throw InputError("--folds " + std::to_string(a.folds) + " outside [2, " + std::to_string(owned.size()) + "]");
   const std::vector<int> ns = parse_ns(a.ns);

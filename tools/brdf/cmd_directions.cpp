@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "brdf/error.h"
+#include "brdf/output_file.h"
 #include "commands.h"
 #include "brdf/sphere_mode.h"
 #include "brdf/dirs_file.h"
@@ -49,6 +50,7 @@ int run_directions(const DirectionsArgs& a) {
     mask = read_mask(a.mask);
     o.mask = &mask;
   }
+  check_output_target(a.out, "DIRS.json");
   const auto t0 = std::chrono::steady_clock::now();
   const DirectionSet s = optimize_directions(model, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

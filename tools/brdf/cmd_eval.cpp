@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "brdf/error.h"
+#include "brdf/output_file.h"
 #include "brdf/evaluation.h"
 #include "brdf/material_source.h"
 #include "commands.h"
@@ -57,6 +58,7 @@ int run_eval(const EvalArgs& a) {
 
   std::vector<std::filesystem::path> paths(a.test.begin(), a.test.end());
   const auto owned = open_materials(paths);
+  if (!a.json.empty()) check_output_target(a.json, "REPORT.json");
   std::vector<const Material*> mats;
   for (const auto& m : owned) mats.push_back(m.get());
   const auto tests = prepare_test_materials(model, mats);

@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "brdf/error.h"
+#include "brdf/output_file.h"
 #include "brdf/merl_binary.h"
 #include "commands.h"
 #include "brdf/dirs_file.h"
@@ -25,6 +26,8 @@ int run_reconstruct(const ReconstructArgs& a) {
   const Model model = Model::open(a.model);
   const auto samples = read_samples(a.samples);
   const ReconstructionOptions o = reconstruction_options(a.reconstruction, a.components, a.eta);
+  check_output_target(a.out, "MERL .binary");
+  if (!a.json.empty()) check_output_target(a.json, "summary");
   std::optional<Model> soft, specular;
   std::string role = model.info().role;
   double ratio = 0;

@@ -11,6 +11,7 @@
 #include "brdf/analytic/generator.h"
 #include "brdf/checksum.h"
 #include "brdf/error.h"
+#include "brdf/output_file.h"
 #include "brdf/material_source.h"
 #include "brdf/model_file.h"
 #include "brdf/training.h"
@@ -114,6 +115,9 @@ int run_train(const TrainArgs& a) {
   auto progress = [](const std::string& stage) { spdlog::info("{}", stage); };
 
   const std::filesystem::path out = a.out;
+  check_output_target(out, "model");
+  if (a.split == "soft-specular")
+    for (const char* role : {"soft", "specular"}) check_output_target(sibling_model(out, role), "model");
   TrainedModel tm = train_model(training, holdout, opt, progress);
   const std::uint64_t sum = write_model(out, tm);
   print_summary(out, tm, sum, holdout.size());

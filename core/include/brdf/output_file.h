@@ -34,6 +34,10 @@ class OutputFile {
   bool committed_ = false;
 };
 
+// The checks OutputFile makes of its target, for a command to make before long work (after it has
+// opened its inputs): InputError when the target would be refused.
+void check_output_target(const std::filesystem::path& target, const std::string& what);
+
 // The whole file at once.
 void write_output_file(const std::filesystem::path& target, std::string_view bytes, const std::string& what);
 
