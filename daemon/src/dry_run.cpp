@@ -2,15 +2,18 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
 #include "brdf/error.h"
 #include "brdf/input_file.h"
+#include "brdf/output_file.h"
 #include "brdf/evaluation.h"
 #include "brdf/merl_binary.h"
 #include "brdf/render.h"
@@ -43,8 +46,9 @@ nlohmann::json samples_json(const std::vector<ScanSample>& s) {
 const std::vector<std::string> kRunFiles = {"run.json", "plan.json", "samples.json", "reconstruction.binary", "report.json",
                                            "truth.png", "reconstruction.png", "comparison.png"};
 
-// The folder holds one run: what a previous dry run listed in its run.json is removed first (only
-// plain file names of that list), then run.json names this run. Returns the run id.
+// The folder holds one run: the files a previous dry run listed in its run.json are removed first
+// (only names a dry run writes, and never an input of this run), then run.json names this run.
+// Returns the run id.
 std::string begin_run(const std::filesystem::path& out) {
   namespace fs = std::filesystem;
   if (fs::exists(out) && !fs::is_directory(out)) throw brdf::InputError("--out " + out.string() + ": exists and is not a folder");
@@ -52,13 +56,18 @@ std::string begin_run(const std::filesystem::path& out) {
   const fs::path marker = out / "run.json";
   if (fs::exists(marker)) {
     const nlohmann::json prev = brdf::read_json_input(marker, "run.json of an earlier run");
+    std::vector<fs::path> stale;
     if (prev.is_object() && prev.contains("files") && prev["files"].is_array())
       for (const auto& f : prev["files"]) {
         if (!f.is_string()) continue;
         const std::string name = f.get<std::string>();
-        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") continue;
-        if (fs::is_regular_file(fs::symlink_status(out / name))) fs::remove(out / name);
+        if (name == "run.json" || std::find(kRunFiles.begin(), kRunFiles.end(), name) == kRunFiles.end()) continue;
+        if (!fs::is_regular_file(fs::symlink_status(out / name))) continue;
+        brdf::check_output_target(out / name, "file of an earlier run");  // never an input of this run
+        stale.push_back(out / name);
       }
+    for (const fs::path& p : stale) fs::remove(p);
+    fs::remove(marker);  // read just now, so an input of this run: replaced, not overwritten
   }
   const auto now = std::chrono::system_clock::now();
   char id[64];

@@ -110,5 +110,17 @@ expect 1 "lamp failure" -- "$gantryd" dry-run --config "$tmp/lamp.json" --sample
 python3 -c "import json,sys; r=json.load(open(sys.argv[1]+'/report.json')); m=json.load(open(sys.argv[1]+'/run.json')); sys.exit(0 if r['run']==m['run'] and r['status']=='failed' else 1)" "$tmp/dry" \
   && echo "ok:   report.json belongs to run.json's run" || { echo "FAIL: report and run marker disagree"; fails=$((fails + 1)); }
 
+# A run.json is an input too: it removes only files a dry run writes, and never an input of this run
+# (refused before anything is removed).
+mkdir "$tmp/dry2"
+echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary", "../m.model"]}' > "$tmp/dry2/run.json"
+echo '{}' > "$tmp/dry2/plan.json"
+echo keep > "$tmp/dry2/keep.txt"
+cp "$tmp/r.binary" "$tmp/dry2/reconstruction.binary"
+expect 2 "reconstruction.binary: file of an earlier run: the same file as an input" -- \
+  "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --material "$tmp/dry2/reconstruction.binary" --out "$tmp/dry2"
+[ -f "$tmp/dry2/keep.txt" ] && [ -f "$tmp/dry2/plan.json" ] && cmp -s "$tmp/dry2/reconstruction.binary" "$tmp/r.binary" && [ -f "$tmp/m.model" ] \
+  && echo "ok:   unlisted files and inputs kept" || { echo "FAIL: a run.json removed what it must not"; fails=$((fails + 1)); }
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
