@@ -23,10 +23,7 @@ Json parse_object(const std::string& text, const std::filesystem::path& path) {
 constexpr double kMaxBrdf = 1e7;
 
 // A value as it stands in the file, cut short.
-std::string show(const Json& v) {
-  std::string s = v.dump();
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
+std::string show(const Json& v) { return json_excerpt(v); }
 
 double number(const std::filesystem::path& path, const Json& obj, const std::string& ptr, const char* key, double lo,
               double hi) {

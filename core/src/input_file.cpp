@@ -116,4 +116,13 @@ nlohmann::json read_json_input(const std::filesystem::path& path, const std::str
   return parse_json_input(read_input_file(path, max_bytes, what), path.string(), max_depth);
 }
 
+std::string json_excerpt(const nlohmann::json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) {
+    s.resize(57);
+    s += "...";
+  }
+  return s;
+}
+
 }  // namespace brdf

@@ -27,12 +27,12 @@ const Json& member(const std::filesystem::path& path, const Json& obj, const std
 
 int positive_int(const std::filesystem::path& path, const Json& v, const std::string& pointer) {
   if (!v.is_number_integer() || v.get<long long>() <= 0 || v.get<long long>() > 4096)
-    fail(path, pointer, "expected an integer in [1, 4096], got " + v.dump());
+    fail(path, pointer, "expected an integer in [1, 4096], got " + json_excerpt(v));
   return v.get<int>();
 }
 
 float finite_float(const std::filesystem::path& path, const Json& v, const std::string& pointer) {
-  if (!v.is_number()) fail(path, pointer, "expected a number, got " + v.dump());
+  if (!v.is_number()) fail(path, pointer, "expected a number, got " + json_excerpt(v));
   const double d = v.get<double>();
   if (!std::isfinite(d)) fail(path, pointer, "non-finite value");
   return static_cast<float>(d);
@@ -64,7 +64,7 @@ NbrdfMaterial NbrdfMaterial::load(const std::filesystem::path& path) {
 NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesystem::path& path) {
   const Json doc = parse_json_input(text, path.string());
   const Json& format = member(path, doc, "", "format");
-  if (format != "nbrdf-mlp-1") fail(path, "/format", "expected \"nbrdf-mlp-1\", got " + format.dump());
+  if (format != "nbrdf-mlp-1") fail(path, "/format", "expected \"nbrdf-mlp-1\", got " + json_excerpt(format));
   const Json& material = member(path, doc, "", "material");
   if (!material.is_string() || material.get<std::string>().empty())
     fail(path, "/material", "expected a non-empty string");
@@ -88,7 +88,7 @@ NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesyste
                                 : std::string();
     const std::string want_act = last ? "exp_minus_one" : "relu";
     if (act != want_act)
-      fail(path, lp + "/activation", "expected \"" + want_act + "\", got " + layer.at("activation").dump());
+      fail(path, lp + "/activation", "expected \"" + want_act + "\", got " + json_excerpt(layer.at("activation")));
     if (last && n_out != 3) fail(path, lp + "/out", "the output layer must have 3 units (RGB), got " +
                                                         std::to_string(n_out));
     Layer L;

@@ -31,4 +31,7 @@ nlohmann::json read_json_input(const std::filesystem::path& path, const std::str
 // The same for a document in memory (`where` names it in messages).
 nlohmann::json parse_json_input(const std::string& text, const std::string& where, int max_depth = kMaxJsonDepth);
 
+// A value as an error message shows it: its JSON text, cut to 60 characters.
+std::string json_excerpt(const nlohmann::json& v);
+
 }  // namespace brdf

@@ -19,11 +19,7 @@ std::string escape_token(const std::string& key) {
   return s;
 }
 
-std::string show(const nlohmann::json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
+std::string show(const nlohmann::json& v) { return brdf::json_excerpt(v); }
 
 std::string show_number(double v) {
   std::ostringstream o;
