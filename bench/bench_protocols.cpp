@@ -158,8 +158,8 @@ void dry_runs() {
     gantry::daemon::DryRunOptions o;
     o.config = fs::path(GANTRY_SOURCE_DIR) / "config" / config;
     o.model = gantry::daemon::default_model_path();
-    o.samples = 20;
-    o.render = false;
+    o.request.samples = 20;
+    o.request.render = false;
     o.out = fs::temp_directory_path() / ("gantry-bench-dry-" + std::to_string(::getpid()));
     const auto t0 = Clock::now();
     const auto r = gantry::daemon::dry_run(o);

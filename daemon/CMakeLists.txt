@@ -11,6 +11,10 @@ add_library(gantry_daemon STATIC
   src/scanner.cpp
   src/truth_material.cpp
   src/plan_json.cpp
+  src/job_control.cpp
+  src/scan_request.cpp
+  src/journal.cpp
+  src/scan_job.cpp
   src/dry_run.cpp
   src/device_check.cpp
 )

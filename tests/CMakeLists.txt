@@ -1,6 +1,7 @@
 include(Catch)
 add_subdirectory(core)
 add_subdirectory(gantry)
+add_subdirectory(daemon)
 add_subdirectory(drivers)
 add_subdirectory(fuzz)
 

@@ -102,7 +102,10 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
   if (simulated) ctx.sim_world();
   if (ctx.world) ctx.clock = std::shared_ptr<hw::Clock>(ctx.world, &ctx.world->clock());
   else ctx.clock = std::make_shared<hw::SteadyClock>();
-  for (const auto& a : g.axes) d.axes.push_back(find_backend(kAxisBackends, g, a)(ctx, a));
+  for (const auto& a : g.axes) {
+    auto axis = find_backend(kAxisBackends, g, a)(ctx, a);
+    d.axes.push_back(options.wrap_axis ? options.wrap_axis(std::move(axis)) : std::move(axis));
+  }
   d.camera = find_backend(kCameraBackends, g, g.camera)(ctx, g.camera);
   d.light = find_backend(kLightBackends, g, g.light)(ctx, g.light);
   d.sim_world = ctx.world;

@@ -19,7 +19,9 @@ Action add_check(CLI::App& app) {
   return [a] {
     const GantryConfig g = load_gantry_config(a->config);
     // A simulated gantry (in-process or behind protocol peers) images the default material.
-    Devices d = make_devices(g, {open_truth_material("analytic:" + std::to_string(kDefaultAnalyticIndex)), nullptr});
+    BackendOptions bo;
+    bo.sim_material = open_truth_material("analytic:" + std::to_string(kDefaultAnalyticIndex));
+    Devices d = make_devices(g, std::move(bo));
     const auto checks = check_devices(g, d);
     int failed = 0;
     for (const auto& c : checks) failed += c.verdict == DeviceCheck::Verdict::failed;

@@ -17,28 +17,28 @@ Action add_dry_run(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->o.config, "Gantry description (JSON); every backend must be \"sim\"")->required();
   app.add_option("--model", a->model, "Model (default: the built-in model)");
-  app.add_option("--samples", a->o.samples, "Number of samples")->capture_default_str()->check(CLI::Range(1, 200));
-  app.add_option("--material", a->o.material,
+  app.add_option("--samples", a->o.request.samples, "Number of samples")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--material", a->o.request.material,
                  "Ground truth on the simulated sample: MERL .binary, NBRDF .json, or analytic:INDEX[:SEED] "
                  "(default: analytic:1001, not in the built-in training set)");
   app.add_option("--out", a->o.out, "Output folder")->required();
-  app.add_option("--directions", a->o.directions, "optimized | table1 | industry | random | DIRS.json")->capture_default_str();
-  app.add_option("--seed", a->o.seed, "Direction optimiser seed")->capture_default_str();
-  app.add_option("--restarts", a->o.restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--directions", a->o.request.directions, "optimized | table1 | industry | random | DIRS.json")->capture_default_str();
+  app.add_option("--seed", a->o.request.seed, "Direction optimiser seed")->capture_default_str();
+  app.add_option("--restarts", a->o.request.restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--sim-seed", a->sim_seed, "Simulation noise seed (default: /simulation/seed)");
   app.add_option("--reconstruction", a->pipeline, "paper | best")->capture_default_str();
   app.add_flag("--no-render", a->no_render, "Skip the sphere renderings");
   return [a] {
     auto o = a->o;
     o.model = a->model.empty() ? gantry::daemon::default_model_path() : std::filesystem::path(a->model);
-    if (a->sim_seed) o.sim_seed = a->sim_seed;
+    if (a->sim_seed) o.request.sim_seed = a->sim_seed;
     if (a->pipeline != "paper" && a->pipeline != "best")
       throw brdf::InputError("--reconstruction \"" + a->pipeline + "\": not paper or best");
-    o.reconstruction.pipeline = a->pipeline == "paper" ? brdf::Pipeline::paper : brdf::Pipeline::best;
-    o.render = !a->no_render;
+    o.request.reconstruction = a->pipeline == "paper" ? brdf::Pipeline::paper : brdf::Pipeline::best;
+    o.request.render = !a->no_render;
     const auto r = gantry::daemon::dry_run(o);
     if (!r.complete) {
-      std::fprintf(stderr, "gantryd dry-run: scan failed: %s (measured samples kept in %s/samples.json)\n",
+      std::fprintf(stderr, "gantryd dry-run: scan failed: %s (measured samples kept in %s/journal.jsonl and samples.json)\n",
                    r.report.value("error", std::string("?")).c_str(), o.out.c_str());
       return 1;
     }

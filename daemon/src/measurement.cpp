@@ -115,6 +115,7 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
   for (int b = 0; b < g_.measurement.max_brackets; ++b) {
     auto f = capture(t);
     if (!f) return f.fault();
+    if (frame_sink_) frame_sink_(f.value());
     out.exposures_us.push_back(t);
     out.exposure_time_s += brdf::us_to_s(t);
     int saturated = 0;

@@ -16,8 +16,15 @@ hw::Status MotionController::connect() {
   return {};
 }
 
+hw::Status MotionController::stopped() {
+  std::string text = "stop requested";
+  if (auto s = stop_all(); !s) text += "; stopping the axes: " + s.fault().describe();
+  return hw::Fault{hw::FaultKind::stopped, "motion", text};
+}
+
 hw::Status MotionController::home_axes(const std::vector<hw::Axis*>& axes) {
   if (axes.empty()) return {};
+  if (stop_requested()) return stopped();
   ++homing_runs_;
   double longest = 0;
   for (auto* a : axes) {
@@ -26,8 +33,11 @@ hw::Status MotionController::home_axes(const std::vector<hw::Axis*>& axes) {
     // Worst case: from one end of the travel at half speed.
     longest = std::max(longest, trapezoid_time_s(cfg.max - cfg.min, cfg.max_velocity * 0.5, cfg.acceleration));
   }
-  for (auto* a : axes)
-    if (auto s = a->wait_idle(longest * 2 + c_->kinematics().config().measurement.move_timeout_margin_s); !s) return s;
+  for (auto* a : axes) {
+    const auto s = a->wait_idle(longest * 2 + c_->kinematics().config().measurement.move_timeout_margin_s);
+    if (stop_requested()) return stopped();
+    if (!s) return s;
+  }
   return {};
 }
 
@@ -141,6 +151,7 @@ hw::Status MotionController::move_direct(const AxisValues& target, MotionReport*
     return recover(*axes_[i], f, report);
   };
   while (true) {
+    if (stop_requested()) return stopped();
     auto pos = positions();
     if (!pos) {
       const std::size_t i = index_of(pos.fault().device);
@@ -167,7 +178,9 @@ hw::Status MotionController::move_direct(const AxisValues& target, MotionReport*
     if (failed) continue;
     const double timeout = planned * 2 + g.measurement.move_timeout_margin_s;
     for (const std::size_t i : moving) {
-      if (auto s = axes_[i]->wait_idle(timeout); !s) {
+      const auto s = axes_[i]->wait_idle(timeout);
+      if (stop_requested()) return stopped();
+      if (!s) {
         stop_all().ok();
         if (auto r = handle(i, s.fault()); !r) return r;
         failed = true;
@@ -177,6 +190,7 @@ hw::Status MotionController::move_direct(const AxisValues& target, MotionReport*
     if (failed) continue;
     if (report) report->axes_moved += static_cast<int>(moving.size());
     if (!moving.empty()) clock_->wait_s(g.measurement.settle_s);
+    if (stop_requested()) return stopped();
     return {};
   }
 }

@@ -84,6 +84,7 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   if (calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
       std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s)
     return {};
+  if (on_stage_) on_stage_("calibrating");
   const double t0 = clock.now_s();
   // The calibration geometry, rotated about the normal to the quickest reachable pose.
   const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
@@ -131,13 +132,21 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   return {};
 }
 
-ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSample&)>& on_sample) {
+ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
   ScanResult r;
   hw::Clock& clock = *d_.clock;
   const double start = clock.now_s();
   const int homing_runs = motion_.homing_runs();
+  motion_.set_stop_request(hooks.stop_requested);
+  on_stage_ = hooks.on_stage;
+  auto stage = [&](const char* name) {
+    if (hooks.on_stage) hooks.on_stage(name);
+  };
   auto fail = [&](const hw::Status& s, const std::string& what) {
+    r.stopped = s.fault().kind == hw::FaultKind::stopped;
     r.error = what + ": " + s.fault().describe();
+    motion_.set_stop_request({});
+    on_stage_ = {};
     // Every axis that still answers is stopped; one that does not is named beside the error.
     if (const auto stopped = motion_.stop_all(); !stopped) *r.error += "; stopping the axes: " + stopped.fault().describe();
     r.total_s = clock.now_s() - start;
@@ -145,9 +154,20 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
     r.frames_retried = measurer_.frames_retried();
     return r;
   };
+  stage("preparing");
   if (auto s = prepare(r); !s) return fail(s, "preparing the scan");
+  const int total = static_cast<int>(plan.poses.size());
+  int done = 0;
+  for (const PlannedPose& p : plan.poses)
+    if (hooks.done.count(p.index)) ++done;
   for (const PlannedPose& p : plan.poses) {
+    if (hooks.done.count(p.index)) continue;
+    if (hooks.before_pose && !hooks.before_pose(done, total, p))
+      return fail(hw::Fault{hw::FaultKind::stopped, "scan", "stopped before sample " + std::to_string(done + 1) + " of " +
+                                                                std::to_string(total)},
+                  "scan");
     if (auto s = ensure_calibration(r); !s) return fail(s, "white-tile calibration");
+    stage("measuring");
     if (auto st = light_state(); !st) return fail(st.status(), "before sample " + std::to_string(r.samples.size()));
     const double t0 = clock.now_s();
     if (auto s = motion_.move_to(p.pose.axes, &r.motion); !s)
@@ -170,9 +190,13 @@ ScanResult Scanner::run(const Plan& plan, const std::function<void(const ScanSam
     smp.signal = sig.value();
     smp.value = to_reflectance(smp.signal, *calibration_, zenith_rad(reached.light));
     r.samples.push_back(smp);
-    if (on_sample) on_sample(r.samples.back());
+    ++done;
+    if (hooks.on_sample) hooks.on_sample(r.samples.back());
   }
+  stage("parking");
   if (auto s = park(); !s) return fail(s, "returning home");
+  motion_.set_stop_request({});
+  on_stage_ = {};
   r.total_s = clock.now_s() - start;
   r.homing_runs = motion_.homing_runs() - homing_runs;
   r.frames_retried = measurer_.frames_retried();

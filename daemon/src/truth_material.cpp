@@ -23,11 +23,11 @@ std::shared_ptr<const brdf::Material> open_truth_material(const std::string& spe
       }
       return std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(index, seed));
     } catch (const std::logic_error&) {
-      throw brdf::InputError("--material \"" + spec + "\": expected analytic:INDEX[:SEED] with whole numbers >= 0");
+      throw brdf::InputError("material \"" + spec + "\": expected analytic:INDEX[:SEED] with whole numbers >= 0");
     }
   }
   if (!std::filesystem::exists(spec))
-    throw brdf::InputError("--material \"" + spec + "\": no such file (a .binary or .json material, or analytic:INDEX)");
+    throw brdf::InputError("material \"" + spec + "\": no such file (a .binary or .json material, or analytic:INDEX)");
   auto mats = brdf::open_materials({spec});
   mats.front()->prepare();
   return std::shared_ptr<const brdf::Material>(std::move(mats.front()));

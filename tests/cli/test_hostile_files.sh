@@ -107,7 +107,7 @@ json.dump(j, open(sys.argv[2] + "/lamp.json", "w"))
 PY
 expect 1 "lamp failure" -- "$gantryd" dry-run --config "$tmp/lamp.json" --samples 10 --restarts 2 --out "$tmp/dry"
 [ ! -e "$tmp/dry/reconstruction.binary" ] && [ ! -e "$tmp/dry/truth.png" ] && echo "ok:   the earlier run's files are gone" || { echo "FAIL: stale files of the earlier run"; fails=$((fails + 1)); }
-python3 -c "import json,sys; r=json.load(open(sys.argv[1]+'/report.json')); m=json.load(open(sys.argv[1]+'/run.json')); sys.exit(0 if r['run']==m['run'] and r['status']=='failed' else 1)" "$tmp/dry" \
+python3 -c "import json,sys; r=json.load(open(sys.argv[1]+'/report.json')); m=json.load(open(sys.argv[1]+'/run.json')); sys.exit(0 if r['scan']==m['run'] and r['status']=='failed' else 1)" "$tmp/dry" \
   && echo "ok:   report.json belongs to run.json's run" || { echo "FAIL: report and run marker disagree"; fails=$((fails + 1)); }
 
 # A run.json is an input too: it removes only files a dry run writes, and never an input of this run

@@ -153,7 +153,9 @@ TEST_CASE("scan: a fault that keeps coming ends the scan with what failed, keepi
   SECTION("lamp failure") {
     ScanRig s(with_faults({{{"device", "light"}, {"kind", "failure"}, {"at", 12}}}), 10);
     std::vector<int> journal;
-    const auto r = s.scanner.run(s.plan, [&](const gantry::daemon::ScanSample& x) { journal.push_back(x.index); });
+    gantry::daemon::ScanHooks hooks;
+    hooks.on_sample = [&](const gantry::daemon::ScanSample& x) { journal.push_back(x.index); };
+    const auto r = s.scanner.run(s.plan, hooks);
     REQUIRE(r.error);
     CHECK_THAT(*r.error, Contains("light: alarm: lamp failure"));
     CHECK(!r.samples.empty());

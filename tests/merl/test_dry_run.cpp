@@ -29,12 +29,12 @@ gantry::daemon::DryRunOptions options(const std::string& name) {
   gantry::daemon::DryRunOptions o;
   o.config = fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json";
   o.model = fs::path(GANTRY_FIXTURE_DIR) / "merl90.model";
-  o.material = (fs::path(GANTRY_SHARED_DATA_DIR) / "nbrdf" / "merl" / "specular-violet-phenolic.json").string();
-  o.samples = 20;
-  o.restarts = 10;
-  o.seed = 3;
-  o.sim_seed = 11;
-  o.render = false;
+  o.request.material = (fs::path(GANTRY_SHARED_DATA_DIR) / "nbrdf" / "merl" / "specular-violet-phenolic.json").string();
+  o.request.samples = 20;
+  o.request.restarts = 10;
+  o.request.seed = 3;
+  o.request.sim_seed = 11;
+  o.request.render = false;
   o.out = scratch(name);
   return o;
 }

@@ -27,6 +27,9 @@ AxisConfig parse_axis(const ConfigNode& n) {
   a.pointer = n.pointer();
   a.name = n.string("name");
   if (a.name.empty()) n.fail("name", "must not be empty");
+  // Names that faults use for other devices and stages (hw/status.h).
+  for (const char* reserved : {"camera", "light", "planner", "measurement", "motion"})
+    if (a.name == reserved) n.fail("name", std::string("is reserved (faults of the ") + reserved + " carry it): name the axis otherwise");
   const std::string type = n.one_of("type", n.string("type"), {"rotary", "linear"});
   a.kind = type == "rotary" ? AxisKind::rotary : AxisKind::linear;
   const auto lim = n.numbers("limits", 2);

@@ -2,6 +2,7 @@
 // Builds the devices a gantry description names. The one table from backend names to factories is
 // daemon/src/backends.cpp; only it names concrete device classes. The simulated backend ("sim") goes
 // through the same path as real hardware.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct BackendOptions {
   // For "sim" devices: the geometry the simulated world uses for its physics, when it should differ
   // from the configured one (tests that a miswired gantry is caught).
   std::unique_ptr<Geometry> sim_physics;
+  // Wraps each axis the controller sees (tests: a unit bug between controller and drive).
+  std::function<std::unique_ptr<hw::Axis>(std::unique_ptr<hw::Axis>)> wrap_axis = nullptr;
   // Build the devices to check their parameters only: protocol peers are not started (no socket,
   // pty or camera opened) and no driver connects.
   bool check_only = false;

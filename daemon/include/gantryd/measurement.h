@@ -10,6 +10,7 @@
 // and a sample measured at light zenith theta_i then has f_r,c = S_c / (K_c cos theta_i), with
 // sigma_f / f = sqrt((sigma_S / S)^2 + (sigma_K / K)^2). Both use the read-back pose.
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,8 @@ class Measurer {
   // Brackets exposures until the ROI (seen from the read-back pose `axes`) is well exposed, merges.
   hw::Result<ChannelSignal> measure(const AxisValues& axes);
   int frames_retried() const { return frames_retried_; }
+  // Called with every frame measure() merges (the raw frames a scan keeps when asked).
+  void set_frame_sink(std::function<void(const hw::Frame&)> sink) { frame_sink_ = std::move(sink); }
 
  private:
   hw::Result<hw::Frame> capture(double exposure_us);
@@ -62,6 +65,7 @@ class Measurer {
   Region region_{};
   double exposure_us_ = 0;
   int frames_retried_ = 0;
+  std::function<void(const hw::Frame&)> frame_sink_;
 };
 
 // f_r and 1-sigma per channel from a signal, the calibration and the read-back light zenith.

@@ -5,6 +5,7 @@
 // not already in place, homes only axes that are not homed, waits with a timeout derived from the
 // motion model, and recovers from faults (reconnect, reset alarm, re-home, stop after a timeout) up to
 // measurement.move_retries times per axis and move before reporting what failed.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ class MotionController {
   hw::Result<AxisValues> positions();
   hw::Status stop_all();
   int homing_runs() const { return homing_runs_; }
+  // Asked before every move and homing and after every wait: once it returns true, the axes are
+  // stopped and moves and homing end with FaultKind::stopped instead of being retried (abort and
+  // emergency stop; the e-stop itself calls Axis::stop() from its own thread at once).
+  void set_stop_request(std::function<bool()> stop_requested) { stop_requested_ = std::move(stop_requested); }
 
  private:
   hw::Status recover(hw::Axis& axis, const hw::Fault& f, MotionReport* report);
@@ -43,8 +48,11 @@ class MotionController {
   std::size_t index_of(const std::string& device) const;  // axes_.size() if no axis has that name
   const Constraints* c_;
   std::vector<hw::Axis*> axes_;
+  hw::Status stopped();  // stops every axis; the fault that ends the move
+  bool stop_requested() const { return stop_requested_ && stop_requested_(); }
   hw::Clock* clock_;
   int homing_runs_ = 0;
+  std::function<bool()> stop_requested_;
 };
 
 }  // namespace gantry::daemon

@@ -8,6 +8,7 @@
 // on_sample as they came).
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,25 @@ struct ScanSample {
   double move_time_s = 0;
 };
 
+// How a job follows and steers a scan (all optional).
+struct ScanHooks {
+  // Each sample as soon as it is measured, before the next move (the journal appends it here).
+  std::function<void(const ScanSample&)> on_sample;
+  // Before each pose, with the samples measured so far (resumed ones included) and the total; false
+  // ends the scan as stopped. A pause blocks in here (after the current sample).
+  std::function<bool(int done, int total, const PlannedPose&)> before_pose;
+  // The stage the scan enters: "preparing", "calibrating", "measuring", "parking".
+  std::function<void(const std::string&)> on_stage;
+  // Asked during moves (MotionController::set_stop_request): abort and emergency stop.
+  std::function<bool()> stop_requested;
+  // Plan indices (PlannedPose::index) measured before (a resumed scan): not measured again.
+  std::set<int> done;
+};
+
 struct ScanResult {
-  std::vector<ScanSample> samples;
+  std::vector<ScanSample> samples;   // measured by this run (not the resumed ones)
   std::optional<std::string> error;  // why the scan stopped early
+  bool stopped = false;              // ended on request (abort, e-stop), not by a fault
   std::optional<Calibration> calibration;
   int calibrations_done = 0;         // in this scan (0 when the previous one was still valid)
   int homing_runs = 0;               // homing runs (initial, and after faults that lose the home)
@@ -43,11 +60,15 @@ struct ScanResult {
 
 class Scanner {
  public:
+  // A scanner keeps what stays valid between scans (homing, dark frames, white-tile calibration).
   Scanner(const PosePlanner& planner, Devices& devices);
-  ScanResult run(const Plan& plan, const std::function<void(const ScanSample&)>& on_sample = {});
+  ScanResult run(const Plan& plan, const ScanHooks& hooks = {});
+  // Stops every axis now (the emergency stop; safe from another thread, hw/axis.h).
+  hw::Status stop_all() { return motion_.stop_all(); }
   // Moves every axis to its home position (end of a scan).
   hw::Status park();
   const std::optional<Calibration>& calibration() const { return calibration_; }
+  Measurer& measurer() { return measurer_; }
 
  private:
   hw::Status prepare(ScanResult& r);
@@ -60,6 +81,7 @@ class Scanner {
   MotionController motion_;
   Measurer measurer_;
   std::optional<Calibration> calibration_;
+  std::function<void(const std::string&)> on_stage_;  // of the running scan
 };
 
 // Rusinkiewicz direction of the arms at read-back axis values.

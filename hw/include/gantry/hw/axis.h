@@ -48,7 +48,8 @@ class Axis {
   // (gantry time, hw::Clock).
   virtual Status wait_idle(double timeout_s) = 0;
   virtual Result<AxisState> state() = 0;
-  // Stops from any state (decelerating); allowed in alarm and while homing.
+  // Stops from any state (decelerating); allowed in alarm and while homing. Safe to call from another
+  // thread while any other call runs (the emergency stop); the interrupted wait_idle then returns.
   virtual Status stop() = 0;
   // Clears a latched alarm; the axis may need homing again afterwards (state().homed).
   virtual Status reset_alarm() = 0;

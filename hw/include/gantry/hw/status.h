@@ -7,7 +7,7 @@
 // a fault (MotionController::index_of), so a driver that reports another name (its bus address, the
 // controller's name) makes a recoverable fault unrecoverable. Faults that belong to no device (the
 // planner refusing a move, the measurement finding no pixel) use the stage's own name ("planner",
-// "measurement"), which no axis may take.
+// "measurement", "motion"), which no axis may take (the config reader refuses them).
 #include <optional>
 #include <string>
 #include <utility>
@@ -23,6 +23,7 @@ enum class FaultKind {
   not_ready,         // e.g. not homed, not connected, acquisition not started
   corrupt_data,      // a frame or reply failed its checks
   failed,            // anything else the device reports
+  stopped,           // stopped on request (abort, emergency stop): never retried
 };
 
 const char* fault_name(FaultKind k);
@@ -79,6 +80,7 @@ inline const char* fault_name(FaultKind k) {
     case FaultKind::not_ready: return "not ready";
     case FaultKind::corrupt_data: return "corrupt data";
     case FaultKind::failed: return "failed";
+    case FaultKind::stopped: return "stopped";
   }
   return "?";
 }

@@ -1,0 +1,179 @@
+#include "gantryd/journal.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+
+#include "brdf/error.h"
+#include "brdf/input_file.h"
+#include "brdf/units.h"
+#include "gantryd/plan_json.h"
+
+namespace gantry::daemon {
+namespace {
+
+constexpr std::uint64_t kMaxJournalBytes = 16ull << 20;
+constexpr std::size_t kMaxBrackets = 64;
+
+[[noreturn]] void bad(const std::string& where, const std::string& field, const std::string& why) {
+  throw brdf::InputError(where + ": " + field + ": " + why);
+}
+
+const nlohmann::json& member(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) bad(where, key, "missing");
+  return j[key];
+}
+
+double finite(const nlohmann::json& v, const std::string& where, const std::string& field, double lo, double hi) {
+  if (!v.is_number()) bad(where, field, brdf::json_excerpt(v) + " is not a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || d < lo || d > hi)
+    bad(where, field, brdf::json_excerpt(v) + " outside [" + brdf::json_excerpt(lo) + ", " + brdf::json_excerpt(hi) + "]");
+  return d;
+}
+
+long long whole(const nlohmann::json& v, const std::string& where, const std::string& field, long long lo, long long hi) {
+  if (!v.is_number_integer()) bad(where, field, brdf::json_excerpt(v) + " is not an integer");
+  const long long x = v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) ? hi + 1 : v.get<long long>();
+  if (x < lo || x > hi) bad(where, field, brdf::json_excerpt(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+std::array<double, 3> triple(const nlohmann::json& v, const std::string& where, const std::string& field, double lo) {
+  if (!v.is_array() || v.size() != 3) bad(where, field, brdf::json_excerpt(v) + " is not an array of 3 numbers");
+  std::array<double, 3> r{};
+  for (int c = 0; c < 3; ++c) r[c] = finite(v[c], where, field + "/" + std::to_string(c), lo, 1e300);
+  return r;
+}
+
+brdf::HalfDiff direction(const nlohmann::json& v, const std::string& where, const std::string& field) {
+  if (!v.is_object()) bad(where, field, brdf::json_excerpt(v) + " is not an object");
+  brdf::HalfDiff d;
+  d.theta_h_rad = brdf::deg_to_rad(finite(member(v, "theta_h_deg", where), where, field + "/theta_h_deg", 0, 90));
+  d.theta_d_rad = brdf::deg_to_rad(finite(member(v, "theta_d_deg", where), where, field + "/theta_d_deg", 0, 90));
+  d.phi_d_rad = brdf::deg_to_rad(finite(member(v, "phi_d_deg", where), where, field + "/phi_d_deg", -360, 360));
+  return d;
+}
+
+AxisValues axes(const GantryConfig& g, const nlohmann::json& v, const std::string& where, const std::string& field) {
+  if (!v.is_object() || v.size() != g.axes.size()) bad(where, field, "is not an object with one value per configured axis");
+  AxisValues a;
+  for (const auto& ax : g.axes) {
+    if (!v.contains(ax.name)) bad(where, field + "/" + ax.name, "missing");
+    a.push_back(finite(v[ax.name], where, field + "/" + ax.name, -1e6, 1e6));
+  }
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json sample_json(const GantryConfig& g, const ScanSample& s) {
+  return {{"index", s.index},
+          {"planned_direction", direction_json(s.planned)},
+          {"measured_direction", direction_json(s.measured)},
+          {"axes", axes_json(g, s.planned_axes)},
+          {"axes_read_back", axes_json(g, s.read_back)},
+          {"swapped", s.swapped},
+          {"rgb", s.value.f},
+          {"sigma", s.value.sigma},
+          {"roi_pixels", s.signal.pixels},
+          {"exposures_us", s.signal.exposures_us},
+          {"exposure_time_s", s.signal.exposure_time_s},
+          {"underexposed", s.signal.underexposed},
+          {"saturated_pixels_excluded", s.signal.saturated_excluded},
+          {"move_time_s", s.move_time_s}};
+}
+
+ScanSample sample_from_json(const GantryConfig& g, const nlohmann::json& j, int plan_size, const std::string& where) {
+  if (!j.is_object()) bad(where, "(line)", brdf::json_excerpt(j) + " is not a JSON object");
+  ScanSample s;
+  s.index = static_cast<int>(whole(member(j, "index", where), where, "index", 0, plan_size - 1));
+  s.planned = direction(member(j, "planned_direction", where), where, "planned_direction");
+  s.measured = direction(member(j, "measured_direction", where), where, "measured_direction");
+  s.planned_axes = axes(g, member(j, "axes", where), where, "axes");
+  s.read_back = axes(g, member(j, "axes_read_back", where), where, "axes_read_back");
+  const auto& sw = member(j, "swapped", where);
+  if (!sw.is_boolean()) bad(where, "swapped", brdf::json_excerpt(sw) + " is not true or false");
+  s.swapped = sw.get<bool>();
+  s.value.f = triple(member(j, "rgb", where), where, "rgb", -1e300);
+  s.value.sigma = triple(member(j, "sigma", where), where, "sigma", 0);
+  const auto& px = member(j, "roi_pixels", where);
+  if (!px.is_array() || px.size() != 3) bad(where, "roi_pixels", brdf::json_excerpt(px) + " is not an array of 3 integers");
+  for (int c = 0; c < 3; ++c) s.signal.pixels[c] = static_cast<int>(whole(px[c], where, "roi_pixels/" + std::to_string(c), 0, 1 << 30));
+  const auto& ex = member(j, "exposures_us", where);
+  if (!ex.is_array() || ex.empty() || ex.size() > kMaxBrackets)
+    bad(where, "exposures_us", "is not an array of 1 to " + std::to_string(kMaxBrackets) + " exposures");
+  for (std::size_t b = 0; b < ex.size(); ++b)
+    s.signal.exposures_us.push_back(finite(ex[b], where, "exposures_us/" + std::to_string(b), 1e-3, 1e10));
+  s.signal.exposure_time_s = finite(member(j, "exposure_time_s", where), where, "exposure_time_s", 0, 1e7);
+  const auto& ue = member(j, "underexposed", where);
+  if (!ue.is_boolean()) bad(where, "underexposed", brdf::json_excerpt(ue) + " is not true or false");
+  s.signal.underexposed = ue.get<bool>();
+  s.signal.saturated_excluded = static_cast<int>(whole(member(j, "saturated_pixels_excluded", where), where,
+                                                       "saturated_pixels_excluded", 0, 1 << 30));
+  s.move_time_s = finite(member(j, "move_time_s", where), where, "move_time_s", 0, 1e7);
+  return s;
+}
+
+JournalWriter::JournalWriter(const std::filesystem::path& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot open the journal: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(path.string() + ": the journal is not a regular file");
+  }
+}
+
+JournalWriter::~JournalWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void JournalWriter::append(const nlohmann::json& line) {
+  std::string text = line.dump();
+  text += '\n';
+  std::size_t off = 0;
+  while (off < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + off, text.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(path_.string() + ": journal write failed: " + std::strerror(n < 0 ? errno : ENOSPC));
+    off += static_cast<std::size_t>(n);
+  }
+  if (::fdatasync(fd_) != 0) throw std::runtime_error(path_.string() + ": journal fdatasync failed: " + std::strerror(errno));
+}
+
+JournalContents parse_journal(const std::string& text, const GantryConfig& g, int plan_size, const std::string& where) {
+  JournalContents out;
+  std::set<int> seen;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    ++line_no;
+    const std::size_t nl = text.find('\n', pos);
+    const std::string at = where + " line " + std::to_string(line_no);
+    if (nl == std::string::npos) {
+      out.torn = at + ": " + std::to_string(text.size() - pos) + " bytes without a newline (cut short): dropped";
+      break;
+    }
+    const std::string line = text.substr(pos, nl - pos);
+    ScanSample s = sample_from_json(g, brdf::parse_json_input(line, at, 8), plan_size, at);
+    if (!seen.insert(s.index).second) bad(at, "index", std::to_string(s.index) + " journaled twice");
+    out.samples.push_back(std::move(s));
+    pos = nl + 1;
+    out.valid_bytes = pos;
+  }
+  return out;
+}
+
+JournalContents read_journal(const std::filesystem::path& path, const GantryConfig& g, int plan_size) {
+  return parse_journal(brdf::read_input_file(path, kMaxJournalBytes, "journal"), g, plan_size, path.string());
+}
+
+}  // namespace gantry::daemon

@@ -1,0 +1,343 @@
+#include "gantryd/scan_job.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "brdf/dirs_file.h"
+#include "brdf/direction_source.h"
+#include "brdf/error.h"
+#include "brdf/evaluation.h"
+#include "brdf/input_file.h"
+#include "brdf/merl_binary.h"
+#include "brdf/output_file.h"
+#include "brdf/render.h"
+#include "brdf/units.h"
+#include "gantryd/journal.h"
+#include "gantryd/truth_material.h"
+#include "sim/world.h"
+
+namespace gantry::daemon {
+namespace {
+
+std::string plan_key(const ScanRequest& r) {
+  return r.directions + "|" + std::to_string(r.samples) + "|" + std::to_string(r.seed) + "|" + std::to_string(r.restarts);
+}
+
+bool cacheable(const ScanRequest& r) {
+  return r.directions == "optimized" || r.directions == "table1" || r.directions == "industry" || r.directions == "random";
+}
+
+nlohmann::json samples_file(const std::vector<ScanSample>& s) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& x : s)
+    a.push_back({{"theta_h_deg", x.measured.theta_h_rad * brdf::kDegPerRad},
+                 {"theta_d_deg", x.measured.theta_d_rad * brdf::kDegPerRad},
+                 {"phi_d_deg", x.measured.phi_d_rad * brdf::kDegPerRad},
+                 {"rgb", x.value.f},
+                 {"sigma", x.value.sigma}});
+  return {{"samples", a}};
+}
+
+// 16-bit binary PGM (netpbm), big-endian samples.
+std::string pgm(const hw::Frame& f) {
+  const int maxval = 65535;
+  std::string out = "P5\n" + std::to_string(f.region.width) + " " + std::to_string(f.region.height) + "\n" +
+                    std::to_string(maxval) + "\n";
+  out.reserve(out.size() + f.pixels.size() * 2);
+  for (const std::uint16_t p : f.pixels) {
+    out.push_back(static_cast<char>(p >> 8));
+    out.push_back(static_cast<char>(p & 0xff));
+  }
+  return out;
+}
+
+// Planned time of the poses from `from` on (moves, settle, the planning exposure).
+double time_left_s(const GantryConfig& g, const Plan& plan, const std::set<int>& done) {
+  double t = 0;
+  for (const auto& p : plan.poses)
+    if (!done.count(p.index)) t += p.move_time_s + g.measurement.settle_s + g.measurement.planning_exposure_s;
+  return t;
+}
+
+std::unique_ptr<GantryModel> load_gantry(const std::filesystem::path& file, std::optional<std::uint64_t> sim_seed) {
+  GantryConfig loaded = load_gantry_config(file.string());
+  if (sim_seed) loaded.raw["simulation"]["seed"] = *sim_seed;
+  return std::make_unique<GantryModel>(std::move(loaded));
+}
+
+brdf::Model open_model(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file))
+    throw brdf::InputError("model " + file.string() + ": no such file (the build trains build/default.model)");
+  return brdf::Model::open(file);
+}
+
+}  // namespace
+
+nlohmann::json to_json(const ScanProgress& p) {
+  nlohmann::json j = {{"scan", p.scan},       {"stage", p.stage},         {"samples_done", p.done},
+                      {"samples_total", p.total}, {"pose", p.pose},       {"elapsed_s", p.elapsed_s},
+                      {"time_left_s", p.left_s}};
+  j["last_exposure_s"] = p.last_exposure_s ? nlohmann::json(*p.last_exposure_s) : nlohmann::json(nullptr);
+  return j;
+}
+
+
+ScanSession::ScanSession(const std::filesystem::path& config_file, const std::filesystem::path& model_file,
+                         BackendOptions options, std::optional<std::uint64_t> sim_seed)
+    : gantry_(load_gantry(config_file, sim_seed)), model_file_(model_file), model_(open_model(model_file)) {
+  if (!options.sim_material) options.sim_material = open_truth_material("analytic:" + std::to_string(kDefaultAnalyticIndex));
+  devices_ = make_devices(gantry_->config, std::move(options));
+  scanner_ = std::make_unique<Scanner>(*gantry_->planner, devices_);
+}
+
+ScanSession::~ScanSession() = default;
+
+const ScanPlan& ScanSession::plan(const ScanRequest& r) {
+  std::lock_guard lock(plans_mutex_);
+  const std::string key = cacheable(r) ? plan_key(r) : std::string();
+  if (!key.empty())
+    if (auto it = plans_.find(key); it != plans_.end()) return *it->second;
+  brdf::DirectionRequest req;
+  req.set = r.directions;
+  req.seed = r.seed;
+  req.restarts = r.restarts;
+  auto p = std::make_unique<ScanPlan>(plan_scan(*gantry_, model_, req, r.samples));
+  const std::string k = key.empty() ? "file|" + plan_key(r) : key;
+  auto& slot = plans_[k];
+  slot = std::move(p);
+  return *slot;
+}
+
+bool ScanSession::plan_cached(const ScanRequest& r) const {
+  std::lock_guard lock(plans_mutex_);
+  return cacheable(r) && plans_.count(plan_key(r));
+}
+
+hw::Status ScanSession::stop_all_axes() {
+  hw::Status first;
+  for (auto& a : devices_.axes) {
+    auto s = a->stop();
+    if (!s && first.ok()) first = s;
+  }
+  return first;
+}
+
+std::shared_ptr<const brdf::Material> ScanSession::resolve_material(const std::string& spec) const {
+  const std::string s = spec.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex) : spec;
+  return resolve_material_ ? resolve_material_(s) : open_truth_material(s);
+}
+
+ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobControl& control, const ScanJobOptions& o) {
+  validate(request);
+  namespace fs = std::filesystem;
+  const GantryModel& g = session.gantry();
+  const GantryConfig& cfg = g.config;
+  const brdf::Model& model = session.model();
+  Devices& dev = session.devices();
+  ScanProgress progress;
+  progress.scan = o.scan_id;
+  auto emit = [&](const std::string& stage) {
+    progress.stage = stage;
+    if (o.on_progress) o.on_progress(progress);
+  };
+
+  std::shared_ptr<const brdf::Material> truth;
+  if (session.simulated()) {
+    truth = session.resolve_material(request.material);
+    dev.sim_world->set_material(truth);
+  } else if (!request.material.empty()) {
+    throw RequestError("material", "only a simulated gantry takes a material (this one measures the real sample)");
+  }
+
+  ScanReport out;
+  out.scan = o.scan_id;
+  out.material_name = truth ? truth->name() : request.name;
+  emit("planning");
+  const bool plan_from_cache = session.plan_cached(request);
+  const ScanPlan& sp = session.plan(request);
+  const Plan& plan = sp.plan;
+  out.samples_total = static_cast<int>(plan.poses.size());
+  progress.total = out.samples_total;
+
+  const fs::path journal_path = o.folder / "journal.jsonl";
+  std::vector<ScanSample> resumed;
+  std::set<int> done;
+  if (o.resume) {
+    const nlohmann::json saved = brdf::read_json_input(o.folder / "plan.json", "plan of the scan");
+    if (saved.value("poses", nlohmann::json()) != sp.json["poses"])
+      throw brdf::InputError((o.folder / "plan.json").string() +
+                             ": the scan planned other poses than the gantry and model plan now (config or model changed): not resumable");
+    if (fs::exists(journal_path)) {
+      JournalContents j = read_journal(journal_path, cfg, static_cast<int>(sp.directions.size()));
+      if (j.torn) {
+        spdlog::warn("{}", *j.torn);
+        fs::resize_file(journal_path, j.valid_bytes);
+      }
+      resumed = std::move(j.samples);
+    }
+    for (const auto& s : resumed) {
+      if (std::none_of(plan.poses.begin(), plan.poses.end(), [&](const PlannedPose& p) { return p.index == s.index; }))
+        throw brdf::InputError(journal_path.string() + ": sample index " + std::to_string(s.index) + " is no pose of the plan");
+      done.insert(s.index);
+    }
+  } else {
+    if (fs::exists(fs::symlink_status(journal_path)))
+      throw brdf::InputError(journal_path.string() + ": a journal is already there (resume that scan, or use another folder)");
+    brdf::write_json(o.folder / "request.json", to_json(request));
+    brdf::write_json(o.folder / "config.json", cfg.raw);
+    brdf::write_json(o.folder / "plan.json", sp.json);
+  }
+  out.resumed_samples = static_cast<int>(resumed.size());
+  progress.done = static_cast<int>(done.size());
+
+  JournalWriter journal(journal_path);
+  std::vector<ScanSample> measured = resumed;
+  int frame_no = 0, frame_sample = -1;
+  const bool raw = request.raw_frames;
+  if (raw) fs::create_directories(o.folder / "frames");
+  session.scanner().measurer().set_frame_sink([&](const hw::Frame& f) {
+    if (!raw) return;
+    char name[64];
+    std::snprintf(name, sizeof name, "sample-%03d-%d.pgm", frame_sample, frame_no++);
+    brdf::write_output_file(o.folder / "frames" / name, pgm(f), "raw frame");
+  });
+  const double t_start = dev.clock->now_s();
+  ScanHooks hooks;
+  hooks.done = done;
+  hooks.stop_requested = [&] { return control.stop_requested(); };
+  hooks.on_stage = [&](const std::string& s) {
+    progress.elapsed_s = dev.clock->now_s() - t_start;
+    if (s != "measuring" || progress.stage != "measuring") emit(s);
+  };
+  hooks.before_pose = [&](int k, int, const PlannedPose& p) {
+    frame_sample = p.index;
+    frame_no = 0;
+    progress.done = k;
+    progress.pose = axes_json(cfg, p.pose.axes);
+    progress.elapsed_s = dev.clock->now_s() - t_start;
+    progress.left_s = time_left_s(cfg, plan, done);
+    emit("measuring");
+    return control.checkpoint([&](bool paused) { emit(paused ? "paused" : "measuring"); });
+  };
+  hooks.on_sample = [&](const ScanSample& s) {
+    journal.append(sample_json(cfg, s));
+    measured.push_back(s);
+    done.insert(s.index);
+    progress.done = static_cast<int>(done.size());
+    progress.last_exposure_s = s.signal.exposure_time_s;
+    progress.elapsed_s = dev.clock->now_s() - t_start;
+    progress.left_s = time_left_s(cfg, plan, done);
+    progress.pose = nullptr;
+    emit("measuring");
+  };
+  const ScanResult scan = session.scanner().run(plan, hooks);
+  session.scanner().measurer().set_frame_sink({});
+  out.scan_time_s = scan.total_s;
+  out.samples_done = static_cast<int>(measured.size());
+
+  nlohmann::json& rep = out.json;
+  rep["scan"] = o.scan_id;
+  rep["name"] = request.name;
+  rep["operator"] = request.operator_name;
+  rep["request"] = to_json(request);
+  rep["config"] = {{"file", cfg.file}, {"name", cfg.name}, {"hash", cfg.hash}};
+  rep["model"] = {{"file", session.model_file().string()}, {"checksum", model.checksum_hex()}, {"components", model.components()}};
+  if (truth) rep["material"] = {{"spec", request.material.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex) : request.material},
+                                {"name", truth->name()}};
+  rep["seeds"] = {{"directions", request.seed}};
+  if (dev.sim_world) rep["seeds"]["simulation"] = dev.sim_world->settings().seed;
+  rep["directions"] = {{"set", request.directions}, {"n", request.samples}, {"condition_number", sp.draw.condition_number}};
+  if (!sp.mask.empty()) rep["directions"]["reachable_cells"] = std::count(sp.mask.begin(), sp.mask.end(), 1);
+  rep["plan"] = {{"planned_time_s", plan.planned_time_s}, {"table_order_time_s", plan.table_order_time_s},
+                 {"unreachable", plan.unreachable.size()}};
+  std::sort(measured.begin(), measured.end(), [](const ScanSample& a, const ScanSample& b) { return a.index < b.index; });
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& s : measured) {
+    nlohmann::json j = sample_json(cfg, s);
+    if (truth) j["truth_rgb"] = truth->eval(s.measured);
+    j["resumed"] = std::any_of(resumed.begin(), resumed.end(), [&](const ScanSample& r) { return r.index == s.index; });
+    samples.push_back(std::move(j));
+  }
+  rep["samples"] = samples;
+  rep["resumed_samples"] = out.resumed_samples;
+  if (scan.calibration)
+    rep["calibration"] = {{"k", scan.calibration->k}, {"k_sigma", scan.calibration->k_sigma},
+                          {"light_zenith_deg", scan.calibration->light_zenith_deg},
+                          {"camera_zenith_deg", scan.calibration->camera_zenith_deg}};
+  rep["times"] = {{"homing_s", scan.homing_s}, {"warmup_s", scan.warmup_s}, {"dark_frames_s", scan.dark_s},
+                  {"calibration_s", scan.calibration_s}, {"move_s", scan.move_s}, {"exposure_s", scan.exposure_s},
+                  {"total_s", scan.total_s}};
+  rep["skipped"] = {{"homing_runs", scan.homing_runs}, {"calibrations", scan.calibrations_done},
+                    {"axes_moved", scan.motion.axes_moved}, {"plan_from_cache", plan_from_cache}};
+  rep["faults"] = {{"recovered", scan.motion.recovered}, {"frames_retried", scan.frames_retried}};
+  if (dev.sim_world) rep["faults"]["injected"] = dev.sim_world->faults().injected();
+  brdf::write_json(o.folder / "samples.json", samples_file(measured));
+
+  if (scan.error || measured.size() < plan.poses.size()) {
+    const StopKind k = control.stop_kind();
+    out.status = !scan.stopped ? "failed" : k == StopKind::estop ? "stopped" : k == StopKind::shutdown ? "interrupted" : "aborted";
+    out.error = scan.error.value_or("not every pose measured");
+    rep["status"] = out.status;
+    rep["error"] = *out.error;
+    brdf::write_json(o.folder / "report.json", rep);
+    emit(out.status);
+    return out;
+  }
+
+  emit("reconstructing");
+  std::vector<brdf::Sample> meas;
+  for (const auto& s : measured) meas.push_back({s.measured, s.value.f, s.value.sigma});
+  brdf::ReconstructionOptions ro;
+  ro.pipeline = request.reconstruction;
+  const brdf::Reconstruction rec = brdf::reconstruct(model, meas, ro);
+  emit("writing");
+  brdf::write_merl_binary(o.folder / "reconstruction.binary", rec.to_merl_table());
+  rep["reconstruction"] = {{"file", "reconstruction.binary"}, {"components", rec.settings().components},
+                           {"eta", rec.settings().eta}};
+  if (truth) {
+    // Against the ground truth: this scan, and noise-free samples of the truth at the same directions.
+    const brdf::Material* tm = truth.get();
+    const auto test = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&tm, 1)).front();
+    std::vector<brdf::Sample> ideal;
+    for (const auto& s : measured) ideal.push_back({s.measured, truth->eval(s.measured), std::nullopt});
+    const brdf::Reconstruction rec_ideal = brdf::reconstruct(model, ideal, ro);
+    const Eigen::Vector3d e = brdf::mapped_rmse(model, test, rec.coefficients());
+    const Eigen::Vector3d e0 = brdf::mapped_rmse(model, test, rec_ideal.coefficients());
+    out.mapped_rmse = e.mean();
+    out.mapped_rmse_noise_free = e0.mean();
+    rep["truth"] = {{"mapped_rmse", e.mean()},
+                    {"mapped_rmse_noise_free", e0.mean()},
+                    {"mapped_rmse_rgb", {e[0], e[1], e[2]}},
+                    {"mapped_rmse_noise_free_rgb", {e0[0], e0[1], e0[2]}}};
+  }
+  if (request.render) {
+    const brdf::RenderOptions ropt{request.render_size_px, 2.0};
+    const brdf::ReconstructedMaterial rm("reconstruction", rec);
+    const auto b = brdf::render_sphere(rm, ropt);
+    brdf::write_png(o.folder / "reconstruction.png", b);
+    nlohmann::json files = {"reconstruction.png"};
+    if (truth) {
+      const auto a = brdf::render_sphere(*truth, ropt);
+      brdf::write_png(o.folder / "truth.png", a);
+      brdf::write_png(o.folder / "comparison.png", brdf::side_by_side({a, b}));
+      files.push_back("truth.png");
+      files.push_back("comparison.png");
+    }
+    rep["renderings"] = files;
+  }
+  out.status = "complete";
+  rep["status"] = "complete";
+  brdf::write_json(o.folder / "report.json", rep);
+  progress.done = out.samples_done;
+  progress.left_s = 0;
+  progress.pose = nullptr;
+  emit("complete");
+  return out;
+}
+
+}  // namespace gantry::daemon

@@ -1,0 +1,176 @@
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "gantryd/journal.h"
+#include "gantryd/scan_job.h"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+namespace d = gantry::daemon;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  std::string leaf = "gantry-job-";
+  leaf += name;
+  leaf += "-";
+  leaf += std::to_string(::getpid());
+  const fs::path p = fs::temp_directory_path() / leaf;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+d::ScanRequest request(int n = 8) {
+  d::ScanRequest r;
+  r.name = "job test";
+  r.samples = n;
+  r.restarts = 4;
+  r.seed = 2;
+  r.render = false;
+  return r;
+}
+
+std::unique_ptr<d::ScanSession> session(std::uint64_t sim_seed = 1) {
+  return std::make_unique<d::ScanSession>(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL,
+                                          d::BackendOptions{}, sim_seed);
+}
+
+std::size_t lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+// Stops the job with `kind` once `at` samples are measured.
+d::ScanReport run_until(d::ScanSession& s, const d::ScanRequest& r, const fs::path& folder, int at, d::StopKind kind,
+                        bool resume = false) {
+  d::JobControl c;
+  d::ScanJobOptions o;
+  o.scan_id.assign("job-t");
+  o.folder = folder;
+  o.resume = resume;
+  o.on_progress = [&](const d::ScanProgress& p) {
+    if (at >= 0 && p.done >= at) c.stop(kind);
+  };
+  return d::run_scan_job(s, r, c, o);
+}
+
+}  // namespace
+
+TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives the uninterrupted result", "[job]") {
+  const auto r = request(8);
+  const fs::path full = scratch("full"), cut = scratch("cut");
+  auto s1 = session();
+  const d::ScanReport ref = run_until(*s1, r, full, -1, d::StopKind::none);
+  REQUIRE(ref.status == "complete");
+  REQUIRE(ref.mapped_rmse);
+  CHECK(lines(full / "journal.jsonl") == 8);
+
+  auto s2 = session();
+  const d::ScanReport part = run_until(*s2, r, cut, 3, d::StopKind::abort);
+  CHECK(part.status == "aborted");
+  CHECK(part.samples_done == 3);
+  CHECK(lines(cut / "journal.jsonl") == 3);
+  CHECK(fs::exists(cut / "report.json"));
+  CHECK(!fs::exists(cut / "reconstruction.binary"));
+
+  // A new session, as after a restart, with another noise seed.
+  auto s3 = session(7);
+  const d::ScanReport rest = run_until(*s3, r, cut, -1, d::StopKind::none, true);
+  REQUIRE(rest.status == "complete");
+  CHECK(rest.resumed_samples == 3);
+  CHECK(rest.samples_done == 8);
+  CHECK(lines(cut / "journal.jsonl") == 8);
+  INFO("uninterrupted " << *ref.mapped_rmse << ", resumed " << *rest.mapped_rmse);
+  CHECK(std::abs(*rest.mapped_rmse - *ref.mapped_rmse) < 0.02 + 0.1 * *ref.mapped_rmse);
+  CHECK(rest.json["samples"].size() == 8);
+  int resumed = 0;
+  for (const auto& smp : rest.json["samples"]) resumed += smp["resumed"].get<bool>();
+  CHECK(resumed == 3);
+}
+
+TEST_CASE("scan job: a journal line cut short by a crash is dropped on resume", "[job]") {
+  const auto r = request(6);
+  const fs::path f = scratch("torn");
+  auto s1 = session();
+  REQUIRE(run_until(*s1, r, f, 2, d::StopKind::shutdown).status == "interrupted");
+  std::ofstream(f / "journal.jsonl", std::ios::app) << R"({"index": 4, "planned_dir)";
+  auto s2 = session();
+  const auto rest = run_until(*s2, r, f, -1, d::StopKind::none, true);
+  REQUIRE(rest.status == "complete");
+  CHECK(rest.resumed_samples == 2);
+  CHECK(lines(f / "journal.jsonl") == 6);
+}
+
+TEST_CASE("scan job: resuming refuses a plan that changed and a journal that is not of this plan", "[job]") {
+  const fs::path f = scratch("changed");
+  auto s1 = session();
+  REQUIRE(run_until(*s1, request(6), f, 2, d::StopKind::abort).status == "aborted");
+  auto s2 = session();
+  CHECK_THROWS_WITH(run_until(*s2, request(7), f, -1, d::StopKind::none, true), Contains("not resumable"));
+  std::ofstream(f / "journal.jsonl", std::ios::app) << "{\"index\": 1}\n";
+  CHECK_THROWS_WITH(run_until(*s2, request(6), f, -1, d::StopKind::none, true), Contains("journal.jsonl line 3: planned_direction: missing"));
+  // A fresh scan never appends to a journal already there.
+  CHECK_THROWS_WITH(run_until(*s2, request(6), f, -1, d::StopKind::none, false), Contains("a journal is already there"));
+}
+
+TEST_CASE("scan job: pause holds the scan after the current sample until resumed", "[job]") {
+  const fs::path f = scratch("pause");
+  auto s = session();
+  d::JobControl c;
+  std::atomic<bool> saw_pause{false};
+  std::atomic<int> done_at_pause{-1};
+  d::ScanJobOptions o;
+  o.scan_id.assign("job-p");
+  o.folder = f;
+  o.on_progress = [&](const d::ScanProgress& p) {
+    if (p.stage == "measuring" && p.done == 2 && !c.paused() && !saw_pause) c.pause();
+    if (p.stage == "paused") {
+      saw_pause = true;
+      done_at_pause = p.done;
+    }
+  };
+  std::thread resumer([&] {
+    while (!saw_pause) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    c.resume();
+  });
+  const auto r = d::run_scan_job(*s, request(5), c, o);
+  resumer.join();
+  CHECK(r.status == "complete");
+  CHECK(done_at_pause == 2);
+}
+
+TEST_CASE("scan job: directions for the same request come from the cache; skipped work is reported", "[job]") {
+  auto s = session();
+  const auto r = request(5);
+  const auto a = run_until(*s, r, scratch("cache-a"), -1, d::StopKind::none);
+  const auto b = run_until(*s, r, scratch("cache-b"), -1, d::StopKind::none);
+  REQUIRE(a.status == "complete");
+  REQUIRE(b.status == "complete");
+  CHECK(a.json["skipped"]["plan_from_cache"] == false);
+  CHECK(b.json["skipped"]["plan_from_cache"] == true);
+  // The second scan neither homes nor calibrates again (both still valid).
+  CHECK(b.json["skipped"]["homing_runs"] == 0);
+  CHECK(b.json["skipped"]["calibrations"] == 0);
+  CHECK(b.json["times"]["dark_frames_s"] == 0);
+}
+
+TEST_CASE("scan job: a material on a gantry with real hardware and bad requests are refused before anything moves", "[job]") {
+  auto s = session();
+  auto r = request(5);
+  r.samples = 0;
+  CHECK_THROWS_WITH(run_until(*s, r, scratch("bad"), -1, d::StopKind::none), Contains("samples: 0 outside [1, 200]"));
+  r = request(5);
+  r.material = "analytic:x";
+  CHECK_THROWS_WITH(run_until(*s, r, scratch("bad2"), -1, d::StopKind::none), Contains("material \"analytic:x\""));
+}
