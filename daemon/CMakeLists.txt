@@ -16,11 +16,20 @@ add_library(gantry_daemon STATIC
   src/journal.cpp
   src/scan_job.cpp
   src/dry_run.cpp
+  src/event_bus.cpp
+  src/history.cpp
+  src/service.cpp
+  src/http_api.cpp
   src/device_check.cpp
 )
 target_include_directories(gantry_daemon PUBLIC include)
-target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog
+                      PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
-add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp)
-target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli)
+add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp src/cmd_serve.cpp)
+target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD)

@@ -57,6 +57,12 @@ std::uint64_t check_input_file(const std::filesystem::path& path, std::uint64_t 
 }
 
 std::string read_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what) {
+  std::string data = read_file_unnoted(path, max_bytes, what);
+  note_input(path);
+  return data;
+}
+
+std::string read_file_unnoted(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what) {
   struct stat st {};
   const int fd = open_checked(path, max_bytes, what, &st);
   std::string data(static_cast<std::size_t>(st.st_size), '\0');
@@ -72,7 +78,6 @@ std::string read_input_file(const std::filesystem::path& path, std::uint64_t max
     off += static_cast<std::size_t>(n);
   }
   ::close(fd);
-  note_input(path);
   return data;
 }
 
@@ -114,6 +119,10 @@ nlohmann::json parse_json_input(const std::string& text, const std::string& wher
 
 nlohmann::json read_json_input(const std::filesystem::path& path, const std::string& what, std::uint64_t max_bytes, int max_depth) {
   return parse_json_input(read_input_file(path, max_bytes, what), path.string(), max_depth);
+}
+
+nlohmann::json read_json_for_display(const std::filesystem::path& path, const std::string& what) {
+  return parse_json_input(read_file_unnoted(path, kMaxJsonBytes, what), path.string(), kMaxJsonDepth);
 }
 
 std::string json_excerpt(const nlohmann::json& v) {

@@ -17,5 +17,7 @@ Action add_plan(CLI::App& app);
 Action add_reachable(CLI::App& app);
 Action add_dry_run(CLI::App& app);
 Action add_check(CLI::App& app);
+// The service itself: `gantryd --config FILE ...` without a subcommand.
+Action add_serve(CLI::App& app);
 
 }  // namespace gantry::daemon::cli

@@ -40,11 +40,15 @@ hw::Result<hw::LightState> Scanner::light_state() {
   return st;
 }
 
-hw::Status Scanner::prepare(ScanResult& r) {
-  hw::Clock& clock = *d_.clock;
+hw::Status Scanner::connect() {
   if (auto s = motion_.connect(); !s) return s;
   if (auto s = d_.light->connect(); !s) return s;
-  if (auto s = measurer_.configure(); !s) return s;
+  return measurer_.configure();
+}
+
+hw::Status Scanner::prepare(ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  if (auto s = connect(); !s) return s;
   double t = clock.now_s();
   if (auto s = motion_.home(&r.motion); !s) return s;
   r.homing_s = clock.now_s() - t;
@@ -203,6 +207,15 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
   return r;
 }
 
-hw::Status Scanner::park() { return motion_.move_to(k_.home()); }
+hw::Status Scanner::park(std::function<bool()> stop_requested) {
+  // Inside a scan (no argument) the scan's own stop request stays.
+  const bool own = static_cast<bool>(stop_requested);
+  if (own) motion_.set_stop_request(std::move(stop_requested));
+  hw::Status s = motion_.connect();
+  if (s) s = motion_.home();
+  if (s) s = motion_.move_to(k_.home());
+  if (own) motion_.set_stop_request({});
+  return s;
+}
 
 }  // namespace gantry::daemon

@@ -48,13 +48,17 @@ struct Subcommand {
   std::function<std::function<int()>(CLI::App&)> add;  // registers options, returns the action
 };
 
+// `root`, when given, is what the tool does without a subcommand (gantryd's service); its options
+// are the tool's own.
 inline int run_tool(const char* tool, const char* description, const std::vector<Subcommand>& subs, int argc,
-                    char** argv) {
+                    char** argv, std::function<std::function<int()>(CLI::App&)> root = {}) {
   CLI::App app{description};
-  app.require_subcommand(1);
+  if (root) app.require_subcommand(0, 1);
+  else app.require_subcommand(1);
   app.fallthrough();
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log progress to standard error");
+  std::function<int()> root_action = root ? root(app) : std::function<int()>();
   std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
   for (const auto& s : subs) {
     CLI::App* sub = app.add_subcommand(s.name, s.help);
@@ -72,17 +76,23 @@ inline int run_tool(const char* tool, const char* description, const std::vector
   }
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
   spdlog::set_pattern("[%H:%M:%S.%e] %v");
-  for (auto& [sub, action] : commands) {
-    if (!sub->parsed()) continue;
+  auto run = [&](const std::string& name, const std::function<int()>& action) {
+    const std::string who = name.empty() ? std::string(tool) : std::string(tool) + " " + name;
     try {
       return action();
     } catch (const brdf::InputError& e) {
-      std::fprintf(stderr, "%s %s: error: %s\n", tool, sub->get_name().c_str(), e.what());
+      std::fprintf(stderr, "%s: error: %s\n", who.c_str(), e.what());
       return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s %s: failure: %s\n", tool, sub->get_name().c_str(), e.what());
+      std::fprintf(stderr, "%s: failure: %s\n", who.c_str(), e.what());
       return 1;
     }
+  };
+  for (auto& [sub, action] : commands)
+    if (sub->parsed()) return run(sub->get_name(), action);
+  if (root_action) {
+    if (!verbose) spdlog::set_level(spdlog::level::info);  // a service logs what it does
+    return run("", root_action);
   }
   return 2;
 }

@@ -22,6 +22,10 @@ inline constexpr int kMaxJsonDepth = 64;
 std::uint64_t check_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what);
 // The whole of such a file.
 std::string read_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what);
+// The same checks and limits for a file this process only shows, never computes from (a service
+// reading back its own report.json): not noted as an input, so a later run may replace it.
+std::string read_file_unnoted(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& what);
+nlohmann::json read_json_for_display(const std::filesystem::path& path, const std::string& what);
 // Its first `bytes` bytes (fewer if it is shorter); the file is checked as above.
 std::string read_input_prefix(const std::filesystem::path& path, std::size_t bytes, const std::string& what,
                               std::uint64_t max_bytes = kMaxModelBytes);

@@ -63,10 +63,13 @@ class Scanner {
   // A scanner keeps what stays valid between scans (homing, dark frames, white-tile calibration).
   Scanner(const PosePlanner& planner, Devices& devices);
   ScanResult run(const Plan& plan, const ScanHooks& hooks = {});
+  // Connects every device and configures the camera (a service at start; run() does it too).
+  hw::Status connect();
   // Stops every axis now (the emergency stop; safe from another thread, hw/axis.h).
   hw::Status stop_all() { return motion_.stop_all(); }
-  // Moves every axis to its home position (end of a scan).
-  hw::Status park();
+  // Moves every axis to its home position (end of a scan), homing the axes first that need it;
+  // `stop_requested` as in ScanHooks.
+  hw::Status park(std::function<bool()> stop_requested = {});
   const std::optional<Calibration>& calibration() const { return calibration_; }
   Measurer& measurer() { return measurer_; }
 

@@ -1,0 +1,130 @@
+#pragma once
+// gantryd as a service: owns one gantry (a ScanSession) for as long as it runs and executes scan jobs
+// from a queue, one at a time, on a worker thread. Every public call is thread-safe and returns at
+// once (the HTTP handlers call them); the emergency stop stops every axis from the calling thread.
+//
+// Data folder (docs/operations.md):
+//   DATA/scans/ID/        one folder per scan (scan_job.h)
+//   DATA/history.sqlite   the history (history.h)
+//   DATA/lock             held while a service uses the folder (a second one is refused)
+//
+// States: idle | running | paused (the running scan holds after its current sample) | estop (latched
+// until reset; the queue does not start scans) | stopping.
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gantryd/event_bus.h"
+#include "gantryd/history.h"
+#include "gantryd/job_control.h"
+#include "gantryd/scan_job.h"
+
+namespace gantry::daemon {
+
+// A refused call, with the HTTP status it maps to (400 bad field, 404 unknown, 409 wrong state).
+class ServiceError : public std::runtime_error {
+ public:
+  ServiceError(int http_status, const std::string& message, std::string field = {})
+      : std::runtime_error(message), status_(http_status), field_(std::move(field)) {}
+  int http_status() const { return status_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  int status_;
+  std::string field_;
+};
+
+struct ServiceOptions {
+  std::filesystem::path config, model, data;
+  std::optional<std::filesystem::path> materials;  // folder of materials a simulated scan may name
+  bool home_on_start = false;
+  std::size_t max_queue = 64;
+};
+
+class Service {
+ public:
+  // Loads the gantry and the model, connects the devices, opens the data folder and its history,
+  // marks scans that were running or queued when the last service ended as interrupted, starts the
+  // worker. InputError/ConfigError for a bad config, model or folder.
+  explicit Service(ServiceOptions o);
+  ~Service();  // shutdown(): the running scan is interrupted (journal kept), the axes stopped
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  nlohmann::json status();
+  // Validates the request (ServiceError 400 naming the field) and queues it: {"scan", "state", "position"}.
+  nlohmann::json submit(const nlohmann::json& body);
+  nlohmann::json scan(const std::string& id);            // 404 for an unknown id
+  nlohmann::json cancel(const std::string& id);          // a queued scan; 409 once it runs
+  nlohmann::json resume_scan(const std::string& id);     // an interrupted, aborted, stopped or failed scan, queued again
+  nlohmann::json pause();                                // 409 when no scan runs
+  nlohmann::json resume();                               // a paused scan
+  nlohmann::json abort();                                // the running scan
+  nlohmann::json estop();                                // from any state; latched
+  nlohmann::json reset();                                // clears a latched e-stop
+  nlohmann::json home();                                 // homes the axes now (409 while a scan runs)
+  nlohmann::json history(const HistoryQuery& q);
+  // The files of a scan's folder ("frames/NAME" for raw frames), and one of them by that name only.
+  std::vector<std::string> files(const std::string& id);
+  std::filesystem::path file(const std::string& id, const std::string& name);
+  EventBus& events() { return events_; }
+  // Ends the service: the queue stops, a running scan ends as interrupted (resumable), the axes stop.
+  void shutdown();
+  // Whether the worker is alive and not stuck (the systemd watchdog): it checks in at least every
+  // few seconds while idle, and after every sample while scanning.
+  bool healthy(double max_silence_s) const;
+
+  static bool valid_id(const std::string& id);
+
+ private:
+  struct Job {
+    std::string id;
+    ScanRequest request;
+    std::string state;  // queued | running | complete | failed | aborted | stopped | interrupted | cancelled
+    bool resume = false;
+    std::shared_ptr<JobControl> control;
+    ScanProgress progress;
+    HistoryRecord record;
+    std::optional<std::string> error;
+  };
+  void worker();
+  void run(const std::string& id);
+  std::string new_id();
+  std::filesystem::path folder(const std::string& id) const;
+  Job& job_locked(const std::string& id);
+  HistoryRecord record_of(const std::string& id);
+  std::shared_ptr<const brdf::Material> material(const std::string& spec) const;
+  void check_material(const std::string& spec) const;
+  std::string state_locked() const;
+  void publish_state_locked();
+  nlohmann::json gantry_state();
+
+  ServiceOptions o_;
+  int lock_fd_ = -1;
+  std::unique_ptr<ScanSession> session_;
+  std::unique_ptr<History> history_;
+  EventBus events_;
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  std::map<std::string, Job> jobs_;
+  std::deque<std::string> queue_;
+  std::optional<std::string> current_;
+  bool estop_ = false, stopping_ = false, homing_ = false;
+  std::atomic<bool> estop_requested_{false};  // for a homing run outside a scan
+  int id_counter_ = 0;
+  std::atomic<double> last_beat_s_{0};
+  std::thread worker_;
+};
+
+}  // namespace gantry::daemon

@@ -1,0 +1,517 @@
+#include "gantryd/service.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <regex>
+
+#include <spdlog/spdlog.h>
+
+#include "brdf/error.h"
+#include "brdf/dirs_file.h"
+#include "brdf/input_file.h"
+#include "gantryd/truth_material.h"
+#include "sim/world.h"
+
+namespace gantry::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool resumable(const std::string& status) {
+  return status == "interrupted" || status == "aborted" || status == "stopped" || status == "failed";
+}
+
+bool safe_name(const std::string& s) {
+  static const std::regex re(R"([A-Za-z0-9_][A-Za-z0-9._-]{0,127})");
+  return std::regex_match(s, re);
+}
+
+}  // namespace
+
+bool Service::valid_id(const std::string& id) {
+  static const std::regex re(R"([A-Za-z0-9][A-Za-z0-9-]{0,63})");
+  return std::regex_match(id, re);
+}
+
+Service::Service(ServiceOptions o) : o_(std::move(o)) {
+  if (o_.data.empty()) throw brdf::InputError("data: no data folder given");
+  if (fs::exists(o_.data) && !fs::is_directory(o_.data)) throw brdf::InputError("data " + o_.data.string() + ": not a folder");
+  fs::create_directories(o_.data / "scans");
+  lock_fd_ = ::open((o_.data / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error((o_.data / "lock").string() + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw brdf::InputError("data " + o_.data.string() + ": another gantryd uses this folder (DATA/lock is held)");
+  }
+  if (o_.materials && !fs::is_directory(*o_.materials))
+    throw brdf::InputError("materials " + o_.materials->string() + ": not a folder");
+  history_ = std::make_unique<History>(o_.data / "history.sqlite");
+  session_ = std::make_unique<ScanSession>(o_.config, o_.model);
+  session_->set_material_resolver([this](const std::string& spec) { return material(spec); });
+  // Scans the last service left running or queued.
+  for (auto r : history_->with_status({"running", "queued"})) {
+    r.status = "interrupted";
+    r.error = "the service ended while the scan was " + std::string(r.started_at.empty() ? "queued" : "running");
+    if (r.ended_at.empty()) r.ended_at = utc_now_iso();
+    history_->put(r);
+    spdlog::warn("scan {} ({}) was interrupted: {} of {} samples journaled; `gantryctl resume {}` continues it", r.id, r.name,
+                 r.samples_done, r.n, r.id);
+  }
+  if (auto s = session_->scanner().connect(); !s) spdlog::warn("connecting the devices: {}", s.fault().describe());
+  if (o_.home_on_start) {
+    if (auto s = session_->scanner().park([this] { return estop_requested_.load(); }); !s)
+      spdlog::warn("homing at start: {}", s.fault().describe());
+  }
+  last_beat_s_ = wall_s();
+  worker_ = std::thread([this] { worker(); });
+}
+
+Service::~Service() {
+  shutdown();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void Service::shutdown() {
+  {
+    std::lock_guard lock(m_);
+    if (stopping_ && !worker_.joinable()) return;
+    stopping_ = true;
+    if (current_) jobs_.at(*current_).control->stop(StopKind::shutdown);
+    for (const auto& id : queue_) {
+      auto& j = jobs_.at(id);
+      j.state = j.record.status = "interrupted";
+      j.record.error = "the service ended while the scan was queued";
+      j.record.ended_at = utc_now_iso();
+      history_->put(j.record);
+    }
+    queue_.clear();
+  }
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  if (session_) session_->stop_all_axes().ok();
+  events_.close();
+}
+
+bool Service::healthy(double max_silence_s) const { return wall_s() - last_beat_s_.load() <= max_silence_s; }
+
+std::string Service::new_id() {
+  // Sortable and unique in this folder: the UTC second and a counter.
+  const std::string t = utc_now_iso();  // 2026-12-15T20:10:00Z
+  std::string stamp;
+  for (char c : t)
+    if (std::isdigit(static_cast<unsigned char>(c))) stamp += c;
+  while (true) {
+    char id[48];
+    std::snprintf(id, sizeof id, "%s-%s-%03d", stamp.substr(0, 8).c_str(), stamp.substr(8, 6).c_str(), ++id_counter_ % 1000);
+    if (!jobs_.count(id) && !fs::exists(folder(id))) return id;
+  }
+}
+
+fs::path Service::folder(const std::string& id) const { return o_.data / "scans" / id; }
+
+std::shared_ptr<const brdf::Material> Service::material(const std::string& spec) const {
+  if (spec.rfind("analytic:", 0) == 0) return open_truth_material(spec);
+  check_material(spec);
+  for (const char* ext : {"", ".binary", ".json"}) {
+    const fs::path p = *o_.materials / (spec + ext);
+    if (fs::is_regular_file(fs::symlink_status(p))) return open_truth_material(p.string());
+  }
+  throw RequestError("material", "unknown material \"" + spec + "\"");
+}
+
+void Service::check_material(const std::string& spec) const {
+  if (spec.empty() || spec.rfind("analytic:", 0) == 0) return;
+  if (!o_.materials) throw RequestError("material", "\"" + spec + "\": this service takes analytic:INDEX[:SEED] only (no --materials folder)");
+  if (!safe_name(spec)) throw RequestError("material", "\"" + spec + "\" is not a material name (letters, digits, . _ -; no folders)");
+  for (const char* ext : {"", ".binary", ".json"})
+    if (fs::is_regular_file(fs::symlink_status(*o_.materials / (spec + ext)))) return;
+  throw RequestError("material", "unknown material \"" + spec + "\" (not in " + o_.materials->string() + ")");
+}
+
+Service::Job& Service::job_locked(const std::string& id) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) throw ServiceError(404, "no scan " + id + " is queued or running");
+  return it->second;
+}
+
+HistoryRecord Service::record_of(const std::string& id) {
+  if (!valid_id(id)) throw ServiceError(404, "unknown scan id \"" + id.substr(0, 64) + "\"");
+  auto r = history_->get(id);
+  if (!r) throw ServiceError(404, "unknown scan id \"" + id + "\"");
+  return *r;
+}
+
+std::string Service::state_locked() const {
+  if (stopping_) return "stopping";
+  if (estop_) return "estop";
+  if (current_) return jobs_.at(*current_).control->paused() ? "paused" : "running";
+  return "idle";
+}
+
+void Service::publish_state_locked() {
+  nlohmann::json d = {{"state", state_locked()}, {"scan", current_ ? nlohmann::json(*current_) : nlohmann::json(nullptr)},
+                      {"queued", queue_.size()}};
+  events_.publish("state", d);
+}
+
+nlohmann::json Service::gantry_state() {
+  const auto& cfg = session_->gantry().config;
+  nlohmann::json axes = nlohmann::json::array();
+  for (auto& a : session_->devices().axes) {
+    auto st = a->state();
+    if (!st) {
+      axes.push_back({{"name", a->spec().name}, {"fault", st.fault().describe()}});
+      continue;
+    }
+    axes.push_back({{"name", a->spec().name}, {"unit", a->spec().unit()}, {"position", st->position},
+                    {"target", st->target}, {"homed", st->homed}, {"moving", st->moving}, {"alarm", st->alarm},
+                    {"alarm_text", st->alarm_text}});
+  }
+  nlohmann::json light;
+  if (auto st = session_->devices().light->state()) light = {{"on", st->on}, {"on_time_s", st->on_time_s}, {"lamp_ok", st->lamp_ok}};
+  else light = {{"fault", st.fault().describe()}};
+  return {{"name", cfg.name}, {"config_hash", cfg.hash}, {"simulated", session_->simulated()}, {"axes", axes}, {"light", light},
+          {"model_checksum", session_->model().checksum_hex()}};
+}
+
+nlohmann::json Service::status() {
+  nlohmann::json s;
+  {
+    std::lock_guard lock(m_);
+    s["state"] = state_locked();
+    s["estop"] = estop_;
+    nlohmann::json q = nlohmann::json::array();
+    for (const auto& id : queue_) q.push_back(id);
+    s["queue"] = q;
+    if (current_) {
+      const Job& j = jobs_.at(*current_);
+      s["scan"] = j.id;
+      s["name"] = j.request.name;
+      s["stage"] = j.progress.stage;
+      s["samples_done"] = j.progress.done;
+      s["samples_total"] = j.progress.total ? j.progress.total : j.request.samples;
+      s["progress"] = to_json(j.progress);
+    } else {
+      s["scan"] = nullptr;
+      s["samples_done"] = 0;
+      s["samples_total"] = 0;
+    }
+  }
+  s["gantry"] = gantry_state();
+  return s;
+}
+
+nlohmann::json Service::submit(const nlohmann::json& body) {
+  ScanRequest r;
+  try {
+    r = scan_request_from_json(body);
+  } catch (const RequestError& e) {
+    throw ServiceError(400, e.what(), e.field());
+  }
+  if (r.sim_seed) throw ServiceError(400, "sim_seed: the service's simulation keeps the seed of its config (/simulation/seed)", "sim_seed");
+  if (r.directions != "optimized" && r.directions != "table1" && r.directions != "industry" && r.directions != "random")
+    throw ServiceError(400, "directions: \"" + r.directions.substr(0, 64) + "\" is not optimized, table1, industry or random", "directions");
+  if (!r.material.empty() && !session_->simulated())
+    throw ServiceError(400, "material: only a simulated gantry takes a material (this one measures the real sample)", "material");
+  try {
+    check_material(r.material);
+    if (r.material.rfind("analytic:", 0) == 0) open_truth_material(r.material);
+  } catch (const brdf::InputError& e) {
+    throw ServiceError(400, e.what(), "material");
+  }
+  std::lock_guard lock(m_);
+  if (stopping_) throw ServiceError(503, "the service is stopping");
+  if (queue_.size() >= o_.max_queue) throw ServiceError(429, "the queue is full (" + std::to_string(o_.max_queue) + " scans)");
+  const std::string id = new_id();
+  fs::create_directory(folder(id));
+  brdf::write_json(folder(id) / "request.json", to_json(r));  // a scan interrupted while queued resumes from it
+  Job j;
+  j.id = id;
+  j.request = r;
+  j.state = "queued";
+  j.control = std::make_shared<JobControl>();
+  j.record.id = id;
+  j.record.name = r.name;
+  j.record.operator_name = r.operator_name;
+  j.record.material = r.material;
+  j.record.n = r.samples;
+  j.record.queued_at = utc_now_iso();
+  j.record.status = "queued";
+  j.record.model_checksum = session_->model().checksum_hex();
+  j.record.config_hash = session_->gantry().config.hash;
+  history_->put(j.record);
+  jobs_.emplace(id, std::move(j));
+  queue_.push_back(id);
+  const std::size_t pos = queue_.size();
+  publish_state_locked();
+  cv_.notify_all();
+  return {{"scan", id}, {"state", "queued"}, {"position", pos}};
+}
+
+nlohmann::json Service::scan(const std::string& id) {
+  if (!valid_id(id)) throw ServiceError(404, "unknown scan id \"" + id.substr(0, 64) + "\"");
+  {
+    std::lock_guard lock(m_);
+    if (auto it = jobs_.find(id); it != jobs_.end()) {
+      nlohmann::json j = to_json(it->second.record);
+      j["state"] = it->second.state;
+      j["progress"] = to_json(it->second.progress);
+      return j;
+    }
+  }
+  const HistoryRecord r = record_of(id);
+  nlohmann::json j = to_json(r);
+  j["state"] = r.status;
+  const fs::path rep = folder(id) / "report.json";
+  if (fs::is_regular_file(fs::symlink_status(rep))) {
+    try {
+      j["report"] = brdf::read_json_for_display(rep, "report of scan " + id);
+    } catch (const brdf::InputError& e) {
+      j["report_error"] = e.what();
+    }
+  }
+  return j;
+}
+
+nlohmann::json Service::cancel(const std::string& id) {
+  std::lock_guard lock(m_);
+  if (!valid_id(id)) throw ServiceError(404, "unknown scan id");
+  auto it = std::find(queue_.begin(), queue_.end(), id);
+  if (it == queue_.end()) {
+    if (current_ == id) throw ServiceError(409, "scan " + id + " is running: abort it instead");
+    throw ServiceError(jobs_.count(id) || history_->get(id) ? 409 : 404, "scan " + id + " is not queued");
+  }
+  queue_.erase(it);
+  Job& j = jobs_.at(id);
+  j.state = j.record.status = "cancelled";
+  j.record.ended_at = utc_now_iso();
+  history_->put(j.record);
+  jobs_.erase(id);
+  events_.publish("scan", {{"scan", id}, {"status", "cancelled"}});
+  publish_state_locked();
+  return {{"scan", id}, {"state", "cancelled"}};
+}
+
+nlohmann::json Service::resume_scan(const std::string& id) {
+  HistoryRecord r = record_of(id);
+  std::lock_guard lock(m_);
+  if (jobs_.count(id)) throw ServiceError(409, "scan " + id + " is already queued or running");
+  if (!resumable(r.status)) throw ServiceError(409, "scan " + id + " is " + r.status + ": only interrupted, aborted, stopped or failed scans resume");
+  ScanRequest req;
+  try {
+    req = scan_request_from_json(brdf::read_json_for_display(folder(id) / "request.json", "request of scan " + id));
+  } catch (const brdf::InputError& e) {
+    throw ServiceError(409, std::string("scan ") + id + " cannot resume: " + e.what());
+  }
+  if (queue_.size() >= o_.max_queue) throw ServiceError(429, "the queue is full");
+  Job j;
+  j.id = id;
+  j.request = req;
+  j.state = "queued";
+  j.resume = fs::exists(folder(id) / "plan.json");
+  j.control = std::make_shared<JobControl>();
+  j.record = r;
+  j.record.status = "queued";
+  j.record.error.clear();
+  j.record.ended_at.clear();
+  history_->put(j.record);
+  jobs_.emplace(id, std::move(j));
+  queue_.push_back(id);
+  publish_state_locked();
+  cv_.notify_all();
+  return {{"scan", id}, {"state", "queued"}, {"position", queue_.size()}, {"resumed_samples", r.samples_done}};
+}
+
+nlohmann::json Service::pause() {
+  std::lock_guard lock(m_);
+  if (!current_) throw ServiceError(409, "no scan is running");
+  jobs_.at(*current_).control->pause();
+  publish_state_locked();
+  return {{"scan", *current_}, {"state", "paused"}, {"note", "the scan holds after its current sample"}};
+}
+
+nlohmann::json Service::resume() {
+  std::lock_guard lock(m_);
+  if (!current_) throw ServiceError(409, "no scan is running");
+  Job& j = jobs_.at(*current_);
+  if (!j.control->paused()) throw ServiceError(409, "scan " + j.id + " is not paused");
+  j.control->resume();
+  publish_state_locked();
+  return {{"scan", j.id}, {"state", "running"}};
+}
+
+nlohmann::json Service::abort() {
+  std::lock_guard lock(m_);
+  if (!current_) throw ServiceError(409, "no scan is running");
+  jobs_.at(*current_).control->stop(StopKind::abort);
+  jobs_.at(*current_).control->resume();
+  return {{"scan", *current_}, {"state", "aborting"}};
+}
+
+nlohmann::json Service::estop() {
+  // The axes first, from this thread, whatever the worker is doing.
+  estop_requested_ = true;
+  const hw::Status stopped = session_->stop_all_axes();
+  std::lock_guard lock(m_);
+  estop_ = true;
+  nlohmann::json r = {{"state", "estop"}};
+  if (current_) {
+    jobs_.at(*current_).control->stop(StopKind::estop);
+    r["scan"] = *current_;
+  }
+  if (!stopped) r["fault"] = stopped.fault().describe();
+  spdlog::warn("EMERGENCY STOP{}", stopped ? "" : ": " + stopped.fault().describe());
+  publish_state_locked();
+  cv_.notify_all();
+  return r;
+}
+
+nlohmann::json Service::reset() {
+  std::lock_guard lock(m_);
+  if (!estop_) throw ServiceError(409, "no emergency stop to reset");
+  if (current_) throw ServiceError(409, "the stopped scan is still ending; try again");
+  estop_ = false;
+  publish_state_locked();
+  cv_.notify_all();
+  return {{"state", state_locked()}};
+}
+
+nlohmann::json Service::home() {
+  {
+    std::lock_guard lock(m_);
+    if (current_ || homing_) throw ServiceError(409, "a scan is running or the gantry is homing");
+    if (estop_) throw ServiceError(409, "emergency stop: reset first");
+    homing_ = true;  // no scan starts meanwhile
+    estop_requested_ = false;
+  }
+  const hw::Status s = session_->scanner().park([this] { return estop_requested_.load(); });
+  {
+    std::lock_guard lock(m_);
+    homing_ = false;
+  }
+  cv_.notify_all();
+  if (!s) throw ServiceError(s.fault().kind == hw::FaultKind::stopped ? 409 : 500, "homing failed: " + s.fault().describe());
+  return {{"homed", true}};
+}
+
+nlohmann::json Service::history(const HistoryQuery& q) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& r : history_->query(q)) a.push_back(to_json(r));
+  return {{"scans", a}};
+}
+
+std::vector<std::string> Service::files(const std::string& id) {
+  record_of(id);
+  std::vector<std::string> out;
+  const fs::path f = folder(id);
+  for (const auto& e : fs::directory_iterator(f)) {
+    const auto st = fs::symlink_status(e.path());
+    if (fs::is_regular_file(st)) out.push_back(e.path().filename().string());
+    if (fs::is_directory(st) && e.path().filename() == "frames")
+      for (const auto& g : fs::directory_iterator(e.path()))
+        if (fs::is_regular_file(fs::symlink_status(g.path()))) out.push_back("frames/" + g.path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+fs::path Service::file(const std::string& id, const std::string& name) {
+  const auto list = files(id);
+  if (std::find(list.begin(), list.end(), name) == list.end())
+    throw ServiceError(404, "scan " + id + " has no file \"" + name.substr(0, 128) + "\"");
+  return folder(id) / name;
+}
+
+void Service::worker() {
+  while (true) {
+    std::string id;
+    {
+      std::unique_lock lock(m_);
+      while (!stopping_ && (queue_.empty() || estop_ || homing_)) {
+        cv_.wait_for(lock, std::chrono::seconds(1));
+        last_beat_s_ = wall_s();
+      }
+      if (stopping_) return;
+      id = queue_.front();
+      queue_.pop_front();
+      current_ = id;
+      Job& j = jobs_.at(id);
+      j.state = j.record.status = "running";
+      j.record.started_at = utc_now_iso();
+      history_->put(j.record);
+      publish_state_locked();
+    }
+    last_beat_s_ = wall_s();
+    run(id);
+    last_beat_s_ = wall_s();
+  }
+}
+
+void Service::run(const std::string& id) {
+  ScanRequest req;
+  std::shared_ptr<JobControl> control;
+  bool resume = false;
+  {
+    std::lock_guard lock(m_);
+    const Job& j = jobs_.at(id);
+    req = j.request;
+    control = j.control;
+    resume = j.resume;
+  }
+  ScanJobOptions jo;
+  jo.scan_id = id;
+  jo.folder = folder(id);
+  jo.resume = resume;
+  jo.on_progress = [&](const ScanProgress& p) {
+    last_beat_s_ = wall_s();
+    {
+      std::lock_guard lock(m_);
+      Job& j = jobs_.at(id);
+      j.progress = p;
+      j.record.samples_done = p.done;
+    }
+    events_.publish("progress", to_json(p));
+  };
+  std::string status, error;
+  std::optional<ScanReport> rep;
+  try {
+    spdlog::info("scan {} ({}): {} samples{}", id, req.name, req.samples, resume ? ", resumed" : "");
+    rep = run_scan_job(*session_, req, *control, jo);
+    status = rep->status;
+    error = rep->error.value_or("");
+  } catch (const std::exception& e) {
+    status = "failed";
+    error = e.what();
+  }
+  spdlog::info("scan {}: {}{}{}", id, status, error.empty() ? "" : ": ", error);
+  std::lock_guard lock(m_);
+  Job& j = jobs_.at(id);
+  j.state = j.record.status = status;
+  j.record.error = error;
+  j.record.ended_at = utc_now_iso();
+  if (rep) {
+    j.record.samples_done = rep->samples_done;
+    j.record.mapped_rmse = rep->mapped_rmse;
+    j.record.mapped_rmse_noise_free = rep->mapped_rmse_noise_free;
+    j.record.scan_time_s = rep->scan_time_s;
+  }
+  history_->put(j.record);
+  nlohmann::json ev = to_json(j.record);
+  jobs_.erase(id);
+  current_.reset();
+  events_.publish("scan", ev);
+  publish_state_locked();
+}
+
+}  // namespace gantry::daemon
