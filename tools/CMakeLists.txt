@@ -1,1 +1,2 @@
 add_subdirectory(brdf)
+add_subdirectory(gantryctl)

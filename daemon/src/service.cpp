@@ -233,6 +233,7 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
   std::lock_guard lock(m_);
   if (stopping_) throw ServiceError(503, "the service is stopping");
   if (queue_.size() >= o_.max_queue) throw ServiceError(429, "the queue is full (" + std::to_string(o_.max_queue) + " scans)");
+  const std::uint64_t seq = events_.last_seq();
   const std::string id = new_id();
   fs::create_directory(folder(id));
   brdf::write_json(folder(id) / "request.json", to_json(r));  // a scan interrupted while queued resumes from it
@@ -256,7 +257,7 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
   const std::size_t pos = queue_.size();
   publish_state_locked();
   cv_.notify_all();
-  return {{"scan", id}, {"state", "queued"}, {"position", pos}};
+  return {{"scan", id}, {"state", "queued"}, {"position", pos}, {"event_seq", seq}};
 }
 
 nlohmann::json Service::scan(const std::string& id) {
@@ -315,6 +316,7 @@ nlohmann::json Service::resume_scan(const std::string& id) {
     throw ServiceError(409, std::string("scan ") + id + " cannot resume: " + e.what());
   }
   if (queue_.size() >= o_.max_queue) throw ServiceError(429, "the queue is full");
+  const std::uint64_t seq = events_.last_seq();
   Job j;
   j.id = id;
   j.request = req;
@@ -330,7 +332,7 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   queue_.push_back(id);
   publish_state_locked();
   cv_.notify_all();
-  return {{"scan", id}, {"state", "queued"}, {"position", queue_.size()}, {"resumed_samples", r.samples_done}};
+  return {{"scan", id}, {"state", "queued"}, {"position", queue_.size()}, {"resumed_samples", r.samples_done}, {"event_seq", seq}};
 }
 
 nlohmann::json Service::pause() {

@@ -1,0 +1,242 @@
+// gantryctl: the technician's command line over gantryd's HTTP API (docs/cli.md). Exit codes in
+// api_client.h.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+#include <CLI/CLI.hpp>
+
+#include "api_client.h"
+#include "brdf/error.h"
+#include "brdf/input_file.h"
+#include "brdf/output_file.h"
+#include "follow.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gantryctl::ApiClient;
+using gantryctl::CallError;
+
+void print(const nlohmann::json& j) {
+  std::printf("%s\n", j.dump().c_str());
+  std::fflush(stdout);
+}
+
+std::string text(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string("-");
+}
+
+std::string num(const nlohmann::json& j, const char* key, const char* fmt = "%.4f") {
+  if (!j.contains(key) || !j[key].is_number()) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, fmt, j[key].get<double>());
+  return b;
+}
+
+void summary(const nlohmann::json& rec) {
+  std::printf("scan %s (%s): %s, %d of %d samples, mapped RMSE %s (noise-free %s), scan time %s s%s%s\n", text(rec, "scan").c_str(),
+              text(rec, "name").c_str(), text(rec, "state").c_str(), rec.value("samples_done", 0), rec.value("n", 0),
+              num(rec, "mapped_rmse").c_str(), num(rec, "mapped_rmse_noise_free").c_str(), num(rec, "scan_time_s", "%.1f").c_str(),
+              rec.contains("error") && rec["error"].is_string() ? "; " : "", rec.contains("error") && rec["error"].is_string() ? rec["error"].get<std::string>().c_str() : "");
+}
+
+int finish(ApiClient& api, const std::string& id, std::uint64_t seq, bool json) {
+  const nlohmann::json rec = gantryctl::wait_for_scan(api, id, seq, json);
+  if (json) print(rec);
+  else summary(rec);
+  return gantryctl::exit_for_status(rec.value("state", std::string()));
+}
+
+// A file name as the service lists it: NAME or frames/NAME, nothing that leaves the output folder.
+bool safe_file_name(const std::string& n) {
+  static const std::regex re(R"((frames/)?[A-Za-z0-9_][A-Za-z0-9._-]{0,127})");
+  return std::regex_match(n, re);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gantryctl - drive gantryd over its HTTP API (docs/cli.md)"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  std::string url, token_file;
+  bool json = false;
+  app.add_option("--url", url, "The service (default $GANTRY_URL, else http://127.0.0.1:8750)");
+  app.add_option("--token-file", token_file, "Bearer token file (default $GANTRY_TOKEN_FILE)");
+  app.add_flag("--json", json, "Machine-readable output: JSON objects, one per line");
+
+  struct ScanArgs {
+    int samples = 20;
+    std::string name, material, operator_name, directions = "optimized";
+    std::uint64_t seed = 1;
+    bool wait = false, raw_frames = false;
+  } sa;
+  auto* scan = app.add_subcommand("scan", "Queue a scan (with --wait: follow it with a progress bar until it ends)");
+  scan->add_option("--samples", sa.samples, "Number of samples")->capture_default_str()->check(CLI::Range(1, 200));
+  scan->add_option("--name", sa.name, "The sample's name")->required();
+  scan->add_option("--material", sa.material, "Simulated gantry: the material (analytic:INDEX or a name the service knows)");
+  scan->add_option("--operator", sa.operator_name, "Who runs the scan (history)");
+  scan->add_option("--directions", sa.directions, "optimized | table1 | industry | random")->capture_default_str();
+  scan->add_option("--seed", sa.seed, "Direction optimiser seed")->capture_default_str();
+  scan->add_flag("--raw-frames", sa.raw_frames, "Keep the raw frames in the scan's folder");
+  scan->add_flag("--wait", sa.wait, "Wait until the scan ends; the exit code says how it ended");
+  auto* status = app.add_subcommand("status", "The service's state, the running scan and the gantry");
+  auto* pause = app.add_subcommand("pause", "Pause the running scan after its current sample");
+  std::string resume_id;
+  bool resume_wait = false;
+  auto* resume = app.add_subcommand("resume", "Resume the paused scan, or (with SCAN) continue an interrupted one");
+  resume->add_option("SCAN", resume_id, "An interrupted, aborted, stopped or failed scan");
+  resume->add_flag("--wait", resume_wait, "Wait until the scan ends");
+  auto* abort = app.add_subcommand("abort", "Abort the running scan (its journal is kept; it can resume)");
+  auto* estop = app.add_subcommand("estop", "Emergency stop: every axis now; latched until `gantryctl reset`");
+  auto* reset = app.add_subcommand("reset", "Clear a latched emergency stop");
+  auto* home = app.add_subcommand("home", "Home the axes");
+  std::string cancel_id;
+  auto* cancel = app.add_subcommand("cancel", "Remove a queued scan from the queue");
+  cancel->add_option("SCAN", cancel_id, "The queued scan")->required();
+  struct HistoryArgs {
+    std::string name, status, since, until;
+    int limit = 20;
+  } ha;
+  auto* history = app.add_subcommand("history", "Past scans, newest first");
+  history->add_option("--name", ha.name, "Only this sample name");
+  history->add_option("--status", ha.status, "Only this status (complete, failed, aborted, stopped, interrupted, ...)");
+  history->add_option("--since", ha.since, "Queued on or after (YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ)");
+  history->add_option("--until", ha.until, "Queued before");
+  history->add_option("--limit", ha.limit, "At most this many")->capture_default_str()->check(CLI::Range(1, 10000));
+  std::string fetch_id, fetch_out;
+  auto* fetch = app.add_subcommand("fetch", "Download a scan's files (report.json, reconstruction.binary, PNGs, journal)");
+  fetch->add_option("SCAN", fetch_id, "The scan")->required();
+  fetch->add_option("--out", fetch_out, "Output folder")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return gantryctl::kRefused;
+  }
+  const std::string who = "gantryctl " + app.get_subcommands().front()->get_name();
+  try {
+    gantryctl::Endpoint ep;
+    if (!url.empty()) ep.url = url;
+    else if (const char* u = std::getenv("GANTRY_URL"); u && *u) ep.url = u;
+    if (token_file.empty())
+      if (const char* t = std::getenv("GANTRY_TOKEN_FILE"); t && *t) token_file = t;
+    if (!token_file.empty()) {
+      std::string t = brdf::read_input_file(token_file, 8192, "token file");
+      while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
+      ep.token = t;
+    }
+    ApiClient api(ep);
+    const std::string v1 = "/api/v1";
+
+    if (scan->parsed()) {
+      nlohmann::json body = {{"name", sa.name}, {"samples", sa.samples}, {"directions", sa.directions}, {"seed", sa.seed},
+                             {"raw_frames", sa.raw_frames}};
+      if (!sa.material.empty()) body["material"] = sa.material;
+      if (!sa.operator_name.empty()) body["operator"] = sa.operator_name;
+      const nlohmann::json r = api.post(v1 + "/scans", body);
+      const std::string id = r.value("scan", std::string());
+      if (json) print(r);
+      else std::printf("scan %s queued (position %d)\n", id.c_str(), r.value("position", 0));
+      std::fflush(stdout);
+      if (!sa.wait) return 0;
+      return finish(api, id, r.value("event_seq", std::uint64_t{0}), json);
+    }
+    if (status->parsed()) {
+      const nlohmann::json s = api.get(v1 + "/status");
+      if (json) {
+        print(s);
+        return 0;
+      }
+      std::printf("state: %s\n", text(s, "state").c_str());
+      if (s["scan"].is_string())
+        std::printf("scan: %s (%s), %s, sample %d of %d\n", text(s, "scan").c_str(), text(s, "name").c_str(), text(s, "stage").c_str(),
+                    s.value("samples_done", 0), s.value("samples_total", 0));
+      std::printf("queue: %zu scan(s)\n", s.value("queue", nlohmann::json::array()).size());
+      const auto& g = s["gantry"];
+      std::printf("gantry: %s%s\n", text(g, "name").c_str(), g.value("simulated", false) ? " (simulated)" : "");
+      for (const auto& a : g.value("axes", nlohmann::json::array())) {
+        if (a.contains("fault")) std::printf("  %-12s FAULT %s\n", text(a, "name").c_str(), text(a, "fault").c_str());
+        else
+          std::printf("  %-12s %10.3f %-3s %s%s%s\n", text(a, "name").c_str(), a.value("position", 0.0), text(a, "unit").c_str(),
+                      a.value("homed", false) ? "homed" : "not homed", a.value("moving", false) ? ", moving" : "",
+                      a.value("alarm", false) ? (", ALARM " + text(a, "alarm_text")).c_str() : "");
+      }
+      return 0;
+    }
+    auto simple = [&](const std::string& path) {
+      const nlohmann::json r = api.post(v1 + path);
+      if (json) print(r);
+      else std::printf("%s\n", r.dump().c_str());
+      return 0;
+    };
+    if (pause->parsed()) return simple("/pause");
+    if (abort->parsed()) return simple("/abort");
+    if (estop->parsed()) return simple("/estop");
+    if (reset->parsed()) return simple("/reset");
+    if (home->parsed()) return simple("/home");
+    if (cancel->parsed()) return simple("/scans/" + gantryctl::url_encode(cancel_id) + "/cancel");
+    if (resume->parsed()) {
+      if (resume_id.empty()) return simple("/resume");
+      const nlohmann::json r = api.post(v1 + "/scans/" + gantryctl::url_encode(resume_id) + "/resume");
+      if (json) print(r);
+      else std::printf("scan %s queued again (%d samples journaled)\n", resume_id.c_str(), r.value("resumed_samples", 0));
+      if (!resume_wait) return 0;
+      return finish(api, resume_id, r.value("event_seq", std::uint64_t{0}), json);
+    }
+    if (history->parsed()) {
+      std::string q = "?limit=" + std::to_string(ha.limit);
+      if (!ha.name.empty()) q += "&name=" + gantryctl::url_encode(ha.name);
+      if (!ha.status.empty()) q += "&status=" + gantryctl::url_encode(ha.status);
+      if (!ha.since.empty()) q += "&since=" + gantryctl::url_encode(ha.since);
+      if (!ha.until.empty()) q += "&until=" + gantryctl::url_encode(ha.until);
+      const nlohmann::json h = api.get(v1 + "/history" + q);
+      if (json) {
+        print(h);
+        return 0;
+      }
+      std::printf("%-20s %-20s %-12s %4s %-20s %10s\n", "scan", "name", "status", "n", "queued", "mapped RMSE");
+      for (const auto& r : h.value("scans", nlohmann::json::array()))
+        std::printf("%-20s %-20s %-12s %4d %-20s %10s\n", text(r, "scan").c_str(), text(r, "name").substr(0, 20).c_str(),
+                    text(r, "status").c_str(), r.value("n", 0), text(r, "queued_at").c_str(), num(r, "mapped_rmse").c_str());
+      return 0;
+    }
+    if (fetch->parsed()) {
+      const std::string base = v1 + "/scans/" + gantryctl::url_encode(fetch_id);
+      const nlohmann::json list = api.get(base + "/files");
+      if (fs::exists(fetch_out) && !fs::is_directory(fetch_out)) throw brdf::InputError("--out " + fetch_out + ": exists and is not a folder");
+      std::size_t n = 0, bytes = 0;
+      for (const auto& f : list.value("files", nlohmann::json::array())) {
+        if (!f.is_string() || !safe_file_name(f.get<std::string>()))
+          throw CallError(gantryctl::kFailure, "the service listed a file name that is not safe: " + f.dump().substr(0, 80));
+        const std::string name = f.get<std::string>();
+        const fs::path target = fs::path(fetch_out) / name;
+        fs::create_directories(target.parent_path());
+        const std::string data = api.get_bytes(base + "/files/" + name);
+        brdf::write_output_file(target, data, "fetched file");
+        ++n;
+        bytes += data.size();
+      }
+      if (json) print({{"scan", fetch_id}, {"files", n}, {"bytes", bytes}, {"out", fetch_out}});
+      else std::printf("%zu files (%zu bytes) of scan %s -> %s\n", n, bytes, fetch_id.c_str(), fetch_out.c_str());
+      return 0;
+    }
+  } catch (const CallError& e) {
+    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
+    return e.exit_code();
+  } catch (const brdf::InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", who.c_str(), e.what());
+    return gantryctl::kRefused;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failure: %s\n", who.c_str(), e.what());
+    return gantryctl::kFailure;
+  }
+  return gantryctl::kRefused;
+}
