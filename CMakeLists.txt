@@ -28,6 +28,8 @@ if(GANTRY_FUZZ)
                       -fno-omit-frame-pointer -g -Wno-unknown-pragmas)
   add_link_options(-fsanitize=address,undefined)
 elseif(GANTRY_SANITIZE)
+  # Sanitizer instrumentation makes GCC 12 report false -Wmaybe-uninitialized (std::regex, std::function).
+  set(GANTRY_WERROR OFF)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()

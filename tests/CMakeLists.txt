@@ -44,3 +44,10 @@ target_compile_definitions(test_dry_run_protocols PRIVATE GANTRY_FIXTURE_DIR="${
                                                           GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME dry_run_protocols COMMAND test_dry_run_protocols)
 set_tests_properties(dry_run_protocols PROPERTIES FIXTURES_REQUIRED merl90 LABELS loopback RESOURCE_LOCK gige)
+
+# gantryd as a service, end to end over HTTP on 127.0.0.1 and through gantryctl: scans, pause, abort,
+# e-stop in a move, kill -9 and resume, SIGTERM, bad requests, the bearer token.
+add_test(NAME service COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_service.py
+                              ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
+                              ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
+set_tests_properties(service PROPERTIES LABELS loopback TIMEOUT 900)

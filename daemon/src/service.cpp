@@ -31,6 +31,14 @@ bool resumable(const std::string& status) {
   return status == "interrupted" || status == "aborted" || status == "stopped" || status == "failed";
 }
 
+// Samples a scan's journal holds (whole lines).
+int journaled(const fs::path& journal) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(journal, ec))) return 0;
+  const std::string text = brdf::read_file_unnoted(journal, 64ull << 20, "journal");
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
 bool safe_name(const std::string& s) {
   static const std::regex re(R"([A-Za-z0-9_][A-Za-z0-9._-]{0,127})");
   return std::regex_match(s, re);
@@ -62,6 +70,7 @@ Service::Service(ServiceOptions o) : o_(std::move(o)) {
   // Scans the last service left running or queued.
   for (auto r : history_->with_status({"running", "queued"})) {
     r.status = "interrupted";
+    if (valid_id(r.id)) r.samples_done = journaled(folder(r.id) / "journal.jsonl");
     r.error = "the service ended while the scan was " + std::string(r.started_at.empty() ? "queued" : "running");
     if (r.ended_at.empty()) r.ended_at = utc_now_iso();
     history_->put(r);
@@ -323,6 +332,7 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   j.state = "queued";
   j.resume = fs::exists(folder(id) / "plan.json");
   j.control = std::make_shared<JobControl>();
+  r.samples_done = journaled(folder(id) / "journal.jsonl");
   j.record = r;
   j.record.status = "queued";
   j.record.error.clear();

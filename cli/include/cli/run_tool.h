@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "brdf/error.h"
@@ -74,6 +75,8 @@ inline int run_tool(const char* tool, const char* description, const std::vector
     app.exit(e);
     return 2;
   }
+  // Logs go to standard error: standard output is the command's result (and a service's readiness line).
+  spdlog::set_default_logger(spdlog::stderr_color_mt(std::string(tool) + "-log"));
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
   spdlog::set_pattern("[%H:%M:%S.%e] %v");
   auto run = [&](const std::string& name, const std::function<int()>& action) {

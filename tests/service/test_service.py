@@ -1,0 +1,369 @@
+#!/usr/bin/python3
+"""End-to-end tests of gantryd as a service on 127.0.0.1, through the HTTP API and gantryctl.
+
+usage: test_service.py BIN_DIR SOURCE_DIR MODEL MATERIALS_DIR
+
+Each daemon runs on the simulated gantry (config/sim.json at 50x real time, so that moves take real
+time and can be interrupted), on a port it chooses itself, and is killed when its test ends.
+"""
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+BIN, SRC, MODEL, MATERIALS = sys.argv[1:5]
+GANTRYD, GANTRYCTL = os.path.join(BIN, "gantryd"), os.path.join(BIN, "gantryctl")
+TMP = tempfile.mkdtemp(prefix="gantry-service-")
+failures = []
+
+
+def check(cond, what):
+    print(("ok:   " if cond else "FAIL: ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def fast_config(time_scale=0.02):
+    j = json.load(open(os.path.join(SRC, "config", "sim.json")))
+    j["simulation"]["time_scale"] = time_scale
+    j["light"]["warmup_s"] = 5
+    path = os.path.join(TMP, "sim-fast-%g.json" % time_scale)
+    json.dump(j, open(path, "w"))
+    return path
+
+
+class Daemon:
+    def __init__(self, data, extra=(), config=None, expect_start=True):
+        self.data = data
+        args = [GANTRYD, "--config", config or fast_config(), "--model", MODEL, "--data", data, "--materials", MATERIALS]
+        if "--listen" not in extra:
+            args += ["--listen", "127.0.0.1:0"]
+        args += list(extra)
+        self.log_path = os.path.join(TMP, "gantryd-%d.log" % time.time_ns())
+        self.log = open(self.log_path, "w")
+        self.p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=self.log, text=True)
+        self.url = None
+        if expect_start:
+            deadline = time.time() + 60
+            line = ""
+            while time.time() < deadline:
+                line = self.p.stdout.readline()
+                m = re.search(r"listening on ([\d.]+):(\d+)", line)
+                if m:
+                    self.url = "http://127.0.0.1:%s" % m.group(2)
+                    break
+                if self.p.poll() is not None:
+                    break
+            if not self.url:
+                raise RuntimeError("gantryd did not start: " + self.logs()[-2000:])
+
+    def logs(self):
+        with open(self.log_path) as f:
+            return f.read()
+
+    def stop(self):
+        if self.p.poll() is None:
+            self.p.kill()
+            self.p.wait(10)
+
+
+def call(d, method, path, body=None, raw=None, token=None, timeout=30):
+    data = raw if raw is not None else (json.dumps(body).encode() if body is not None else None)
+    req = urllib.request.Request(d.url + path, data=data, method=method)
+    if data is not None:
+        req.add_header("Content-Type", "application/json")
+    if token:
+        req.add_header("Authorization", "Bearer " + token)
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            b = r.read()
+            return r.status, (json.loads(b) if b[:1] in (b"{", b"[") else b)
+    except urllib.error.HTTPError as e:
+        b = e.read()
+        try:
+            return e.code, json.loads(b)
+        except ValueError:
+            return e.code, b
+
+
+def ctl(d, *args, token_file=None):
+    env = dict(os.environ, GANTRY_URL=d.url)
+    env.pop("GANTRY_TOKEN_FILE", None)
+    if token_file:
+        env["GANTRY_TOKEN_FILE"] = token_file
+    r = subprocess.run([GANTRYCTL] + list(args), env=env, capture_output=True, text=True, timeout=600)
+    return r.returncode, r.stdout, r.stderr
+
+
+def wait_for(pred, timeout=120, every=0.05):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        v = pred()
+        if v:
+            return v
+        time.sleep(every)
+    return None
+
+
+def status(d):
+    return call(d, "GET", "/api/v1/status")[1]
+
+
+def scan_state(d, sid):
+    return call(d, "GET", "/api/v1/scans/" + sid)[1].get("state")
+
+
+def journal_lines(d, sid):
+    p = os.path.join(d.data, "scans", sid, "journal.jsonl")
+    return sum(1 for _ in open(p)) if os.path.exists(p) else 0
+
+
+def submit(d, **kw):
+    body = {"name": "panel", "samples": 10, "restarts": 3, "seed": 4}
+    body.update(kw)
+    code, r = call(d, "POST", "/api/v1/scans", body)
+    assert code == 202, (code, r)
+    return r["scan"]
+
+
+def test_scan_and_bad_requests():
+    d = Daemon(os.path.join(TMP, "data-a"))
+    try:
+        code, s = call(d, "GET", "/api/v1/status")
+        check(code == 200 and s["state"] == "idle" and s["scan"] is None and s["samples_total"] == 0, "status of an idle service")
+        check(all(a.get("homed") is not None for a in s["gantry"]["axes"]), "status lists every axis")
+
+        rc, out, err = ctl(d, "scan", "--samples", "8", "--name", "panel 1", "--material", "blue-acrylic", "--wait")
+        check(rc == 0 and "complete" in out, "gantryctl scan --wait completes (exit %d: %s%s)" % (rc, out, err[-300:]))
+        sid = re.search(r"scan (\S+) queued", out).group(1)
+        folder = os.path.join(d.data, "scans", sid)
+        files = set(os.listdir(folder))
+        check({"report.json", "reconstruction.binary", "reconstruction.png", "truth.png", "comparison.png", "journal.jsonl",
+               "plan.json", "config.json", "request.json"} <= files, "the scan's folder holds its files: %s" % sorted(files))
+        rep = json.load(open(os.path.join(folder, "report.json")))
+        check(rep["status"] == "complete" and len(rep["samples"]) == 8 and rep["truth"]["mapped_rmse"] > 0, "report.json of the scan")
+        check(journal_lines(d, sid) == 8, "one journal line per sample")
+
+        rc, out, _ = ctl(d, "--json", "scan", "--samples", "5", "--name", "panel 2")
+        first = json.loads(out.splitlines()[0])
+        check(rc == 0 and "scan" in first and first["state"] == "queued", "gantryctl --json scan prints {\"scan\": ID} first")
+        wait_for(lambda: scan_state(d, first["scan"]) == "complete")
+        rc, out, _ = ctl(d, "--json", "status")
+        st = json.loads(out)
+        check(rc == 0 and {"scan", "state", "samples_done", "samples_total"} <= set(st), "gantryctl --json status has the contract's fields")
+        rc, out, _ = ctl(d, "--json", "history", "--name", "panel 1")
+        h = json.loads(out)["scans"]
+        check(rc == 0 and len(h) == 1 and h[0]["status"] == "complete" and h[0]["mapped_rmse"] > 0, "history by name")
+        rc, out, _ = ctl(d, "--json", "history", "--status", "complete", "--since", time.strftime("%Y-%m-%d", time.gmtime()))
+        check(rc == 0 and len(json.loads(out)["scans"]) == 2, "history by status and date")
+        out_dir = os.path.join(TMP, "fetched")
+        rc, out, _ = ctl(d, "fetch", sid, "--out", out_dir)
+        check(rc == 0 and os.path.getsize(os.path.join(out_dir, "reconstruction.binary")) == os.path.getsize(os.path.join(folder, "reconstruction.binary")),
+              "gantryctl fetch copies the scan's files")
+
+        # Bad requests of every kind, each refused with a 4xx naming the problem.
+        cases = [
+            ("malformed JSON", "POST", "/api/v1/scans", b'{"name": "x", "samples": ', 400, "request body"),
+            ("not an object", "POST", "/api/v1/scans", b'[1, 2]', 400, "not a JSON object"),
+            ("unknown field", "POST", "/api/v1/scans", b'{"name": "x", "sampels": 5}', 400, "sampels: unknown field"),
+            ("n = 0", "POST", "/api/v1/scans", b'{"name": "x", "samples": 0}', 400, "samples: 0 outside [1, 200]"),
+            ("n = 500", "POST", "/api/v1/scans", b'{"name": "x", "samples": 500}', 400, "samples: 500 outside [1, 200]"),
+            ("n not whole", "POST", "/api/v1/scans", b'{"name": "x", "samples": 2.5}', 400, "not a whole number"),
+            ("n huge", "POST", "/api/v1/scans", b'{"name": "x", "samples": 1e400}', 400, "request body"),
+            ("no name", "POST", "/api/v1/scans", b'{"samples": 5}', 400, "name: missing"),
+            ("unknown material", "POST", "/api/v1/scans", b'{"name": "x", "material": "unobtainium"}', 400, "unknown material"),
+            ("material path", "POST", "/api/v1/scans", b'{"name": "x", "material": "../../etc/passwd"}', 400, "not a material name"),
+            ("directions file", "POST", "/api/v1/scans", b'{"name": "x", "directions": "/etc/passwd"}', 400, "directions"),
+            ("deep JSON", "POST", "/api/v1/scans", b'[' * 50000, 400, "request body"),
+            ("oversized body", "POST", "/api/v1/scans", b'{"name": "' + b'x' * 200000 + b'"}', 413, "larger than the limit"),
+            ("unknown scan", "GET", "/api/v1/scans/20990101-000000-001", None, 404, "unknown scan id"),
+            ("bad scan id", "GET", "/api/v1/scans/..%2F..%2Fetc", None, 404, ""),
+            ("scan id with a dot", "GET", "/api/v1/scans/..", None, 404, ""),
+            ("traversal in a file name", "GET", "/api/v1/scans/%s/files/..%%2Fhistory.sqlite" % sid, None, 404, "has no file"),
+            ("traversal in a file path", "GET", "/api/v1/scans/%s/files/../../lock" % sid, None, 404, ""),
+            ("absolute file", "GET", "/api/v1/scans/%s/files//etc/passwd" % sid, None, 404, ""),
+            ("history status", "GET", "/api/v1/history?status=great", None, 400, "status"),
+            ("history date", "GET", "/api/v1/history?since=yesterday", None, 400, "since"),
+            ("history param", "GET", "/api/v1/history?drop=table", None, 400, "unknown query parameter"),
+            ("pause body", "POST", "/api/v1/pause", b'{"now": true}', 400, "now: unknown field"),
+            ("pause idle", "POST", "/api/v1/pause", None, 409, "no scan is running"),
+            ("reset without e-stop", "POST", "/api/v1/reset", None, 409, "no emergency stop"),
+            ("cancel finished", "POST", "/api/v1/scans/%s/cancel" % sid, None, 409, "not queued"),
+            ("resume complete", "POST", "/api/v1/scans/%s/resume" % sid, None, 409, "only interrupted"),
+            ("no endpoint", "GET", "/api/v1/nothing", None, 404, "no such endpoint"),
+        ]
+        for what, method, path, raw, want, text in cases:
+            code, r = call(d, method, path, raw=raw)
+            msg = r.get("error", "") if isinstance(r, dict) else str(r)[:200]
+            check(code == want and text in msg, "bad request: %s -> %d (want %d): %s" % (what, code, want, msg[:120]))
+        code, r = call(d, "POST", "/api/v1/scans", raw=b'{"name": "x", "samples": 0}')
+        check(r.get("field") == "samples", "a 400 names the field")
+        rc, _, err = ctl(d, "scan", "--samples", "5", "--name", "x", "--material", "unobtainium")
+        check(rc == 2 and "unknown material" in err, "gantryctl: a refused request exits 2 (%d: %s)" % (rc, err.strip()))
+        rc, _, err = ctl(d, "pause")
+        check(rc == 3, "gantryctl: pausing with nothing running exits 3 (%d)" % rc)
+
+        # Two services on one data folder.
+        other = Daemon(d.data, expect_start=False)
+        other.p.wait(60)
+        check(other.p.returncode == 2 and "another gantryd uses this folder" in other.logs(), "a second service on the same data folder is refused")
+    finally:
+        d.stop()
+
+
+def test_pause_abort_estop_and_queue():
+    d = Daemon(os.path.join(TMP, "data-b"))
+    try:
+        sid = submit(d, samples=12)
+        wait_for(lambda: status(d).get("samples_done", 0) >= 2 and status(d).get("scan") == sid)
+        rc, _, _ = ctl(d, "pause")
+        check(rc == 0, "gantryctl pause")
+        paused = wait_for(lambda: status(d).get("stage") == "paused" and status(d))
+        check(bool(paused) and paused["state"] == "paused", "the scan holds after its current sample")
+        k = paused["samples_done"] if paused else -1
+        time.sleep(1.0)
+        check(status(d)["samples_done"] == k and journal_lines(d, sid) == k, "nothing is measured while paused (%d)" % k)
+        queued = submit(d, samples=4, name="waiting")
+        code, r = call(d, "POST", "/api/v1/scans/%s/cancel" % queued)
+        check(code == 200 and scan_state(d, queued) == "cancelled", "a queued scan can be cancelled")
+        rc, _, _ = ctl(d, "resume")
+        check(rc == 0 and wait_for(lambda: scan_state(d, sid) == "complete"), "gantryctl resume finishes the paused scan")
+
+        sid = submit(d, samples=12)
+        wait_for(lambda: status(d).get("samples_done", 0) >= 2 and status(d).get("scan") == sid)
+        rc, _, _ = ctl(d, "abort")
+        check(rc == 0 and wait_for(lambda: scan_state(d, sid) == "aborted"), "gantryctl abort ends the scan as aborted")
+        rec = call(d, "GET", "/api/v1/scans/" + sid)[1]
+        check(journal_lines(d, sid) == rec["samples_done"] >= 2, "an aborted scan keeps every measured sample")
+
+    finally:
+        d.stop()
+    # E-stop in the middle of a move (a slower simulation, so that moves last): the axes stop at once,
+    # the scan ends, the queue waits.
+    d = Daemon(os.path.join(TMP, "data-b2"), config=fast_config(0.2))
+    try:
+        sid = submit(d, samples=12)
+        moving = wait_for(lambda: (lambda s: s.get("samples_done", 0) >= 1 and any(a.get("moving") for a in s["gantry"]["axes"]) and s)(status(d)), every=0.01)
+        check(bool(moving), "caught the gantry in a move")
+        t0 = time.time()
+        rc, _, _ = ctl(d, "estop")
+        s = status(d)
+        check(rc == 0 and s["state"] == "estop" and not any(a.get("moving") for a in s["gantry"]["axes"]),
+              "after estop no axis moves (%.2f s)" % (time.time() - t0))
+        pos = [a["position"] for a in s["gantry"]["axes"]]
+        time.sleep(0.5)
+        check([a["position"] for a in status(d)["gantry"]["axes"]] == pos, "the axes stay where they stopped")
+        check(wait_for(lambda: scan_state(d, sid) == "stopped"), "the scan ends as stopped")
+        later = submit(d, samples=4, name="after estop")
+        time.sleep(1.0)
+        check(scan_state(d, later) == "queued" and status(d)["state"] == "estop", "no scan starts while the e-stop is latched")
+        rc, _, _ = ctl(d, "reset")
+        check(rc == 0 and wait_for(lambda: scan_state(d, later) == "complete"), "after reset the queue runs again")
+        rc, out, _ = ctl(d, "resume", sid, "--wait")
+        check(rc == 0, "an e-stopped scan resumes to completion (%d: %s)" % (rc, out.strip()))
+        check(journal_lines(d, sid) == 12, "its journal has every sample once")
+
+        # The event stream of one scan.
+        sid = submit(d, samples=4)
+        req = urllib.request.Request(d.url + "/api/v1/events?scan=%s&after=0" % sid)
+        seen = []
+        with urllib.request.urlopen(req, timeout=60) as r:
+            for line in r:
+                line = line.decode().strip()
+                if line.startswith("event: "):
+                    seen.append(line[7:])
+                    if line == "event: scan":
+                        break
+        check("progress" in seen and seen[-1] == "scan", "server-sent events: progress, then the scan's end (%d events)" % len(seen))
+    finally:
+        d.stop()
+
+
+def test_kill_and_sigterm():
+    data = os.path.join(TMP, "data-c")
+    d = Daemon(data)
+    try:
+        sid = submit(d, samples=10, seed=5)
+        wait_for(lambda: journal_lines(d, sid) >= 4, every=0.01)
+        d.p.send_signal(signal.SIGKILL)
+        d.p.wait(10)
+        k = journal_lines(d, sid)
+        check(k >= 4, "kill -9 in the middle of a scan: %d samples journaled" % k)
+        d = Daemon(data)
+        check(scan_state(d, sid) == "interrupted", "the restarted daemon lists the scan as interrupted")
+        rc, out, err = ctl(d, "resume", sid, "--wait")
+        check(rc == 0, "gantryctl resume SCAN --wait completes it (%d: %s %s)" % (rc, out.strip(), err[-200:]))
+        rep = json.load(open(os.path.join(data, "scans", sid, "report.json")))
+        check(rep["resumed_samples"] >= k - 1 and journal_lines(d, sid) == 10, "every journaled sample kept (%d resumed)" % rep["resumed_samples"])
+        ref = submit(d, samples=10, seed=5, name="uninterrupted")
+        wait_for(lambda: scan_state(d, ref) == "complete")
+        a = rep["truth"]["mapped_rmse"]
+        b = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
+        check(abs(a - b) < 0.02 + 0.1 * b, "resumed result within noise of an uninterrupted scan (%.4f vs %.4f)" % (a, b))
+
+        sid = submit(d, samples=12)
+        wait_for(lambda: journal_lines(d, sid) >= 2, every=0.01)
+        t0 = time.time()
+        d.p.send_signal(signal.SIGTERM)
+        rc = d.p.wait(30)
+        check(rc == 0 and time.time() - t0 < 20, "SIGTERM: clean exit 0 in %.1f s" % (time.time() - t0))
+        check("stopping the axes" in d.logs(), "SIGTERM stops the axes")
+        k = journal_lines(d, sid)
+        d = Daemon(data)
+        check(scan_state(d, sid) == "interrupted" and k >= 2, "after SIGTERM the scan is interrupted with %d samples journaled" % k)
+    finally:
+        d.stop()
+
+
+def test_token():
+    token = os.path.join(TMP, "token")
+    with open(token, "w") as f:
+        f.write("s3cret-token-0123456789\n")
+    os.chmod(token, 0o644)
+    data = os.path.join(TMP, "data-d")
+    d = Daemon(data, extra=["--listen", "0.0.0.0:0"], expect_start=False)
+    d.p.wait(60)
+    check(d.p.returncode == 2 and "needs --token-file" in d.logs(), "a non-loopback bind without a token is refused")
+    d = Daemon(data, extra=["--listen", "0.0.0.0:0", "--token-file", token], expect_start=False)
+    d.p.wait(60)
+    check(d.p.returncode == 2 and "chmod 600" in d.logs(), "a token file others can read is refused")
+    os.chmod(token, 0o600)
+    d = Daemon(data, extra=["--listen", "0.0.0.0:0", "--token-file", token])
+    try:
+        code, r = call(d, "GET", "/api/v1/status")
+        check(code == 401, "missing token on a non-loopback bind -> 401")
+        code, r = call(d, "GET", "/api/v1/status", token="wrong-token-000000000")
+        check(code == 401, "wrong token -> 401")
+        code, r = call(d, "GET", "/api/v1/status", token="s3cret-token-0123456789")
+        check(code == 200, "right token -> 200")
+        code, r = call(d, "POST", "/api/v1/estop")
+        check(code == 401 and status_unauth(d), "even an e-stop needs the token off loopback")
+        rc, _, _ = ctl(d, "status")
+        check(rc == 4, "gantryctl without the token exits 4 (%d)" % rc)
+        rc, out, _ = ctl(d, "--json", "status", token_file=token)
+        check(rc == 0 and json.loads(out)["state"] == "idle", "gantryctl with the token file")
+    finally:
+        d.stop()
+
+
+def status_unauth(d):
+    return call(d, "GET", "/api/v1/status", token="s3cret-token-0123456789")[1]["state"] == "idle"
+
+
+if __name__ == "__main__":
+    for t in (test_scan_and_bad_requests, test_pause_abort_estop_and_queue, test_kill_and_sigterm, test_token):
+        print("== " + t.__name__, flush=True)
+        try:
+            t()
+        except Exception as e:  # a test that throws is a failure, not a crash of the suite
+            check(False, "%s raised %r" % (t.__name__, e))
+    print("%d failure(s)" % len(failures))
+    sys.exit(1 if failures else 0)
