@@ -1,4 +1,14 @@
 # gantryd: composes the core, the backends (sim/, sim/peers/ and drivers/) and the measurement pipeline.
+
+# The daemon's own file formats (scan requests, journal lines, PLAN.json), on the core alone: the fuzz
+# build links them without the backends.
+add_library(gantry_formats STATIC src/scan_request.cpp src/journal.cpp src/plan_json.cpp)
+target_include_directories(gantry_formats PUBLIC include)
+target_link_libraries(gantry_formats PUBLIC gantry_core)
+if(GANTRY_FUZZ)
+  return()
+endif()
+
 add_library(gantry_daemon STATIC
   src/backends.cpp
   src/backends/sim.cpp
@@ -10,10 +20,7 @@ add_library(gantry_daemon STATIC
   src/measurement.cpp
   src/scanner.cpp
   src/truth_material.cpp
-  src/plan_json.cpp
   src/job_control.cpp
-  src/scan_request.cpp
-  src/journal.cpp
   src/scan_job.cpp
   src/dry_run.cpp
   src/event_bus.cpp
@@ -27,7 +34,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-target_link_libraries(gantry_daemon PUBLIC gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog
+target_link_libraries(gantry_daemon PUBLIC gantry_formats gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog
                       PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 

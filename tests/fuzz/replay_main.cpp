@@ -22,6 +22,8 @@ GANTRY_FUZZ_DECLARE(register_map)
 GANTRY_FUZZ_DECLARE(light_protocol)
 GANTRY_FUZZ_DECLARE(grbl_status)
 GANTRY_FUZZ_DECLARE(pixel_payload)
+GANTRY_FUZZ_DECLARE(scan_request)
+GANTRY_FUZZ_DECLARE(journal)
 
 namespace {
 
@@ -36,7 +38,8 @@ const Target kTargets[] = {
     {"samples_json", fuzz_samples_json}, {"dirs_json", fuzz_dirs_json},
     {"mask", fuzz_mask},                 {"register_map", fuzz_register_map},
     {"light_protocol", fuzz_light_protocol}, {"grbl_status", fuzz_grbl_status},
-    {"pixel_payload", fuzz_pixel_payload},
+    {"pixel_payload", fuzz_pixel_payload}, {"scan_request", fuzz_scan_request},
+    {"journal", fuzz_journal},
 };
 
 }  // namespace

@@ -1,0 +1,16 @@
+// A scan request (the service's POST /api/v1/scans body, a scan folder's request.json).
+#include "brdf/error.h"
+#include "brdf/input_file.h"
+#include "fuzz_target.h"
+#include "gantryd/scan_request.h"
+
+FUZZ_TARGET(scan_request) {
+  try {
+    const auto r = gantry::daemon::scan_request_from_json(brdf::parse_json_input(fuzz_bytes(data, size), "request body", 16));
+    // What is accepted survives its own JSON form.
+    const auto back = gantry::daemon::scan_request_from_json(gantry::daemon::to_json(r));
+    if (back.name != r.name || back.samples != r.samples || back.seed != r.seed) __builtin_trap();
+  } catch (const brdf::InputError&) {
+  }
+  return 0;
+}
