@@ -38,5 +38,6 @@ target_link_libraries(gantry_daemon PUBLIC gantry_formats gantry_core gantry_sim
                       PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
-add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp src/cmd_serve.cpp)
-target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD)
+add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp src/cmd_serve.cpp
+               src/cmd_soak.cpp)
+target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD PkgConfig::HTTPLIB)

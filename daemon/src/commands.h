@@ -19,5 +19,6 @@ Action add_dry_run(CLI::App& app);
 Action add_check(CLI::App& app);
 // The service itself: `gantryd --config FILE ...` without a subcommand.
 Action add_serve(CLI::App& app);
+Action add_soak(CLI::App& app);
 
 }  // namespace gantry::daemon::cli

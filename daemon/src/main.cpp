@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
                              {{"plan", "Plan poses and scan order for a direction set; moves nothing", c::add_plan},
                               {"reachable", "Export the MERL cells this gantry can measure (MASK.bin)", c::add_reachable},
                               {"dry-run", "A whole scan in one process on the simulated gantry", c::add_dry_run},
-                              {"check", "Connect every device; print its identity, state and a verdict", c::add_check}},
+                              {"check", "Connect every device; print its identity, state and a verdict", c::add_check},
+                              {"soak", "Back-to-back simulated scans through the service under client load (benchmark)", c::add_soak}},
                              argc, argv, c::add_serve);
 }

@@ -41,7 +41,7 @@ def fast_config(time_scale=0.02):
 
 
 class Daemon:
-    def __init__(self, data, extra=(), config=None, expect_start=True):
+    def __init__(self, data, extra=(), config=None, expect_start=True, env=None):
         self.data = data
         args = [GANTRYD, "--config", config or fast_config(), "--model", MODEL, "--data", data, "--materials", MATERIALS]
         if "--listen" not in extra:
@@ -49,7 +49,7 @@ class Daemon:
         args += list(extra)
         self.log_path = os.path.join(TMP, "gantryd-%d.log" % time.time_ns())
         self.log = open(self.log_path, "w")
-        self.p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=self.log, text=True)
+        self.p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=self.log, text=True, env=env)
         self.url = None
         if expect_start:
             deadline = time.time() + 60
@@ -354,12 +354,45 @@ def test_token():
         d.stop()
 
 
+def test_systemd_notify():
+    """READY=1 once serving, WATCHDOG=1 while the worker checks in, STOPPING=1 on SIGTERM (sd_notify)."""
+    path = os.path.join(TMP, "notify")
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    sock.bind(path)
+    sock.settimeout(30)
+    env = dict(os.environ, NOTIFY_SOCKET=path, WATCHDOG_USEC="1000000")
+    d = Daemon(os.path.join(TMP, "data-e"), env=env)
+    try:
+        got = []
+        deadline = time.time() + 30
+        while time.time() < deadline and not any("WATCHDOG=1" in m for m in got):
+            got.append(sock.recv(4096).decode())
+        check(any(m.startswith("READY=1") for m in got), "sd_notify READY=1")
+        check(any("WATCHDOG=1" in m for m in got), "sd_notify WATCHDOG=1 while idle")
+        d.p.send_signal(signal.SIGTERM)
+        d.p.wait(30)
+        more = []
+        sock.settimeout(2)
+        try:
+            while True:
+                more.append(sock.recv(4096).decode())
+        except (socket.timeout, BlockingIOError):
+            pass
+        check(any("STOPPING=1" in m for m in more), "sd_notify STOPPING=1 on SIGTERM")
+    finally:
+        d.stop()
+        sock.close()
+
+
 def status_unauth(d):
     return call(d, "GET", "/api/v1/status", token="s3cret-token-0123456789")[1]["state"] == "idle"
 
 
 if __name__ == "__main__":
-    for t in (test_scan_and_bad_requests, test_pause_abort_estop_and_queue, test_kill_and_sigterm, test_token):
+    for t in (test_scan_and_bad_requests, test_pause_abort_estop_and_queue, test_kill_and_sigterm, test_token, test_systemd_notify):
+        only = os.environ.get("GANTRY_SERVICE_TESTS")
+        if only and t.__name__ not in only.split(","):
+            continue
         print("== " + t.__name__, flush=True)
         try:
             t()
