@@ -27,6 +27,8 @@ add_library(gantry_daemon STATIC
   src/history.cpp
   src/service.cpp
   src/http_api.cpp
+  src/plot.cpp
+  src/scan_budget.cpp
   src/device_check.cpp
 )
 target_include_directories(gantry_daemon PUBLIC include)
@@ -39,5 +41,5 @@ target_link_libraries(gantry_daemon PUBLIC gantry_formats gantry_core gantry_sim
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
 add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp src/cmd_serve.cpp
-               src/cmd_soak.cpp)
+               src/cmd_soak.cpp src/cmd_budget.cpp)
 target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD PkgConfig::HTTPLIB)

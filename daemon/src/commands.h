@@ -20,5 +20,6 @@ Action add_check(CLI::App& app);
 // The service itself: `gantryd --config FILE ...` without a subcommand.
 Action add_serve(CLI::App& app);
 Action add_soak(CLI::App& app);
+Action add_budget(CLI::App& app);
 
 }  // namespace gantry::daemon::cli

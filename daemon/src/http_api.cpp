@@ -137,6 +137,7 @@ struct ApiServer::Impl {
     try {
       f();
     } catch (const ServiceError& e) {
+      if (e.http_status() == 202) return reply(res, 202, {{"state", "computing"}, {"note", e.what()}});
       error(res, e.http_status(), e.what(), e.field());
     } catch (const RequestError& e) {
       error(res, 400, e.what(), e.field());
@@ -231,6 +232,12 @@ struct ApiServer::Impl {
         });
       });
     }
+    svr.Get(api + "/budget", [this](const httplib::Request&, httplib::Response& res) {
+      guard(res, [&] { reply(res, 200, service.budget()); });
+    });
+    svr.Get(api + "/budget.png", [this](const httplib::Request&, httplib::Response& res) {
+      guard(res, [&] { res.set_content(brdf::read_file_unnoted(service.budget_png(), 64 << 20, "budget plot"), "image/png"); });
+    });
     svr.Get(api + "/events", [this](const httplib::Request& req, httplib::Response& res) {
       guard(res, [&] { events(req, res); });
     });

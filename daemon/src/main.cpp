@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
                               {"reachable", "Export the MERL cells this gantry can measure (MASK.bin)", c::add_reachable},
                               {"dry-run", "A whole scan in one process on the simulated gantry", c::add_dry_run},
                               {"check", "Connect every device; print its identity, state and a verdict", c::add_check},
+                              {"budget", "Scan time against expected error for n = 1..N samples (table, JSON, PNG)", c::add_budget},
                               {"soak", "Back-to-back simulated scans through the service under client load (benchmark)", c::add_soak}},
                              argc, argv, c::add_serve);
 }

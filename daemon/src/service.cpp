@@ -15,6 +15,7 @@
 #include "brdf/error.h"
 #include "brdf/dirs_file.h"
 #include "brdf/input_file.h"
+#include "gantryd/scan_budget.h"
 #include "gantryd/truth_material.h"
 #include "sim/world.h"
 
@@ -107,7 +108,9 @@ void Service::shutdown() {
     queue_.clear();
   }
   cv_.notify_all();
+  budget_cancel_ = true;
   if (worker_.joinable()) worker_.join();
+  if (budget_thread_.joinable()) budget_thread_.join();
   if (session_) session_->stop_all_axes().ok();
   events_.close();
 }
@@ -421,6 +424,50 @@ nlohmann::json Service::history(const HistoryQuery& q) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : history_->query(q)) a.push_back(to_json(r));
   return {{"scans", a}};
+}
+
+fs::path Service::budget_file(const char* ext) const {
+  return o_.data / "cache" / ("budget-" + session_->model().checksum_hex() + "-" + session_->gantry().config.hash + ext);
+}
+
+nlohmann::json Service::budget() {
+  std::lock_guard lock(m_);
+  const fs::path json = budget_file(".json");
+  if (fs::is_regular_file(fs::symlink_status(json))) return brdf::read_json_for_display(json, "budget cache");
+  if (!budget_error_.empty()) throw ServiceError(500, "the budget could not be computed: " + budget_error_);
+  if (!budget_running_) {
+    budget_running_ = true;
+    if (budget_thread_.joinable()) budget_thread_.join();
+    budget_thread_ = std::thread([this] {
+      try {
+        BudgetOptions bo;
+        bo.cancelled = [this] { return budget_cancel_.load(); };
+        const Budget b = compute_budget(session_->gantry(), session_->model(), bo);
+        fs::create_directories(o_.data / "cache");
+        std::string why;
+        if (!budget_plot(b, budget_file(".png"), &why)) spdlog::warn("budget plot: {}", why);
+        brdf::write_json(budget_file(".json"), to_json(b));
+        std::lock_guard lock(m_);
+        budget_running_ = false;
+      } catch (const std::exception& e) {
+        std::lock_guard lock(m_);
+        budget_running_ = false;
+        if (!budget_cancel_) budget_error_ = e.what();
+      }
+      events_.publish("budget", {{"ready", budget_error_.empty()}});
+    });
+  }
+  throw ServiceError(202, "computing the budget (n = 1..40); ask again in a few minutes");
+}
+
+fs::path Service::budget_png() {
+  {
+    std::lock_guard lock(m_);
+    const fs::path png = budget_file(".png");
+    if (fs::is_regular_file(fs::symlink_status(png))) return png;
+  }
+  budget();  // 202 while computing
+  throw ServiceError(404, "no budget plot (gnuplot missing?); the table is at /api/v1/budget");
 }
 
 std::vector<std::string> Service::files(const std::string& id) {

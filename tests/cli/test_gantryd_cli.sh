@@ -132,5 +132,24 @@ took=$(( $(date +%s) - start ))
 expect 1 "light_az: disconnected: cannot connect: Connection refused \\(modbus tcp 127.0.0.1:1 slave 1\\)" -- "$bin" check --config "$tmp/absent.json"
 expect 2 "bad-slave.json: /axes/0/backend/slave = 300: must lie within \[1, 247\]" -- "$bin" check --config "$tmp/bad-slave.json"
 
+# The service's command line, budget and soak (the service itself: tests/service/test_service.py).
+ctl="$(dirname "$bin")/gantryctl"
+expect 0 "budget" -- "$bin" --help
+expect 0 "--n-max" -- "$bin" budget --help
+expect 0 "--scans" -- "$bin" soak --help
+expect 2 "--check \"9\"" -- "$bin" budget --config "$cfg" --n-max 3 --check 9
+expect 0 "\| 3 \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
+check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 for r in j['rows'])" "$tmp/b.json"
+expect 2 "needs --token-file" -- "$bin" --config "$cfg" --listen 0.0.0.0:0 --data "$tmp/svc"
+expect 2 "port \"99999\" outside" -- "$bin" --config "$cfg" --listen 127.0.0.1:99999 --data "$tmp/svc"
+expect 2 "expected HOST:PORT" -- "$bin" --config "$cfg" --listen localhost --data "$tmp/svc"
+expect 2 "token file .*cannot be read" -- "$bin" --config "$cfg" --token-file "$tmp/none" --data "$tmp/svc"
+expect 0 "--wait" -- "$ctl" scan --help
+expect 0 "fetch" -- "$ctl" --help
+expect 2 "required" -- "$ctl" scan --samples 5
+expect 2 "--samples: Value 0 not in range" -- "$ctl" scan --samples 0 --name x
+expect 1 "no answer from the service" -- "$ctl" --url http://127.0.0.1:1 status
+expect 2 "expected http://HOST:PORT" -- "$ctl" --url ftp://127.0.0.1:1 status
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

@@ -75,6 +75,10 @@ class Service {
   nlohmann::json reset();                                // clears a latched e-stop
   nlohmann::json home();                                 // homes the axes now (409 while a scan runs)
   nlohmann::json history(const HistoryQuery& q);
+  // Scan time against expected error for n = 1..40 on this gantry and model (scan_budget.h): computed
+  // once in the background (202 {"state": "computing"} meanwhile), kept in DATA/cache.
+  nlohmann::json budget();
+  std::filesystem::path budget_png();  // ServiceError 202 while computing, 404 when no plot could be made
   // The files of a scan's folder ("frames/NAME" for raw frames), and one of them by that name only.
   std::vector<std::string> files(const std::string& id);
   std::filesystem::path file(const std::string& id, const std::string& name);
@@ -125,6 +129,11 @@ class Service {
   int id_counter_ = 0;
   std::atomic<double> last_beat_s_{0};
   std::thread worker_;
+  std::thread budget_thread_;
+  bool budget_running_ = false;
+  std::string budget_error_;
+  std::atomic<bool> budget_cancel_{false};
+  std::filesystem::path budget_file(const char* ext) const;
 };
 
 }  // namespace gantry::daemon

@@ -1,0 +1,21 @@
+#pragma once
+// PNG plots through gnuplot (Debian's gnuplot-nox, installed by scripts/packages): the data and the
+// script go to a private temporary folder beside the target, gnuplot runs with a time limit, and the
+// PNG is moved into place through the output layer. A missing or failing gnuplot is reported, never
+// fatal: a plot is a convenience beside the numbers it shows.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gantry::daemon {
+
+struct PlotFiles {
+  std::vector<std::pair<std::string, std::string>> data;  // file name in the temporary folder, contents
+  std::string script;                                      // gnuplot commands; writes "plot.png"
+};
+
+// False, with the reason in *why, when the plot could not be made.
+bool run_gnuplot(const PlotFiles& files, const std::filesystem::path& png, std::string* why);
+
+}  // namespace gantry::daemon

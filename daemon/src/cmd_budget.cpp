@@ -1,0 +1,105 @@
+// `gantryd budget`: scan time against expected error for n = 1..N (scan_budget.h), as a table, JSON
+// and a PNG plot; `--check` measures whole simulated scans at a few n beside the expectation.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "brdf/dirs_file.h"
+#include "brdf/error.h"
+#include "brdf/output_file.h"
+#include "commands.h"
+#include "gantryd/dry_run.h"
+#include "gantryd/scan_budget.h"
+#include "gantryd/scan_job.h"
+#include "gantryd/truth_material.h"
+
+namespace gantry::daemon::cli {
+
+Action add_budget(CLI::App& app) {
+  struct Args {
+    std::string config, model, json, png, check;
+    BudgetOptions o;
+    int check_materials = 4;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--config", a->config, "Gantry description (JSON)")->required();
+  app.add_option("--model", a->model, "Model (default: the built-in model)");
+  app.add_option("--n-max", a->o.n_max, "Largest n")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--materials", a->o.materials, "Held-out analytic materials the error is averaged over")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--restarts", a->o.restarts, "Optimiser restarts per n")->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--seed", a->o.seed, "Optimiser seed")->capture_default_str();
+  app.add_option("--json", a->json, "Write the table as JSON");
+  app.add_option("--png", a->png, "Write the plot (gnuplot)");
+  app.add_option("--check", a->check, "Comma-separated n: simulated scans (simulated gantry) of the first materials at these n");
+  app.add_option("--check-materials", a->check_materials, "Materials per checked n")->capture_default_str()->check(CLI::Range(1, 200));
+  return [a]() -> int {
+    std::vector<int> check;
+    if (!a->check.empty()) {
+      std::stringstream ss(a->check);
+      for (std::string t; std::getline(ss, t, ',');) {
+        char* end = nullptr;
+        const long n = std::strtol(t.c_str(), &end, 10);
+        if (t.empty() || *end || n < 1 || n > a->o.n_max)
+          throw brdf::InputError("--check \"" + t + "\": not a whole number in [1, --n-max " + std::to_string(a->o.n_max) + "]");
+        check.push_back(static_cast<int>(n));
+      }
+    }
+    const std::filesystem::path model = a->model.empty() ? default_model_path() : std::filesystem::path(a->model);
+    ScanSession session(a->config, model);
+    for (const auto& p : {a->json, a->png})
+      if (!p.empty()) brdf::check_output_target(p, "budget output");
+    const Budget b = compute_budget(session.gantry(), session.model(), a->o);
+    nlohmann::json out = to_json(b);
+    std::printf("%s on %s, model %s: planned scan time and expected mapped RMSE over %d held-out materials (analytic:%d..)\n\n%s",
+                session.gantry().config.name.c_str(), a->config.c_str(), b.model_checksum.c_str(), a->o.materials,
+                kBudgetFirstMaterial, budget_table(b).c_str());
+    if (!check.empty()) {
+      if (!session.simulated()) throw brdf::InputError("--check needs a simulated gantry");
+      nlohmann::json rows = nlohmann::json::array();
+      std::printf("\n| n | expected (same materials, noise-free) | measured dry runs | scan time (simulated) |\n|---|---|---|---|\n");
+      const std::filesystem::path scratch = std::filesystem::temp_directory_path() / ("gantry-budget-" + std::to_string(::getpid()));
+      BudgetOptions eo = a->o;
+      eo.materials = a->check_materials;
+      for (const int n : check) {
+        eo.n_max = n;
+        const Budget e = compute_budget(session.gantry(), session.model(), eo);
+        double sum = 0, time = 0;
+        for (int m = 0; m < a->check_materials; ++m) {
+          ScanRequest r;
+          r.name = "budget check";
+          r.samples = n;
+          r.restarts = a->o.restarts;
+          r.seed = a->o.seed;
+          r.render = false;
+          r.material = "analytic:" + std::to_string(kBudgetFirstMaterial + m);
+          std::filesystem::remove_all(scratch);
+          std::filesystem::create_directories(scratch);
+          JobControl c;
+          ScanJobOptions jo;
+          jo.scan_id = "budget-check";
+          jo.folder = scratch;
+          const ScanReport rep = run_scan_job(session, r, c, jo);
+          if (rep.status != "complete") throw std::runtime_error("budget check scan failed: " + rep.error.value_or("?"));
+          sum += rep.mapped_rmse.value_or(0);
+          time += rep.json["plan"]["planned_time_s"].get<double>();
+        }
+        const double measured = sum / a->check_materials, expected = e.rows.back().expected_mapped_rmse;
+        std::printf("| %d | %.4f | %.4f | %.0f s |\n", n, expected, measured, time / a->check_materials);
+        rows.push_back({{"n", n}, {"expected_mapped_rmse", expected}, {"measured_mapped_rmse", measured}, {"materials", a->check_materials}});
+      }
+      std::filesystem::remove_all(scratch);
+      out["check"] = rows;
+    }
+    if (!a->json.empty()) brdf::write_json(a->json, out);
+    if (!a->png.empty()) {
+      std::string why;
+      if (!budget_plot(b, a->png, &why)) {
+        std::fprintf(stderr, "gantryd budget: no plot: %s\n", why.c_str());
+        return 1;
+      }
+    }
+    return 0;
+  };
+}
+
+}  // namespace gantry::daemon::cli
