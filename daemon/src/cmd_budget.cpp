@@ -56,7 +56,7 @@ Action add_budget(CLI::App& app) {
     if (!check.empty()) {
       if (!session.simulated()) throw brdf::InputError("--check needs a simulated gantry");
       nlohmann::json rows = nlohmann::json::array();
-      std::printf("\n| n | expected (same materials, noise-free) | measured dry runs | scan time (simulated) |\n|---|---|---|---|\n");
+      std::printf("\n| n | expected (same materials, noise-free) | measured dry runs | planned scan time | scans complete |\n|---|---|---|---|---|\n");
       const std::filesystem::path scratch = std::filesystem::temp_directory_path() / ("gantry-budget-" + std::to_string(::getpid()));
       BudgetOptions eo = a->o;
       eo.materials = a->check_materials;
@@ -64,6 +64,8 @@ Action add_budget(CLI::App& app) {
         eo.n_max = n;
         const Budget e = compute_budget(session.gantry(), session.model(), eo);
         double sum = 0, time = 0;
+        int ok = 0;
+        std::string failed;
         for (int m = 0; m < a->check_materials; ++m) {
           ScanRequest r;
           r.name = "budget check";
@@ -79,13 +81,24 @@ Action add_budget(CLI::App& app) {
           jo.scan_id = "budget-check";
           jo.folder = scratch;
           const ScanReport rep = run_scan_job(session, r, c, jo);
-          if (rep.status != "complete") throw std::runtime_error("budget check scan failed: " + rep.error.value_or("?"));
+          if (rep.status != "complete") {
+            failed += " " + r.material + " (" + rep.error.value_or("?") + ")";
+            continue;
+          }
+          ++ok;
           sum += rep.mapped_rmse.value_or(0);
           time += rep.json["plan"]["planned_time_s"].get<double>();
         }
-        const double measured = sum / a->check_materials, expected = e.rows.back().expected_mapped_rmse;
-        std::printf("| %d | %.4f | %.4f | %.0f s |\n", n, expected, measured, time / a->check_materials);
-        rows.push_back({{"n", n}, {"expected_mapped_rmse", expected}, {"measured_mapped_rmse", measured}, {"materials", a->check_materials}});
+        // The expectation over the same materials, those whose scans completed.
+        double expected = 0;
+        for (int m = 0; m < a->check_materials; ++m)
+          if (failed.find("analytic:" + std::to_string(kBudgetFirstMaterial + m) + " ") == std::string::npos)
+            expected += e.per_material.at(static_cast<std::size_t>(m)) / std::max(ok, 1);
+        const double measured = ok ? sum / ok : 0;
+        std::printf("| %d | %.4f | %.4f | %.0f s | %d of %d%s%s |\n", n, expected, measured, ok ? time / ok : 0, ok, a->check_materials,
+                    failed.empty() ? "" : "; failed:", failed.c_str());
+        rows.push_back({{"n", n}, {"expected_mapped_rmse", expected}, {"measured_mapped_rmse", measured}, {"scans_complete", ok},
+                        {"materials", a->check_materials}, {"failed", failed}});
       }
       std::filesystem::remove_all(scratch);
       out["check"] = rows;

@@ -46,6 +46,7 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
     row.condition_number = draw.condition_number;
     row.unreachable = static_cast<int>(plan.unreachable.size());
     double sum = 0;
+    b.per_material.assign(mats.size(), 0.0);
     for (std::size_t m = 0; m < mats.size(); ++m) {
       std::vector<brdf::Sample> samples;
       for (const auto& p : plan.poses) samples.push_back({p.direction, mats[m]->eval(p.direction), std::nullopt});
@@ -53,6 +54,7 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
       const brdf::Reconstruction rec = brdf::reconstruct(model, samples, brdf::ReconstructionOptions{});
       const double e = brdf::mapped_rmse(model, tests[m], rec.coefficients()).mean();
       sum += e;
+      b.per_material[m] = e;
       row.worst_mapped_rmse = std::max(row.worst_mapped_rmse, e);
     }
     row.expected_mapped_rmse = sum / static_cast<double>(mats.size());

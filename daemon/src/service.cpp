@@ -63,6 +63,18 @@ Service::Service(ServiceOptions o) : o_(std::move(o)) {
     lock_fd_ = -1;
     throw brdf::InputError("data " + o_.data.string() + ": another gantryd uses this folder (DATA/lock is held)");
   }
+  try {
+    open_gantry();
+  } catch (...) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw;
+  }
+  last_beat_s_ = wall_s();
+  worker_ = std::thread([this] { worker(); });
+}
+
+void Service::open_gantry() {
   if (o_.materials && !fs::is_directory(*o_.materials))
     throw brdf::InputError("materials " + o_.materials->string() + ": not a folder");
   history_ = std::make_unique<History>(o_.data / "history.sqlite");
@@ -83,8 +95,6 @@ Service::Service(ServiceOptions o) : o_(std::move(o)) {
     if (auto s = session_->scanner().park([this] { return estop_requested_.load(); }); !s)
       spdlog::warn("homing at start: {}", s.fault().describe());
   }
-  last_beat_s_ = wall_s();
-  worker_ = std::thread([this] { worker(); });
 }
 
 Service::~Service() {
@@ -474,6 +484,7 @@ std::vector<std::string> Service::files(const std::string& id) {
   record_of(id);
   std::vector<std::string> out;
   const fs::path f = folder(id);
+  if (!fs::is_directory(fs::symlink_status(f))) throw ServiceError(404, "scan " + id + " has no folder any more (removed from " + (o_.data / "scans").string() + ")");
   for (const auto& e : fs::directory_iterator(f)) {
     const auto st = fs::symlink_status(e.path());
     if (fs::is_regular_file(st)) out.push_back(e.path().filename().string());

@@ -140,6 +140,9 @@ expect 0 "--scans" -- "$bin" soak --help
 expect 2 "--check \"9\"" -- "$bin" budget --config "$cfg" --n-max 3 --check 9
 expect 0 "\| 3 \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
 check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 for r in j['rows'])" "$tmp/b.json"
+# The expected error against whole simulated scans of the same materials.
+expect 0 "scans complete" -- "$bin" budget --config "$cfg" --n-max 6 --materials 2 --restarts 2 --check 6 --check-materials 2 --json "$tmp/bc.json"
+check "all(c['scans_complete'] >= 1 and abs(c['measured_mapped_rmse'] - c['expected_mapped_rmse']) <= 0.15 * c['expected_mapped_rmse'] + 0.01 for c in j['check'])" "$tmp/bc.json"
 expect 2 "needs --token-file" -- "$bin" --config "$cfg" --listen 0.0.0.0:0 --data "$tmp/svc"
 expect 2 "port \"99999\" outside" -- "$bin" --config "$cfg" --listen 127.0.0.1:99999 --data "$tmp/svc"
 expect 2 "expected HOST:PORT" -- "$bin" --config "$cfg" --listen localhost --data "$tmp/svc"

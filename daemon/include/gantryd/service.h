@@ -102,6 +102,7 @@ class Service {
     HistoryRecord record;
     std::optional<std::string> error;
   };
+  void open_gantry();  // history, session, devices; interrupted scans marked
   void worker();
   void run(const std::string& id);
   std::string new_id();
