@@ -42,14 +42,14 @@ int journaled(const fs::path& journal) {
 
 bool safe_name(const std::string& s) {
   static const std::regex re(R"([A-Za-z0-9_][A-Za-z0-9._-]{0,127})");
-  return std::regex_match(s, re);
+  return s.size() <= 128 && std::regex_match(s, re);
 }
 
 }  // namespace
 
 bool Service::valid_id(const std::string& id) {
   static const std::regex re(R"([A-Za-z0-9][A-Za-z0-9-]{0,63})");
-  return std::regex_match(id, re);
+  return id.size() <= 64 && std::regex_match(id, re);
 }
 
 Service::Service(ServiceOptions o) : o_(std::move(o)) {

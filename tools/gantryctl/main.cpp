@@ -52,7 +52,7 @@ int finish(ApiClient& api, const std::string& id, std::uint64_t seq, bool json) 
 // A file name as the service lists it: NAME or frames/NAME, nothing that leaves the output folder.
 bool safe_file_name(const std::string& n) {
   static const std::regex re(R"((frames/)?[A-Za-z0-9_][A-Za-z0-9._-]{0,127})");
-  return std::regex_match(n, re);
+  return n.size() <= 135 && std::regex_match(n, re);
 }
 
 }  // namespace

@@ -5,7 +5,14 @@
 namespace gantry::drivers::config {
 namespace {
 
+// Reply patterns are short (the shipped ones are at most 89 characters); the bound keeps std::regex's
+// recursive compiler and matcher far from the stack's end (a 1,465-character pattern overflowed it:
+// tests/fuzz/regressions/light_protocol).
+constexpr std::size_t kMaxPatternChars = 256;
+
 std::regex compile(const ConfigNode& n, const std::string& key, const std::string& text) {
+  if (text.size() > kMaxPatternChars)
+    n.fail(key, "a pattern of " + std::to_string(text.size()) + " characters; at most " + std::to_string(kMaxPatternChars));
   try {
     return std::regex(text, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
