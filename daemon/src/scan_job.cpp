@@ -232,12 +232,13 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   JournalWriter journal(journal_path);
   std::vector<ScanSample> measured = resumed;
   int frame_no = 0, frame_sample = -1;
+  const char* frame_kind = "sample";  // "tile" while calibrating
   const bool raw = request.raw_frames;
   if (raw) fs::create_directories(o.folder / "frames");
   session.scanner().measurer().set_frame_sink([&](const hw::Frame& f) {
     if (!raw) return;
     char name[64];
-    std::snprintf(name, sizeof name, "sample-%03d-%d.pgm", frame_sample, frame_no++);
+    std::snprintf(name, sizeof name, "%s-%03d-%d.pgm", frame_kind, frame_sample, frame_no++);
     brdf::write_output_file(o.folder / "frames" / name, pgm(f), "raw frame");
   });
   const double t_start = dev.clock->now_s();
@@ -245,6 +246,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   hooks.done = done;
   hooks.stop_requested = [&] { return control.stop_requested(); };
   hooks.on_stage = [&](const std::string& s) {
+    frame_kind = s == "calibrating" ? "tile" : "sample";
     progress.elapsed_s = dev.clock->now_s() - t_start;
     if (s != "measuring" || progress.stage != "measuring") emit(s);
   };

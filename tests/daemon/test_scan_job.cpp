@@ -174,3 +174,25 @@ TEST_CASE("scan job: a material on a gantry with real hardware and bad requests 
   r.material = "analytic:x";
   CHECK_THROWS_WITH(run_until(*s, r, scratch("bad2"), -1, d::StopKind::none), Contains("material \"analytic:x\""));
 }
+
+TEST_CASE("scan job: raw frames are kept when asked, as 16-bit PGM", "[job]") {
+  auto s = session();
+  auto r = request(3);
+  r.raw_frames = true;
+  const fs::path f = scratch("frames");
+  REQUIRE(run_until(*s, r, f, -1, d::StopKind::none).status == "complete");
+  int samples = 0, tiles = 0;
+  for (const auto& e : fs::directory_iterator(f / "frames")) {
+    const std::string n = e.path().filename().string();
+    samples += n.rfind("sample-", 0) == 0;
+    tiles += n.rfind("tile-", 0) == 0;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::string magic, w, h, max;
+    in >> magic >> w >> h >> max;
+    CHECK(magic == "P5");
+    CHECK(max == "65535");
+    CHECK(fs::file_size(e.path()) > 2 * std::stoul(w) * std::stoul(h));
+  }
+  CHECK(samples >= 3);
+  CHECK(tiles >= 1);
+}

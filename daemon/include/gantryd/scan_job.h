@@ -7,7 +7,8 @@
 //   config.json            a snapshot of the gantry description the scan ran on
 //   plan.json              PLAN.json of the scan (a resumed scan must plan the same poses)
 //   journal.jsonl          one line per measured sample, fsynced before the next move (journal.h)
-//   frames/                the merged raw frames, when asked (16-bit PGM, sample-INDEX-BRACKET.pgm)
+//   frames/                the merged raw frames, when asked (16-bit PGM, sample-INDEX-BRACKET.pgm; the
+//                          white tile's as tile-INDEX-BRACKET.pgm, taken before sample INDEX)
 //   samples.json           SAMPLES.json of every measured sample
 //   reconstruction.binary  the full BRDF (MERL format)
 //   report.json            everything about the scan (ScanReport::json)
