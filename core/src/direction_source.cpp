@@ -49,12 +49,12 @@ int file_direction_count(const std::string& set) {
 std::vector<DirectionDraw> resolve_directions(const Model& model, const DirectionRequest& req, int n) {
   if (req.set == "table1") {
     const auto dirs = table1_directions(n);
-    if (dirs.empty()) throw InputError("--directions table1: Table 1 has sets for n = 1, 2, 5, 10, 20, not " + std::to_string(n));
+    if (dirs.empty()) throw InputError("directions table1: Table 1 has sets for n = 1, 2, 5, 10, 20, not " + std::to_string(n));
     return {from_directions(model, dirs, "table1")};
   }
   if (req.set == "table2") throw InputError("--directions table2 is a sphere-mode set: add --mode sphere");
   if (req.set == "industry") {
-    if (n != 5) throw InputError("--directions industry: the Westlund-Meyer set has n = 5, not " + std::to_string(n));
+    if (n != 5) throw InputError("directions industry: the Westlund-Meyer set has n = 5, not " + std::to_string(n));
     return {from_directions(model, industry_directions(), "industry")};
   }
   if (req.set == "random") {
@@ -84,7 +84,7 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
     return {from_rows(model, s.rows, s.condition_number)};
   }
   if (!std::filesystem::exists(req.set))
-    throw InputError("--directions \"" + req.set + "\": not table1, industry, random, optimized or an existing DIRS.json");
+    throw InputError("directions \"" + req.set + "\": not table1, industry, random, optimized or an existing DIRS.json");
   const DirsFile f = read_dirs(req.set);
   if (f.mode != "point") throw InputError(req.set + ": a sphere-mode set; evaluate it with --mode sphere");
   if (static_cast<int>(f.directions.size()) != n)

@@ -244,6 +244,11 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
   if (r.sim_seed) throw ServiceError(400, "sim_seed: the service's simulation keeps the seed of its config (/simulation/seed)", "sim_seed");
   if (r.directions != "optimized" && r.directions != "table1" && r.directions != "industry" && r.directions != "random")
     throw ServiceError(400, "directions: \"" + r.directions.substr(0, 64) + "\" is not optimized, table1, industry or random", "directions");
+  if ((r.directions == "table1" && r.samples != 1 && r.samples != 2 && r.samples != 5 && r.samples != 10 && r.samples != 20) ||
+      (r.directions == "industry" && r.samples != 5))
+    throw ServiceError(400, "samples: " + std::to_string(r.samples) + " directions of " + r.directions + " do not exist (" +
+                                (r.directions == "industry" ? "n = 5" : "n = 1, 2, 5, 10 or 20") + ")",
+                       "samples");
   if (!r.material.empty() && !session_->simulated())
     throw ServiceError(400, "material: only a simulated gantry takes a material (this one measures the real sample)", "material");
   try {

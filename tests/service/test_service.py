@@ -181,6 +181,7 @@ def test_scan_and_bad_requests():
             ("no name", "POST", "/api/v1/scans", b'{"samples": 5}', 400, "name: missing"),
             ("unknown material", "POST", "/api/v1/scans", b'{"name": "x", "material": "unobtainium"}', 400, "unknown material"),
             ("material path", "POST", "/api/v1/scans", b'{"name": "x", "material": "../../etc/passwd"}', 400, "not a material name"),
+            ("table1 n = 7", "POST", "/api/v1/scans", b'{"name": "x", "samples": 7, "directions": "table1"}', 400, "n = 1, 2, 5, 10 or 20"),
             ("directions file", "POST", "/api/v1/scans", b'{"name": "x", "directions": "/etc/passwd"}', 400, "directions"),
             ("deep JSON", "POST", "/api/v1/scans", b'[' * 50000, 400, "request body"),
             ("oversized body", "POST", "/api/v1/scans", b'{"name": "' + b'x' * 200000 + b'"}', 413, "larger than the limit"),
