@@ -152,14 +152,7 @@ bool ScanSession::plan_cached(const ScanRequest& r) const {
   return cacheable(r) && plans_.count(plan_key(r));
 }
 
-hw::Status ScanSession::stop_all_axes() {
-  hw::Status first;
-  for (auto& a : devices_.axes) {
-    auto s = a->stop();
-    if (!s && first.ok()) first = s;
-  }
-  return first;
-}
+hw::Status ScanSession::stop_all_axes() { return scanner_->stop_all(); }
 
 std::shared_ptr<const brdf::Material> ScanSession::resolve_material(const std::string& spec) const {
   const std::string s = spec.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex) : spec;

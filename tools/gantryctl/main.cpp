@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "api_client.h"
+#include "cli/run_tool.h"
 #include "brdf/error.h"
 #include "brdf/input_file.h"
 #include "brdf/output_file.h"
@@ -111,16 +112,7 @@ int main(int argc, char** argv) {
   fetch->add_option("SCAN", fetch_id, "The scan")->required();
   fetch->add_option("--out", fetch_out, "Output folder")->required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return gantryctl::kRefused;
-  }
+  if (const auto code = cli::parse_command_line(app, argc, argv)) return *code;  // bad usage: 2 = kRefused
   const std::string who = "gantryctl " + app.get_subcommands().front()->get_name();
   try {
     gantryctl::Endpoint ep;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,22 @@ inline CLI::Validator finite_positive() {
       "FINITE > 0");
 }
 
+// Parses the command line; the exit code to return at once (help printed: 0; bad usage: 2), or
+// nothing when the command should run.
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  return std::nullopt;
+}
+
 struct Subcommand {
   const char* name;
   const char* help;
@@ -65,16 +82,7 @@ inline int run_tool(const char* tool, const char* description, const std::vector
     CLI::App* sub = app.add_subcommand(s.name, s.help);
     commands.emplace_back(sub, s.add(*sub));
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
   // Logs go to standard error: standard output is the command's result (and a service's readiness line).
   spdlog::set_default_logger(spdlog::stderr_color_mt(std::string(tool) + "-log"));
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
