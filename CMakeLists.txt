@@ -83,9 +83,9 @@ add_subdirectory(daemon)
 add_subdirectory(bench)
 
 add_custom_command(OUTPUT ${GANTRY_DEFAULT_MODEL}
-  COMMAND brdf train --builtin 100 --out ${GANTRY_DEFAULT_MODEL}
+  COMMAND brdf train --builtin 200 --out ${GANTRY_DEFAULT_MODEL}
   DEPENDS brdf
-  COMMENT "Training the built-in default model (100 analytic materials)")
+  COMMENT "Training the built-in default model (200 analytic materials)")
 add_custom_target(default_model ALL DEPENDS ${GANTRY_DEFAULT_MODEL})
 
 include(CTest)

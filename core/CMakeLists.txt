@@ -34,7 +34,11 @@ add_library(brdf_core STATIC
   src/analytic/microfacet.cpp
   src/analytic/lobes.cpp
   src/analytic/material.cpp
+  src/analytic/two_lobe.cpp
+  src/analytic/priors.cpp
+  src/analytic/fitted_priors.cpp
   src/analytic/generator.cpp
+  src/analytic/samples.cpp
   src/analytic/ward.cpp
   src/qc/colour.cpp
   src/qc/geometry.cpp

@@ -1,2 +1,3 @@
 add_subdirectory(brdf)
 add_subdirectory(gantryctl)
+add_subdirectory(fit_priors)

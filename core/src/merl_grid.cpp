@@ -73,6 +73,16 @@ double cos_weight(const Cell& c, double c_min) {
   return std::max(cp.cos_light * cp.cos_view, c_min);
 }
 
+const std::vector<LightView>& cell_light_views() {
+  static const std::vector<LightView> views = [] {
+    std::vector<LightView> v(kCells);
+#pragma omp parallel for schedule(static)
+    for (std::size_t l = 0; l < kCells; ++l) v[l] = to_light_view(cell_angles(cell_of(l)));
+    return v;
+  }();
+  return views;
+}
+
 const std::vector<std::uint32_t>& horizon_valid_cells() {
   static const std::vector<std::uint32_t> cells = [] {
     std::vector<std::uint32_t> v;

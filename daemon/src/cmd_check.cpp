@@ -20,7 +20,7 @@ Action add_check(CLI::App& app) {
     const GantryConfig g = load_gantry_config(a->config);
     // A simulated gantry (in-process or behind protocol peers) images the default material.
     BackendOptions bo;
-    bo.sim_material = open_truth_material("analytic:" + std::to_string(kDefaultAnalyticIndex));
+    bo.sim_material = open_truth_material(std::string(kDefaultMaterial));
     Devices d = make_devices(g, std::move(bo));
     const auto checks = check_devices(g, d);
     int failed = 0;

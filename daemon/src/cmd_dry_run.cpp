@@ -23,8 +23,8 @@ Action add_dry_run(CLI::App& app) {
   app.add_option("--model", a->model, "Model (default: the built-in model)");
   app.add_option("--samples", a->o.request.samples, "Number of samples")->capture_default_str()->check(CLI::Range(1, 200));
   app.add_option("--material", a->o.request.material,
-                 "Ground truth on the simulated sample: MERL .binary, NBRDF .json, or analytic:INDEX[:SEED] "
-                 "(default: analytic:1001, not in the built-in training set)");
+                 "Ground truth on the simulated sample: MERL .binary, NBRDF .json, analytic:INDEX[:SEED] or "
+                 "sample:NAME (default: sample:orange-lacquer, a reference sample not drawn from the built-in database)");
   app.add_option("--out", a->o.out, "Output folder")->required();
   app.add_option("--directions", a->o.request.directions, "optimized | table1 | industry | random | DIRS.json")->capture_default_str();
   app.add_option("--seed", a->o.request.seed, "Direction optimiser seed")->capture_default_str();

@@ -68,7 +68,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
   validate(o.request);
   BackendOptions bo;
   // Opened (and noted as an input) before the folder's earlier run is cleared.
-  const auto truth = open_truth_material(o.request.material.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex)
+  const auto truth = open_truth_material(o.request.material.empty() ? std::string(kDefaultMaterial)
                                                                     : o.request.material);
   bo.sim_material = truth;
   if (o.sim_physics) bo.sim_physics = o.sim_physics();

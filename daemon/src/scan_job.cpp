@@ -126,7 +126,7 @@ nlohmann::json to_json(const ScanProgress& p) {
 ScanSession::ScanSession(const std::filesystem::path& config_file, const std::filesystem::path& model_file,
                          BackendOptions options, std::optional<std::uint64_t> sim_seed)
     : gantry_(load_gantry(config_file, sim_seed)), model_file_(model_file), model_(open_model(model_file)) {
-  if (!options.sim_material) options.sim_material = open_truth_material("analytic:" + std::to_string(kDefaultAnalyticIndex));
+  if (!options.sim_material) options.sim_material = open_truth_material(std::string(kDefaultMaterial));
   devices_ = make_devices(gantry_->config, std::move(options));
   scanner_ = std::make_unique<Scanner>(*gantry_->planner, devices_);
 }
@@ -179,7 +179,7 @@ const brdf::qc::Predictor& ScanSession::qc_predictor() {
 }
 
 std::shared_ptr<const brdf::Material> ScanSession::resolve_material(const std::string& spec) const {
-  const std::string s = spec.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex) : spec;
+  const std::string s = spec.empty() ? std::string(kDefaultMaterial) : spec;
   return resolve_material_ ? resolve_material_(s) : open_truth_material(s);
 }
 
@@ -339,7 +339,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   rep["request"] = to_json(request);
   rep["config"] = {{"file", cfg.file}, {"name", cfg.name}, {"hash", cfg.hash}};
   rep["model"] = {{"file", session.model_file().string()}, {"checksum", model.checksum_hex()}, {"components", model.components()}};
-  if (truth) rep["material"] = {{"spec", request.material.empty() ? "analytic:" + std::to_string(kDefaultAnalyticIndex) : request.material},
+  if (truth) rep["material"] = {{"spec", request.material.empty() ? std::string(kDefaultMaterial) : request.material},
                                 {"name", truth->name()}};
   rep["seeds"] = {{"directions", request.seed}};
   if (dev.sim_world) rep["seeds"]["simulation"] = dev.sim_world->settings().seed;
@@ -376,7 +376,8 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
                   {"total_s", scan.total_s}};
   rep["skipped"] = {{"homing_runs", scan.homing_runs}, {"calibrations", scan.calibrations_done},
                     {"axes_moved", scan.motion.axes_moved}, {"plan_from_cache", plan_from_cache}};
-  rep["faults"] = {{"recovered", scan.motion.recovered}, {"frames_retried", scan.frames_retried}};
+  rep["faults"] = {{"recovered", scan.motion.recovered}, {"frames_retried", scan.frames_retried},
+                  {"measurements_retried", scan.measurements_retried}};
   if (dev.sim_world) rep["faults"]["injected"] = dev.sim_world->faults().injected();
   brdf::write_json(o.folder / "samples.json", samples_file(final_samples));
 

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include <spdlog/spdlog.h>
+
 #include "gantry/motion.h"
 
 namespace gantry::daemon {
@@ -212,6 +214,13 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
     if (auto s = ensure_calibration(r); !s) return fail(s, "white-tile calibration");
     stage("measuring");
     auto smp = measure_pose(p, nullptr, r);
+    // A sample the measurement cannot use (too few unsaturated region-of-interest pixels even at the
+    // shortest exposure: stray light, a glint) is measured once more before the scan gives up on it.
+    if (!smp && smp.status().fault().device == "measurement" && smp.status().fault().kind == hw::FaultKind::failed) {
+      spdlog::warn("sample {}: {}; measuring it once more", p.index, smp.status().fault().describe());
+      ++r.measurements_retried;
+      smp = measure_pose(p, nullptr, r);
+    }
     if (!smp) return fail(smp.status(), "sample " + std::to_string(r.samples.size()));
     r.samples.push_back(smp.value());
     ++done;

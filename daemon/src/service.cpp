@@ -144,7 +144,7 @@ std::string Service::new_id() {
 fs::path Service::folder(const std::string& id) const { return o_.data / "scans" / id; }
 
 std::shared_ptr<const brdf::Material> Service::material(const std::string& spec) const {
-  if (spec.rfind("analytic:", 0) == 0) return open_truth_material(spec);
+  if (built_in_material(spec)) return open_truth_material(spec);
   check_material(spec);
   for (const char* ext : {"", ".binary", ".json"}) {
     const fs::path p = *o_.materials / (spec + ext);
@@ -154,8 +154,8 @@ std::shared_ptr<const brdf::Material> Service::material(const std::string& spec)
 }
 
 void Service::check_material(const std::string& spec) const {
-  if (spec.empty() || spec.rfind("analytic:", 0) == 0) return;
-  if (!o_.materials) throw RequestError("material", "\"" + spec + "\": this service takes analytic:INDEX[:SEED] only (no --materials folder)");
+  if (spec.empty() || built_in_material(spec)) return;
+  if (!o_.materials) throw RequestError("material", "\"" + spec + "\": this service takes analytic:INDEX[:SEED] and sample:NAME only (no --materials folder)");
   if (!safe_name(spec)) throw RequestError("material", "\"" + spec + "\" is not a material name (letters, digits, . _ -; no folders)");
   for (const char* ext : {"", ".binary", ".json"})
     if (fs::is_regular_file(fs::symlink_status(*o_.materials / (spec + ext)))) return;
@@ -269,7 +269,7 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
     throw ServiceError(400, "material: only a simulated gantry takes a material (this one measures the real sample)", "material");
   try {
     check_material(r.material);
-    if (r.material.rfind("analytic:", 0) == 0) open_truth_material(r.material);
+    if (built_in_material(r.material)) open_truth_material(r.material);
   } catch (const brdf::InputError& e) {
     throw ServiceError(400, e.what(), "material");
   }

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "brdf/analytic/generator.h"
+#include "brdf/analytic/samples.h"
 #include "brdf/error.h"
 #include "brdf/material_source.h"
 
@@ -57,7 +58,8 @@ brdf::analytic::AnalyticMaterial vary(const brdf::analytic::AnalyticMaterial& m,
       for (a::Lobe& l : base)
         std::visit([&](auto& x) {
           using T = std::decay_t<decltype(x)>;
-          if constexpr (std::is_same_v<T, a::Lambertian> || std::is_same_v<T, a::OrenNayar> || std::is_same_v<T, a::Retroreflective>)
+          if constexpr (std::is_same_v<T, a::Lambertian> || std::is_same_v<T, a::OrenNayar> || std::is_same_v<T, a::Retroreflective> ||
+                        std::is_same_v<T, a::EdgeDarkDiffuse>)
             scale(x.albedo);
           else if constexpr (std::is_same_v<T, a::Sheen>) scale(x.color);
           else scale(x.tint);
@@ -66,12 +68,19 @@ brdf::analytic::AnalyticMaterial vary(const brdf::analytic::AnalyticMaterial& m,
       const double r = positive(spec, "roughness", value);
       for (a::Lobe& l : base)
         if (auto* mf = std::get_if<a::MicrofacetLobe>(&l)) mf->alpha = std::min(mf->alpha * r, 1.0);
+        else if (auto* g = std::get_if<a::GtrLobe>(&l)) g->alpha = std::min(g->alpha * r, 0.95);
       if (coat) coat->alpha = std::min(coat->alpha * r, 1.0);
     } else {
       throw brdf::InputError("material \"" + spec + "\": unknown variation \"" + item + "\" (tint=R/G/B, roughness=S)");
     }
   }
   return a::AnalyticMaterial(m.name() + "," + modifiers, std::move(base), coat);
+}
+
+std::shared_ptr<const brdf::Material> with_variations(brdf::analytic::AnalyticMaterial m, const std::string& spec,
+                                                      std::size_t comma) {
+  if (comma == std::string::npos) return std::make_shared<brdf::analytic::AnalyticMaterial>(std::move(m));
+  return std::make_shared<brdf::analytic::AnalyticMaterial>(vary(m, spec, spec.substr(comma + 1)));
 }
 
 }  // namespace
@@ -95,11 +104,21 @@ std::shared_ptr<const brdf::Material> open_truth_material(const std::string& spe
     } catch (const std::logic_error&) {
       throw brdf::InputError("material \"" + spec + "\": expected analytic:INDEX[:SEED][,tint=R/G/B][,roughness=S] with whole numbers >= 0");
     }
-    if (comma == std::string::npos) return std::make_shared<brdf::analytic::AnalyticMaterial>(std::move(*m));
-    return std::make_shared<brdf::analytic::AnalyticMaterial>(vary(*m, spec, spec.substr(comma + 1)));
+    return with_variations(std::move(*m), spec, comma);
+  }
+  if (spec.rfind("sample:", 0) == 0) {
+    const auto comma = spec.find(',');
+    const std::string name = spec.substr(7, comma == std::string::npos ? std::string::npos : comma - 7);
+    auto m = brdf::analytic::reference_sample(name);
+    if (!m) {
+      std::string known;
+      for (const auto& n : brdf::analytic::reference_sample_names()) known += (known.empty() ? "" : ", ") + n;
+      throw brdf::InputError("material \"" + spec + "\": no reference sample \"" + name + "\" (known: " + known + ")");
+    }
+    return with_variations(std::move(*m), spec, comma);
   }
   if (!std::filesystem::exists(spec))
-    throw brdf::InputError("material \"" + spec + "\": no such file (a .binary or .json material, or analytic:INDEX)");
+    throw brdf::InputError("material \"" + spec + "\": no such file (a .binary or .json material, analytic:INDEX or sample:NAME)");
   auto mats = brdf::open_materials({spec});
   mats.front()->prepare();
   return std::shared_ptr<const brdf::Material>(std::move(mats.front()));

@@ -23,7 +23,7 @@ expect 2 "text.model.*(header alone|magic)" -- "$bin" info "$tmp/text.model"
 
 # A small built-in model: train, inspect, and a truncated copy is refused.
 expect 0 "components    20" -- "$bin" train --builtin 7 --seed 3 --out "$tmp/b7.model"
-expect 0 "builtin-006-satin" -- "$bin" info "$tmp/b7.model"
+expect 0 "builtin-004-plastic" -- "$bin" info "$tmp/b7.model"
 expect 0 "cumulative" -- "$bin" info "$tmp/b7.model"
 head -c 100000 "$tmp/b7.model" >"$tmp/cut.model"
 expect 2 "cut.model.*truncated" -- "$bin" info "$tmp/cut.model"

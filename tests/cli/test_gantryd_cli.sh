@@ -77,10 +77,10 @@ check "len(j['unreachable']) == 2 and all('below the minimum 13.00 deg' in u['re
 check "all(u['nearest_reachable']['theta_d_deg'] >= 6.5 and u['condition_number_substituted'] > 0 for u in j['unreachable'])" "$tmp/wide-plan.json"
 
 # dry-run with the default analytic material and the built-in model.
-expect 0 "builtin-1001.*mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 10 --restarts 4 --out "$tmp/dry"
+expect 0 "sample-orange-lacquer.*mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 10 --restarts 4 --out "$tmp/dry"
 check "j['status'] == 'complete' and len(j['samples']) == 10" "$tmp/dry/report.json"
 check "j['truth']['mapped_rmse'] <= 1.25 * j['truth']['mapped_rmse_noise_free'] + 0.01" "$tmp/dry/report.json"
-check "j['material']['spec'] == 'analytic:1001' and len(j['config']['hash']) == 16 and len(j['model']['checksum']) == 16" "$tmp/dry/report.json"
+check "j['material']['spec'] == 'sample:orange-lacquer' and len(j['config']['hash']) == 16 and len(j['model']['checksum']) == 16" "$tmp/dry/report.json"
 for f in reconstruction.binary truth.png reconstruction.png comparison.png samples.json plan.json; do
   [ -s "$tmp/dry/$f" ] && echo "ok:   $f" || { echo "FAIL: missing $f"; fails=$((fails + 1)); }
 done

@@ -144,3 +144,88 @@ TEST_CASE("A Ward fit recovers Ward parameters from its own samples", "[analytic
   CHECK(ward_eval(fit, {0.0, 0.0, 0.0}) > 0.0);
   CHECK(ward_eval(fit, {1.5, 1.5, 0.0}) == 0.0);  // below the horizon
 }
+
+#include "brdf/analytic/priors.h"
+#include "brdf/analytic/two_lobe.h"
+
+TEST_CASE("GTR lobes are normalised for every gamma and reduce to GGX at gamma = 2", "[analytic]") {
+  for (double alpha : {0.01, 0.05, 0.2, 0.6})
+    for (double gamma : {0.3, 1.0, 1.5, 2.0, 4.0, 12.0, 40.0}) {
+      // int D cos dw = 1, in u = cos^2 theta_h with a fine midpoint rule near u = 1 (the peak).
+      const int n = 400000;
+      double sum = 0;
+      for (int i = 0; i < n; ++i) {
+        const double u = 1.0 - std::pow((i + 0.5) / n, 3.0);
+        const double du = 3.0 * std::pow((i + 0.5) / n, 2.0) / n;
+        sum += std::numbers::pi * gtr_ndf(std::sqrt(u), alpha, gamma) * du;  // dw cos = pi du
+      }
+      CAPTURE(alpha, gamma);
+      CHECK(sum == Approx(1.0).epsilon(3e-3));
+      REQUIRE(std::isfinite(gtr_ndf(1.0, alpha, gamma)));
+    }
+  for (double c : {0.2, 0.7, 0.99, 1.0}) CHECK(gtr_ndf(c, 0.1, 2.0) == Approx(ndf(Distribution::ggx, c, 0.1)).epsilon(1e-9));
+  // The sharpest, highest-gamma corner of the family stays finite (no 0 / 0 in the normalisation).
+  CHECK(std::isfinite(gtr_ndf(1.0, kAlphaMin, 1.0 + kGammaMinusOneMax)));
+  CHECK(gtr_ndf(0.9, kAlphaMin, 1.0 + kGammaMinusOneMax) >= 0.0);
+}
+
+TEST_CASE("Two-lobe parameters: colours at normal incidence, smooth bounds, grazing gain", "[analytic]") {
+  TwoLobeParams z{};
+  z[0] = std::log(0.3), z[1] = std::log(0.2), z[2] = std::log(0.1);
+  for (int c = 0; c < 3; ++c) z[3 + c] = std::log(0.5), z[9 + c] = std::log(0.05);
+  z[6] = std::log(20.0), z[12] = std::log(0.5);
+  z[7] = -1e3, z[13] = 1e3;  // roughness at its bounds
+  z[8] = 0.0, z[14] = 0.0;
+  const TwoLobe t = two_lobe_from_params(z);
+  CHECK(t.diffuse[0] == Approx(0.3));
+  CHECK(t.lobe[0].alpha == Approx(kAlphaMin));
+  CHECK(t.lobe[1].alpha == Approx(kAlphaMax));
+  CHECK(t.lobe[0].gamma == Approx(1.0 + 0.5 * (kGammaMinusOneMin + kGammaMinusOneMax)));
+  // s_j = tint F(1): the lobe's colour at normal incidence; F(0) / F(1) = g_j.
+  const auto f0 = std::get<SchlickFresnel>(t.lobe[0].fresnel).f0[0];
+  CHECK(t.lobe[0].tint[1] * fresnel_schlick(f0, 1.0) == Approx(0.5));
+  CHECK(fresnel_schlick(f0, 0.0) / fresnel_schlick(f0, 1.0) == Approx(20.0));
+  const auto f1 = std::get<SchlickFresnel>(t.lobe[1].fresnel).f0[0];
+  CHECK(fresnel_schlick(f1, 0.0) / fresnel_schlick(f1, 1.0) == Approx(0.5));  // falls off at grazing
+  const AnalyticMaterial m = two_lobe_material("t", z);
+  const auto v = m.eval_vectors(dir(0.3, 0), dir(0.3, std::numbers::pi));
+  for (double x : v) CHECK((std::isfinite(x) && x > 0));
+}
+
+TEST_CASE("The fitted family priors are proper distributions", "[analytic]") {
+  const auto families = fitted_priors();
+  REQUIRE(families.size() >= 2);
+  double weight = 0;
+  int members = 0;
+  for (const FamilyPrior& f : families) {
+    CAPTURE(f.name);
+    weight += f.weight;
+    members += f.members;
+    CHECK(f.members >= 2);
+    for (int r = 0; r < kTwoLobeParams; ++r) {
+      CHECK(std::isfinite(f.mean[static_cast<std::size_t>(r)]));
+      CHECK(f.chol[static_cast<std::size_t>(r * kTwoLobeParams + r)] > 0.0);  // positive definite
+      for (int q = r + 1; q < kTwoLobeParams; ++q) CHECK(f.chol[static_cast<std::size_t>(r * kTwoLobeParams + q)] == 0.0);
+    }
+    std::array<double, kTwoLobeParams> u{};
+    CHECK(draw_from_prior(f, u) == f.mean);
+  }
+  CHECK(weight == Approx(1.0));
+  CHECK(members >= 50);
+}
+
+TEST_CASE("The built-in database mixes drawn families with the hand-made classes", "[analytic]") {
+  const auto a = generate_materials(40, 1);
+  int hand = 0, drawn = 0;
+  for (const auto& m : a) {
+    bool from_family = false;
+    for (const FamilyPrior& f : fitted_priors()) from_family |= m.name().find(f.name) != std::string::npos;
+    (from_family ? drawn : hand) += 1;
+    if (from_family) {
+      REQUIRE(m.base().size() == 3);
+      CHECK(std::holds_alternative<GtrLobe>(m.base()[1]));
+    }
+  }
+  CHECK(hand == 10);
+  CHECK(drawn == 30);
+}

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -54,7 +55,7 @@ d::ScanReport run(d::ScanSession& s, const d::ScanRequest& r, const fs::path& fo
 TEST_CASE("QC job: a clearly different part fails early, parks, and journals only what it measured", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path early = scratch("early"), full = scratch("full");
-  const auto r = qc_request("analytic:1001,tint=0.8/0.8/1", "analytic:1001", 12);
+  const auto r = qc_request("sample:orange-lacquer,tint=0.8/0.8/1", "sample:orange-lacquer", 12);
   const d::ScanReport e = run(s, r, early);
   REQUIRE(e.status == "complete");
   REQUIRE(e.qc_verdict);
@@ -94,10 +95,10 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
 TEST_CASE("QC job: an earlier scan's folder is a reference; a bad reference is refused before anything moves", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("ref"), part = scratch("part"), bad = scratch("bad");
-  auto rr = qc_request("analytic:1001", "analytic:1001", 8);
+  auto rr = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 8);
   rr.qc.reset();
   REQUIRE(run(s, rr, ref).status == "complete");
-  auto r = qc_request("analytic:1001", ref.string(), 8);
+  auto r = qc_request("sample:orange-lacquer", ref.string(), 8);
   r.qc->min_samples = 8;
   const d::ScanReport p = run(s, r, part);
   REQUIRE(p.status == "complete");
@@ -108,11 +109,11 @@ TEST_CASE("QC job: an earlier scan's folder is a reference; a bad reference is r
   for (const auto& c : p.json["qc"]["criteria"])
     if (c["name"].get<std::string>().rfind("dE00", 0) == 0) CHECK(c["value"].get<double>() < 1.0);
 
-  auto missing = qc_request("analytic:1001", (bad / "nothing-here").string(), 8);
+  auto missing = qc_request("sample:orange-lacquer", (bad / "nothing-here").string(), 8);
   CHECK_THROWS_WITH(run(s, missing, bad), Contains("qc/reference"));
   fs::create_directories(bad / "empty-scan");
   std::ofstream(bad / "empty-scan" / "samples.json") << R"({"samples": []})";
-  auto empty = qc_request("analytic:1001", (bad / "empty-scan").string(), 8);
+  auto empty = qc_request("sample:orange-lacquer", (bad / "empty-scan").string(), 8);
   CHECK_THROWS_WITH(run(s, empty, bad), Contains("qc/reference") && Contains("samples.json") && Contains("/samples"));
   CHECK(!fs::exists(bad / "journal.jsonl"));
   fs::remove_all(ref);
@@ -167,4 +168,19 @@ TEST_CASE("Simulated part variations: tint and roughness change the material, ba
   CHECK_THROWS_WITH(d::open_truth_material("analytic:1002,tint=1/1"), Contains("R/G/B"));
   CHECK_THROWS_WITH(d::open_truth_material("analytic:1002,roughness=50"), Contains("[0.05, 20]"));
   CHECK_THROWS_WITH(d::open_truth_material("analytic:1002,shine=2"), Contains("unknown variation"));
+}
+
+TEST_CASE("Reference samples: named, not from the generator, varied like analytic parts", "[qc-job]") {
+  const auto lacquer = d::open_truth_material("sample:orange-lacquer");
+  CHECK(lacquer->name() == "sample-orange-lacquer");
+  const brdf::HalfDiff diffuse{0.6, 0.5, 1.0};
+  const auto rgb = lacquer->eval(diffuse);
+  CHECK(rgb[0] > 3 * rgb[2]);  // orange
+  CHECK(d::open_truth_material("sample:orange-lacquer,tint=1/1/2")->eval(diffuse)[2] > 1.5 * rgb[2]);
+  for (const char* name : {"sample:brushed-steel", "sample:grey-felt"}) {
+    const auto m = d::open_truth_material(name);
+    for (double x : m->eval(diffuse)) CHECK((std::isfinite(x) && x > 0));
+  }
+  CHECK_THROWS_WITH(d::open_truth_material("sample:velvet"), Contains("no reference sample \"velvet\"") && Contains("orange-lacquer"));
+  CHECK(std::string(d::kDefaultMaterial) == "sample:orange-lacquer");
 }

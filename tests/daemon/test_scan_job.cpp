@@ -193,7 +193,10 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
   // A flash of stray light (the simulated light's "flash" fault: one sample 100x too bright) at each of
   // a range of light checks until one lands on a sample the outlier check can tell from a glossier
   // material; at a peak direction 100x is not told apart, so not every position is expected to be.
-  const auto r = request(20);
+  // A matte sample, so that a 100x flash is still measurable at the shortest exposure (one that is
+  // not is measured once more at once, which the flash does not outlast).
+  auto r = request(20);
+  r.material = "sample:grey-felt";
   auto clean_session = session();
   const d::ScanReport clean = run_until(*clean_session, r, scratch("flash-clean"), -1, d::StopKind::none);
   REQUIRE(clean.status == "complete");
@@ -209,6 +212,7 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
     auto s = std::make_unique<d::ScanSession>(dir / "sim.json", GANTRY_DEFAULT_MODEL, d::BackendOptions{}, 1);
     fs::create_directories(dir / "scan");
     const d::ScanReport rep = run_until(*s, r, dir / "scan", -1, d::StopKind::none);
+    INFO("flash at light check " << at << ": " << rep.json.value("error", nlohmann::json()).dump());
     REQUIRE(rep.status == "complete");
     if (rep.json["outliers"]["remeasured"].empty()) continue;
     seen = true;

@@ -398,7 +398,7 @@ def test_qc():
     # The golden sample, scanned by a service whose simulation has seed 1.
     d = Daemon(data, config=seeded_config(1))
     try:
-        rc, out, err = ctl(d, "--json", "scan", "--samples", "20", "--name", "golden", "--material", "analytic:1002", "--wait")
+        rc, out, err = ctl(d, "--json", "scan", "--samples", "20", "--name", "golden", "--material", "analytic:1012", "--wait")
         check(rc == 0, "golden scan completes (%d %s)" % (rc, err[-300:]))
         golden = json.loads(out.splitlines()[0])["scan"]
     finally:
@@ -412,7 +412,7 @@ def test_qc():
             qcs = [l["qc"] for l in lines if "qc" in l]
             return rc, (qcs[-1] if qcs else None), lines, err
 
-        rc, q, lines, err = qc("--material", "analytic:1002", "--name", "part-ok")
+        rc, q, lines, err = qc("--material", "analytic:1012", "--name", "part-ok")
         check(rc == 0 and q and q["verdict"] == "pass", "same material, another seed: pass, exit 0 (%d %s)" % (rc, err[-300:]))
         if q:
             check(q["reference"]["kind"] == "scan" and q["reference"]["spec"] == golden, "the reference is the golden scan")
@@ -421,7 +421,7 @@ def test_qc():
             check(q.get("plot") == "qc.png", "the QC plot is written")
         pass_id = lines[0]["scan"] if lines else None
 
-        rc, q, lines, err = qc("--material", "analytic:1002,tint=1.1/1/1", "--name", "part-red")
+        rc, q, lines, err = qc("--material", "analytic:1012,tint=1.1/1/1", "--name", "part-red")
         check(rc == 3 and q and q["verdict"] == "fail", "a redder part: fail, exit 3 (%d)" % rc)
         if q:
             states = {c["name"]: c["state"] for c in q["criteria"]}
@@ -435,7 +435,7 @@ def test_qc():
 
         tol = os.path.join(TMP, "near-specular-tolerances.json")
         json.dump({"delta_e00": {"-15": 4.0, "15": 3.0}, "gloss_gu": 5}, open(tol, "w"))
-        rc, q, lines, err = qc("--material", "analytic:1002,roughness=1.5", "--tolerances", tol, "--name", "part-rough")
+        rc, q, lines, err = qc("--material", "analytic:1012,roughness=1.5", "--tolerances", tol, "--name", "part-rough")
         check(rc == 3 and q and q["verdict"] == "fail", "a rougher part: fail, exit 3 (%d)" % rc)
         if q:
             states = {c["name"]: c["state"] for c in q["criteria"]}
@@ -444,7 +444,7 @@ def test_qc():
             check(q["tolerances"]["delta_e00"]["-15"] == 4.0 and q["tolerances"]["delta_e00"]["25"] == 2.0,
                   "the tolerance file applies per angle, the rest stay default")
 
-        rc, q, lines, err = qc("--material", "analytic:1002", "--samples", "4", "--min-samples", "4", "--name", "part-few")
+        rc, q, lines, err = qc("--material", "analytic:1012", "--samples", "4", "--min-samples", "4", "--name", "part-few")
         check(rc == 4 and q and q["verdict"] == "undecided", "4 samples cannot decide: exit 4 (%d)" % rc)
 
         rc2, out2, err2 = ctl(d, "qc", "--reference", "no-such-scan-or-material")

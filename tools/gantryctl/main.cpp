@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   auto* scan = app.add_subcommand("scan", "Queue a scan (with --wait: follow it with a progress bar until it ends)");
   scan->add_option("--samples", sa.samples, "Number of samples")->capture_default_str()->check(CLI::Range(1, 200));
   scan->add_option("--name", sa.name, "The sample's name")->required();
-  scan->add_option("--material", sa.material, "Simulated gantry: the material (analytic:INDEX or a name the service knows)");
+  scan->add_option("--material", sa.material, "Simulated gantry: the material (analytic:INDEX, sample:NAME or a name the service knows)");
   scan->add_option("--operator", sa.operator_name, "Who runs the scan (history)");
   scan->add_option("--directions", sa.directions, "optimized | table1 | industry | random")->capture_default_str();
   scan->add_option("--seed", sa.seed, "Direction optimiser seed")->capture_default_str();

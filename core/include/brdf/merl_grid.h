@@ -54,6 +54,10 @@ bool horizon_valid(const Cell& c);
 // Paper eq. 2: cw = max(cos theta_i cos theta_o, c_min), at the bin start.
 double cos_weight(const Cell& c, double c_min);
 
+// Light and view vectors (to_light_view of cell_angles) of every cell, by linear index: computed once
+// on first use (thread-safe, 70 MB), so that analytic materials decode without trigonometry per cell.
+const std::vector<LightView>& cell_light_views();
+
 // The linear indices of all horizon-valid cells, ascending (computed once, thread-safe).
 const std::vector<std::uint32_t>& horizon_valid_cells();
 

@@ -27,7 +27,7 @@
 namespace brdf {
 
 struct OutlierOptions {
-  double threshold = 5.0;     // robust |z| above which a sample is left out
+  double threshold = 6.0;     // robust |z| above which a sample is left out
   double floor_sigma = 0.05;  // s0: mapped noise floor (about 5 % in f_r)
 };
 

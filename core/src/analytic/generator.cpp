@@ -1,9 +1,15 @@
 #include "brdf/analytic/generator.h"
 
+#include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
+#include <Eigen/Core>
+
+#include "brdf/analytic/priors.h"
+#include "brdf/analytic/two_lobe.h"
 #include "brdf/rng.h"
 #include "brdf/units.h"
 
@@ -24,6 +30,13 @@ constexpr Metal kMetals[] = {
 
 constexpr const char* kClasses[] = {"matte", "plastic", "metal", "fabric", "retro", "metallic-paint", "satin"};
 constexpr int kClassCount = 7;
+// Every kHandMadeEvery-th material is one of the hand-made classes, the others are drawn from the
+// families fitted to measured materials.
+constexpr int kHandMadeEvery = 4;
+// Draws use the families' covariances scaled by kPriorSpread^2: a database concentrated nearer the
+// families' means gave lower errors on measured materials than the fitted spread itself (docs/model.md).
+constexpr double kPriorSpread = 0.5;
+constexpr double kMaxAlbedo = 0.95;
 
 // A colour from hue, saturation and value (HSV), hue in [0, 1).
 Rgb hsv(double h, double s, double v) {
@@ -58,11 +71,62 @@ ConductorFresnel random_metal(Rng& r) {
   return f;
 }
 
+// Standard normal (Box and Muller 1958).
+double normal(Rng& r) {
+  const double u = 1.0 - r.uniform();  // (0, 1]
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * r.uniform());
+}
+
+// The largest directional albedo int f cos_o dw_o over channels and incidences of 0, 45, 70 and 85 deg:
+// midpoint rule in t = sin^2 theta_o (cos dw = dt dphi / 2) and phi_o in [0, pi] (symmetric), coarse
+// (a very sharp lobe can be under-counted), enough to catch the wide lobes that break energy.
+double largest_albedo(const TwoLobe& t) {
+  constexpr int kT = 40, kPhi = 40;
+  double worst = 0;
+  for (double theta_i_deg : {0.0, 45.0, 70.0, 85.0}) {
+    const double ti = theta_i_deg * kRadPerDeg;
+    const Eigen::Vector3d wi(std::sin(ti), 0.0, std::cos(ti));
+    Rgb a{0, 0, 0};
+    for (int i = 0; i < kT; ++i)
+      for (int j = 0; j < kPhi; ++j) {
+        const double s2 = (i + 0.5) / kT, phi = (j + 0.5) * std::numbers::pi / kPhi;
+        const double st = std::sqrt(s2), ct = std::sqrt(1.0 - s2);
+        const Eigen::Vector3d wo(st * std::cos(phi), st * std::sin(phi), ct);
+        const Rgb f = eval_two_lobe(t, wi, wo);
+        for (int c = 0; c < 3; ++c) a[c] += f[c] * (1.0 / kT) * (std::numbers::pi / kPhi);
+      }
+    for (double x : a) worst = std::max(worst, x);
+  }
+  return worst;
+}
+
+// A draw from the fitted families (priors.h): the family by its weight, then z = mean + L u; a draw
+// whose albedo exceeds kMaxAlbedo is scaled down to it (the fits of measured materials include wide
+// grazing lobes that, drawn at random, can reflect more than they receive).
+AnalyticMaterial prior_material(int index, Rng& r) {
+  const auto families = fitted_priors();
+  double pick = r.uniform();
+  std::size_t f = 0;
+  while (f + 1 < families.size() && (pick -= families[f].weight) > 0) ++f;
+  std::array<double, kTwoLobeParams> u{};
+  for (double& x : u) x = kPriorSpread * normal(r);
+  char name[64];
+  std::snprintf(name, sizeof name, "builtin-%03d-%s", index, families[f].name);
+  TwoLobeParams z = draw_from_prior(families[f], u);
+  const double albedo = largest_albedo(two_lobe_from_params(z));
+  if (albedo > kMaxAlbedo) {
+    const double ln_scale = std::log(kMaxAlbedo / albedo);
+    for (int c = 0; c < 3; ++c) z[c] += ln_scale, z[3 + c] += ln_scale, z[9 + c] += ln_scale;
+  }
+  return two_lobe_material(name, z);
+}
+
 }  // namespace
 
 AnalyticMaterial generate_material(int index, std::uint64_t seed) {
   Rng r(seed * 0x100000001B3ull + static_cast<std::uint64_t>(index) * 0x9E3779B97F4A7C15ull + 1);
-  const int cls = index % kClassCount;
+  if (index % kHandMadeEvery != 0) return prior_material(index, r);
+  const int cls = (index / kHandMadeEvery) % kClassCount;
   std::vector<Lobe> base;
   std::optional<Coating> coat;
   constexpr double deg = kRadPerDeg;

@@ -19,6 +19,11 @@ struct LobeEval {
 
   Rgb operator()(const Lambertian& l) const { return scale(l.albedo, kInvPi); }
 
+  Rgb operator()(const EdgeDarkDiffuse& l) const {
+    const double ti = 1.0 - l.edge * std::pow(1.0 - std::clamp(wi.z(), 0.0, 1.0), 5.0);
+    const double to = 1.0 - l.edge * std::pow(1.0 - std::clamp(wo.z(), 0.0, 1.0), 5.0);
+    return scale(l.albedo, kInvPi * ti * to);
+  }
   Rgb operator()(const OrenNayar& l) const {
     const double s2 = l.sigma_rad * l.sigma_rad;
     const double A = 1.0 - 0.5 * s2 / (s2 + 0.33);
@@ -39,6 +44,16 @@ struct LobeEval {
     return {l.tint[0] * F[0] * common, l.tint[1] * F[1] * common, l.tint[2] * F[2] * common};
   }
 
+  Rgb operator()(const GtrLobe& l) const {
+    const Eigen::Vector3d h = (wi + wo).normalized();
+    const double ci = wi.z(), co = wo.z();
+    const double ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
+    const double common = gtr_ndf(h.z(), l.alpha, l.gamma, ln_norm) * smith_g1(Distribution::ggx, ci, l.alpha) *
+                          smith_g1(Distribution::ggx, co, l.alpha) /
+                          (4.0 * (l.cos_power == 1.0 ? ci * co : std::pow(ci * co, l.cos_power)));
+    const Rgb F = eval_fresnel(l.fresnel, std::clamp(wi.dot(h), 0.0, 1.0));
+    return {l.tint[0] * F[0] * common, l.tint[1] * F[1] * common, l.tint[2] * F[2] * common};
+  }
   Rgb operator()(const Retroreflective& l) const {
     const double g = std::acos(std::clamp(wi.dot(wo), -1.0, 1.0));
     return scale(l.albedo, std::exp(-g * g / (2.0 * l.width_rad * l.width_rad)));
@@ -69,6 +84,28 @@ struct FresnelEval {
 };
 
 }  // namespace
+
+double gtr_ln_norm(double alpha, double gamma) {
+  const double a2 = alpha * alpha;
+  const double g1 = gamma - 1.0;
+  const double ln_a = std::log(alpha);
+  // ln c, c = (gamma - 1)(alpha^2 - 1) / (pi (1 - alpha^(-2 (gamma - 1)))), in logs so that a sharp,
+  // high-gamma lobe neither overflows nor divides 0 by 0: with x = -2 (gamma - 1) ln alpha,
+  // ln |1 - e^x| = x + log1p(-e^-x) for x > 0 and log1p(-e^x) for x < 0.
+  if (std::abs(g1) < 1e-9) return std::log1p(-a2) - std::log(2.0 * std::numbers::pi) - std::log(-ln_a);
+  const double x = -2.0 * g1 * ln_a;
+  const double ln_den = x > 0 ? x + std::log1p(-std::exp(-x)) : std::log1p(-std::exp(x));
+  return std::log(std::abs(g1)) + std::log1p(-a2) - std::log(std::numbers::pi) - ln_den;
+}
+
+double gtr_ndf(double cos_theta_h, double alpha, double gamma, double ln_norm) {
+  if (cos_theta_h <= 0.0) return 0.0;
+  return std::exp(ln_norm - gamma * std::log(1.0 + (alpha * alpha - 1.0) * cos_theta_h * cos_theta_h));
+}
+
+double gtr_ndf(double cos_theta_h, double alpha, double gamma) {
+  return gtr_ndf(cos_theta_h, alpha, gamma, gtr_ln_norm(alpha, gamma));
+}
 
 Rgb eval_fresnel(const Fresnel& f, double cos_i) { return std::visit(FresnelEval{cos_i}, f); }
 

@@ -3,11 +3,25 @@
 #include <cstdio>
 
 #include "brdf/analytic/fresnel.h"
+#include "brdf/merl_grid.h"
 
 namespace brdf::analytic {
 
 AnalyticMaterial::AnalyticMaterial(std::string name, std::vector<Lobe> base, std::optional<Coating> coating)
-    : name_(std::move(name)), base_(std::move(base)), coating_(coating) {}
+    : name_(std::move(name)), base_(std::move(base)), coating_(coating) {
+  for (Lobe& l : base_)
+    if (auto* g = std::get_if<GtrLobe>(&l)) g->ln_norm = gtr_ln_norm(g->alpha, g->gamma);
+}
+
+void AnalyticMaterial::decode(std::span<const std::uint32_t> cells, float* out) const {
+  const auto& views = merl::cell_light_views();
+  const std::size_t n = cells.size();
+  for (std::size_t q = 0; q < n; ++q) {
+    const LightView& lv = views[cells[q]];
+    const Rgb v = eval_vectors(lv.light, lv.view);
+    for (int c = 0; c < 3; ++c) out[c * n + q] = static_cast<float>(v[c]);
+  }
+}
 
 Rgb AnalyticMaterial::eval_vectors(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const {
   if (wi.z() <= 0.0 || wo.z() <= 0.0) return {0, 0, 0};
@@ -31,10 +45,20 @@ namespace {
 struct Describe {
   std::string operator()(const Lambertian&) const { return "lambert"; }
   std::string operator()(const OrenNayar&) const { return "oren-nayar"; }
+  std::string operator()(const EdgeDarkDiffuse& l) const {
+    char b[48];
+    std::snprintf(b, sizeof b, "diffuse(edge=%.2f)", l.edge);
+    return b;
+  }
   std::string operator()(const MicrofacetLobe& l) const {
     char b[64];
     std::snprintf(b, sizeof b, "%s(a=%.3f,%s)", l.distribution == Distribution::ggx ? "ggx" : "beckmann", l.alpha,
                   l.fresnel.index() == 0 ? "schlick" : l.fresnel.index() == 1 ? "dielectric" : "conductor");
+    return b;
+  }
+  std::string operator()(const GtrLobe& l) const {
+    char b[64];
+    std::snprintf(b, sizeof b, "gtr(a=%.3f,g=%.2f)", l.alpha, l.gamma);
     return b;
   }
   std::string operator()(const Retroreflective&) const { return "retro"; }

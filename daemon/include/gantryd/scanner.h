@@ -65,6 +65,7 @@ struct ScanResult {
   double homing_s = 0, warmup_s = 0, dark_s = 0, calibration_s = 0, move_s = 0, exposure_s = 0, total_s = 0;
   MotionReport motion;
   int frames_retried = 0;
+  int measurements_retried = 0;  // samples measured once more because the first was unusable
 };
 
 class Scanner {

@@ -2,7 +2,8 @@
 // The ground-truth material of a simulated scan: a MERL `.binary` file, an `nbrdf-mlp-1` JSON file, or
 // `analytic:INDEX[:SEED]`, material INDEX of the built-in analytic database drawn with SEED (default 1,
 // the seed the built-in model is trained with on indices 0..N-1, so INDEX >= N is not in its training
-// set). A simulated production part varies it: `analytic:INDEX[:SEED],tint=R/G/B,roughness=S` scales the
+// set), or `sample:NAME`, one of the hand-written reference samples (brdf/analytic/samples.h), which
+// are not drawn from that generator. A simulated production part varies it: `SPEC,tint=R/G/B,roughness=S` (SPEC analytic or sample) scales the
 // base lobes' colour per channel and every microfacet roughness (each factor in [0.05, 20]).
 #include <memory>
 #include <string>
@@ -11,9 +12,15 @@
 
 namespace gantry::daemon {
 
-// The default dry-run material: analytic:kDefaultAnalyticIndex, outside the built-in training set.
-constexpr int kDefaultAnalyticIndex = 1001;
+// The default dry-run material: a reference sample, so that the number a dry run prints is honest
+// about a material the built-in model was not made from.
+inline constexpr const char* kDefaultMaterial = "sample:orange-lacquer";
 
 std::shared_ptr<const brdf::Material> open_truth_material(const std::string& spec);
+
+// A spec that names a material built into the program (analytic: or sample:), not a file.
+inline bool built_in_material(const std::string& spec) {
+  return spec.rfind("analytic:", 0) == 0 || spec.rfind("sample:", 0) == 0;
+}
 
 }  // namespace gantry::daemon

@@ -3,6 +3,7 @@
 // and view vectors in the surface frame (normal +z), both above the horizon.
 #include <array>
 #include <complex>
+#include <limits>
 #include <variant>
 
 #include <Eigen/Core>
@@ -15,6 +16,14 @@ namespace brdf::analytic {
 // f = albedo / pi.
 struct Lambertian {
   Rgb albedo{};
+};
+
+// A diffuse base under a smooth interface that darkens it at grazing angles, Schlick's transmission
+// with strength e in [0, 1] (e = 1: 1 - F of a Schlick interface, up to its constant; Ashikhmin and
+// Shirley 2000 use the same shape): f = albedo / pi (1 - e (1 - cos_i)^5)(1 - e (1 - cos_o)^5).
+struct EdgeDarkDiffuse {
+  Rgb albedo{};
+  double edge = 0.0;
 };
 
 // Oren and Nayar 1994, qualitative model: f = albedo / pi (A + B max(0, cos(phi_i - phi_o)) sin a tan b),
@@ -59,9 +68,31 @@ struct Sheen {
   double roughness = 0.5;
 };
 
-using Lobe = std::variant<Lambertian, OrenNayar, MicrofacetLobe, Retroreflective, Sheen>;
+// Generalised-Trowbridge-Reitz lobe (Burley 2012, "Physically-Based Shading at Disney", App. B):
+//   D = (gamma - 1)(alpha^2 - 1) / (pi (1 - alpha^(2 (1 - gamma)))) / (1 + (alpha^2 - 1) cos^2 theta_h)^gamma,
+//   f = tint * D G1(i) G1(o) F(i . h) / (4 (cos theta_i cos theta_o)^q), G1 GGX's with the same alpha;
+// q = 1 is the microfacet model, q < 1 the weaker rise towards grazing angles that measured materials
+// show (their peaks fall off near the horizon).
+// gamma = 2 is GGX; gamma < 2 gives the heavier tails of measured materials (gamma -> 1 is the limit
+// (alpha^2 - 1) / (2 pi ln alpha)). alpha in (0, 1), gamma > 0 (normalisable for every gamma).
+struct GtrLobe {
+  double alpha = 0.1;
+  double gamma = 2.0;
+  Fresnel fresnel = SchlickFresnel{{0.04, 0.04, 0.04}};
+  Rgb tint{1.0, 1.0, 1.0};
+  double cos_power = 1.0;  // q
+  // ln of D's normalisation, gtr_ln_norm(alpha, gamma); AnalyticMaterial's constructor fills it, NaN
+  // means "compute it at every evaluation".
+  double ln_norm = std::numeric_limits<double>::quiet_NaN();
+};
+
+using Lobe = std::variant<Lambertian, OrenNayar, MicrofacetLobe, Retroreflective, Sheen, GtrLobe, EdgeDarkDiffuse>;
 
 Rgb eval_lobe(const Lobe& lobe, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo);
 Rgb eval_fresnel(const Fresnel& f, double cos_i);
+double gtr_ndf(double cos_theta_h, double alpha, double gamma);
+double gtr_ln_norm(double alpha, double gamma);
+// D with its normalisation given (ln_norm = gtr_ln_norm(alpha, gamma)).
+double gtr_ndf(double cos_theta_h, double alpha, double gamma, double ln_norm);
 
 }  // namespace brdf::analytic

@@ -25,6 +25,8 @@ class AnalyticMaterial final : public Material {
   const std::string& name() const override { return name_; }
   Rgb eval(const HalfDiff& hd) const override;
   Rgb eval_vectors(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const;
+  // The same values as eval() at each cell's bin start, from merl::cell_light_views().
+  void decode(std::span<const std::uint32_t> cells, float* out) const override;
   std::string describe() const;  // one line, for logs and reports
 
   const std::vector<Lobe>& base() const { return base_; }

@@ -1,0 +1,49 @@
+#pragma once
+// The two-lobe family the built-in database draws from, and that tools/fit_priors fits to measured
+// materials at development time: a diffuse base darkened at grazing angles plus two GTR lobes,
+//   f = rho_d / pi (1 - e x_i)(1 - e x_o) + sum_j s_j * D_gtr(h; alpha_j, gamma_j) G1(i) G1(o) S_j(i . h) / (4 (cos_i cos_o)^q_j),
+//   S_j(c) = 1 + (g_j - 1)(1 - c)^5,  x = (1 - cos)^5,
+// where s_j is the lobe's colour at normal incidence and g_j its gain at grazing incidence: Schlick's
+// Fresnel with f0 = 1 / g_j, times g_j (lobes.h; g_j < 1, f0 > 1, lets a lobe fall off at grazing
+// angles as many measured materials do, which a Fresnel term alone cannot).
+// Parameters are unconstrained reals z (so that Gaussian priors and least squares apply):
+//   z[0..2]        ln rho_d per channel
+//   z[3+6j..5+6j]  ln s_j per channel
+//   z[6+6j]        ln g_j
+//   z[7+6j]        alpha_j = kAlphaMin + (kAlphaMax - kAlphaMin) logistic(z)
+//   z[8+6j]        gamma_j = 1 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) logistic(z)
+//   z[15]          e = logistic(z)
+//   z[16+j]        q_j = logistic(z)
+// (smooth bounds, so that a fit never sits on a clamp with a zero gradient); colours and gains are
+// clamped to the ranges below.
+#include <array>
+#include <string>
+
+#include "brdf/analytic/material.h"
+
+namespace brdf::analytic {
+
+inline constexpr int kTwoLobeParams = 18;
+using TwoLobeParams = std::array<double, kTwoLobeParams>;
+
+inline constexpr double kAlphaMax = 0.95;
+inline constexpr double kAlphaMin = 5e-4;
+inline constexpr double kGammaMinusOneMin = -0.8;
+inline constexpr double kGammaMinusOneMax = 60.0;
+inline constexpr double kGainMin = 1e-3;
+inline constexpr double kGainMax = 1e6;
+inline constexpr double kLnColourMin = -14.0;  // rho_d, s_j >= 8e-7
+inline constexpr double kLnColourMax = 6.0;    // s_j <= 400 (a sharp lobe's peak colour is not bounded by 1)
+
+struct TwoLobe {
+  Rgb diffuse{};               // rho_d
+  double edge = 0.0;           // e
+  std::array<GtrLobe, 2> lobe; // tint = s_j g_j, Schlick f0 = 1 / g_j
+};
+
+TwoLobe two_lobe_from_params(const TwoLobeParams& z);
+// f of the family for unit light and view vectors above the horizon (what two_lobe_material evaluates).
+Rgb eval_two_lobe(const TwoLobe& t, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo);
+AnalyticMaterial two_lobe_material(std::string name, const TwoLobeParams& z);
+
+}  // namespace brdf::analytic

@@ -1,0 +1,27 @@
+#pragma once
+// Families of fitted parameter vectors (k-means on standardised parameters, k-means++ seeding from a
+// seed) and their Gaussian priors (mean; covariance shrunk towards its diagonal, Ledoit-Wolf style with
+// a fixed weight, so that a family smaller than the dimension still has a proper covariance), written
+// as the C++ table core/src/analytic/fitted_priors.cpp.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdf/analytic/two_lobe.h"
+
+namespace fit_priors {
+
+struct Family {
+  std::string name;
+  std::vector<int> members;  // indices into the fitted list
+  brdf::analytic::TwoLobeParams mean{};
+  std::vector<double> chol;  // kTwoLobeParams^2, lower, row-major
+};
+
+std::vector<Family> cluster_families(const std::vector<brdf::analytic::TwoLobeParams>& z, int k, std::uint64_t seed,
+                                     double shrink);
+
+// Weights are over the materials in kept families (a family of one is dropped: no covariance).
+std::string priors_source(const std::vector<Family>& families, const std::string& provenance);
+
+}  // namespace fit_priors

@@ -1,0 +1,177 @@
+#include "two_lobe_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+
+#include "brdf/merl_grid.h"
+#include "brdf/rng.h"
+
+namespace fit_priors {
+namespace a = brdf::analytic;
+namespace {
+
+using Params = a::TwoLobeParams;
+constexpr int kP = a::kTwoLobeParams;
+constexpr int kMaxIterations = 120;
+
+// ln(f cw + eps) per cell and channel, channel-major, for the model at z.
+void model_log(const Params& z, const FitCells& cells, double eps, Eigen::VectorXd& out) {
+  const a::TwoLobe t = a::two_lobe_from_params(z);
+  const std::size_t n = cells.cw.size();
+  out.resize(static_cast<Eigen::Index>(3 * n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const brdf::Rgb f = a::eval_two_lobe(t, cells.wi[i], cells.wo[i]);
+    for (int c = 0; c < 3; ++c) out[static_cast<Eigen::Index>(c * n + i)] = std::log(std::max(f[c], 0.0) * cells.cw[i] + eps);
+  }
+}
+
+Eigen::VectorXd target_log(const brdf::Material& m, const FitCells& cells, double eps) {
+  const std::size_t n = cells.cw.size();
+  std::vector<float> v(3 * n);
+  m.decode(cells.index, v.data());
+  Eigen::VectorXd t(static_cast<Eigen::Index>(3 * n));
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < n; ++i)
+      t[static_cast<Eigen::Index>(c * n + i)] = std::log(std::max(double(v[c * n + i]), 0.0) * cells.cw[i] + eps);
+  return t;
+}
+
+double rmse_of(const Eigen::VectorXd& r) {
+  const Eigen::Index n = r.size() / 3;
+  double s = 0;
+  for (int c = 0; c < 3; ++c) s += std::sqrt(r.segment(c * n, n).squaredNorm() / static_cast<double>(n));
+  return s / 3.0;
+}
+
+// Levenberg-Marquardt (Marquardt 1963: damping lambda diag(J^T J)) with a forward-difference Jacobian.
+FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const FitCells& cells, double eps) {
+  Eigen::VectorXd y, yp;
+  model_log(z, cells, eps, y);
+  Eigen::VectorXd r = y - target;
+  double cost = r.squaredNorm();
+  double lambda = 1e-2;
+  Eigen::MatrixXd J(r.size(), kP);
+  FitResult out;
+  int it = 0;
+  for (; it < kMaxIterations; ++it) {
+    for (int k = 0; k < kP; ++k) {
+      Params zp = z;
+      const double h = 1e-6 * std::max(1.0, std::abs(z[k]));
+      zp[k] += h;
+      model_log(zp, cells, eps, yp);
+      J.col(k) = (yp - y) / h;
+    }
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 12 && !improved; ++tries) {
+      Eigen::MatrixXd A = JtJ;
+      for (int k = 0; k < kP; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-9);
+      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      Params zn = z;
+      for (int k = 0; k < kP; ++k) zn[k] = std::clamp(z[k] + step[k], -30.0, 30.0);
+      model_log(zn, cells, eps, yp);
+      const Eigen::VectorXd rn = yp - target;
+      const double cn = rn.squaredNorm();
+      if (std::isfinite(cn) && cn < cost) {
+        const double gain = (cost - cn) / cost;
+        z = zn, y = yp, r = rn, cost = cn;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        improved = true;
+        if (gain < 1e-8) it = 1000;
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!improved) break;
+  }
+  out.z = z;
+  out.rmse = rmse_of(r);
+  out.iterations = std::min(it, kMaxIterations);
+  return out;
+}
+
+double logit(double p) { return std::log(p / (1.0 - p)); }
+
+// A start: diffuse from a low quantile, the sharp lobe's colour from the brightest cell.
+Params start(const Eigen::VectorXd& target, const FitCells& cells, double eps, double alpha0, double alpha1,
+             double gamma0, double gamma1) {
+  const std::size_t n = cells.cw.size();
+  Params z{};
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> f(n);
+    for (std::size_t i = 0; i < n; ++i)
+      f[i] = std::max((std::exp(target[static_cast<Eigen::Index>(c * n + i)]) - eps) / cells.cw[i], 1e-7);
+    std::vector<double> sorted = f;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 5, sorted.end());
+    const double diffuse = sorted[n / 5];
+    const double peak = *std::max_element(f.begin(), f.end());
+    z[c] = std::log(std::max(std::numbers::pi * diffuse, 1e-6));
+    const double spec = std::max(peak - diffuse, 1e-5);
+    z[3 + c] = std::log(std::clamp(4 * std::numbers::pi * alpha0 * alpha0 * spec, 1e-6, 100.0));
+    z[9 + c] = std::log(std::clamp(0.3 * 4 * std::numbers::pi * alpha1 * alpha1 * diffuse, 1e-6, 100.0));
+  }
+  z[15] = logit(0.3);
+  z[16] = z[17] = logit(0.9);
+  for (int j = 0; j < 2; ++j) {
+    const int b = 3 + 6 * j;
+    z[b + 3] = std::log(4.0);
+    z[b + 4] = logit(((j == 0 ? alpha0 : alpha1) - a::kAlphaMin) / (a::kAlphaMax - a::kAlphaMin));
+    z[b + 5] = logit(((j == 0 ? gamma0 : gamma1) - 1.0 - a::kGammaMinusOneMin) / (a::kGammaMinusOneMax - a::kGammaMinusOneMin));
+  }
+  return z;
+}
+
+}  // namespace
+
+FitCells sample_cells(int count, std::uint64_t seed, double cos_clip) {
+  const auto& valid = brdf::merl::horizon_valid_cells();
+  brdf::Rng rng(seed);
+  FitCells c;
+  std::vector<std::uint32_t> pick;
+  for (int i = 0; i < count; ++i) pick.push_back(valid[rng.below(valid.size())]);
+  std::sort(pick.begin(), pick.end());
+  pick.erase(std::unique(pick.begin(), pick.end()), pick.end());
+  for (std::uint32_t idx : pick) {
+    const brdf::merl::Cell cell = brdf::merl::cell_of(idx);
+    const brdf::LightView lv = brdf::to_light_view(brdf::merl::cell_angles(cell));
+    c.index.push_back(idx);
+    c.wi.push_back(lv.light);
+    c.wo.push_back(lv.view);
+    c.cw.push_back(brdf::merl::cos_weight(cell, cos_clip));
+  }
+  return c;
+}
+
+double mapped_rmse(const brdf::Material& material, const a::TwoLobeParams& z, const FitCells& cells, double eps) {
+  Eigen::VectorXd y;
+  model_log(z, cells, eps, y);
+  const Eigen::VectorXd t = target_log(material, cells, eps);
+  return rmse_of(y - t);
+}
+
+FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, double eps) {
+  const Eigen::VectorXd target = target_log(material, cells, eps);
+  struct Start {
+    double a0, a1, g0, g1;
+  };
+  constexpr Start kStarts[] = {{0.003, 0.03, 2.0, 2.0}, {0.01, 0.08, 1.5, 2.0}, {0.03, 0.3, 2.0, 2.0},
+                               {0.1, 0.5, 2.0, 4.0},   {0.005, 0.15, 1.2, 3.0}, {0.3, 0.8, 2.0, 2.0}, {0.002, 0.02, 1.1, 1.5}};
+  FitResult best;
+  best.rmse = INFINITY;
+  for (const Start& s : kStarts) {
+    FitResult r = levenberg_marquardt(start(target, cells, eps, s.a0, s.a1, s.g0, s.g1), target, cells, eps);
+    if (r.rmse < best.rmse) best = r;
+  }
+  // Lobe 0 is the sharper one, so that families compare like with like.
+  const a::TwoLobe t = a::two_lobe_from_params(best.z);
+  if (t.lobe[1].alpha < t.lobe[0].alpha)
+    for (int k = 0; k < 6; ++k) std::swap(best.z[3 + k], best.z[9 + k]);
+  if (t.lobe[1].alpha < t.lobe[0].alpha) std::swap(best.z[16], best.z[17]);
+  return best;
+}
+
+}  // namespace fit_priors
