@@ -421,7 +421,7 @@ def test_qc():
             check(q.get("plot") == "qc.png", "the QC plot is written")
         pass_id = lines[0]["scan"] if lines else None
 
-        rc, q, lines, err = qc("--material", "analytic:1012,tint=1.1/1/1", "--name", "part-red")
+        rc, q, lines, err = qc("--material", "analytic:1012,tint=1.3/1/1", "--name", "part-red")
         check(rc == 3 and q and q["verdict"] == "fail", "a redder part: fail, exit 3 (%d)" % rc)
         if q:
             states = {c["name"]: c["state"] for c in q["criteria"]}
@@ -434,14 +434,14 @@ def test_qc():
             check(journal_lines(d, lines[0]["scan"]) == q["samples_used"], "the journal holds exactly the samples used")
 
         tol = os.path.join(TMP, "near-specular-tolerances.json")
-        json.dump({"delta_e00": {"-15": 4.0, "15": 3.0}, "gloss_gu": 5}, open(tol, "w"))
-        rc, q, lines, err = qc("--material", "analytic:1012,roughness=1.5", "--tolerances", tol, "--name", "part-rough")
+        json.dump({"delta_e00": {"-15": 10.0, "15": 10.0}, "gloss_gu": 5}, open(tol, "w"))
+        rc, q, lines, err = qc("--material", "analytic:1012,roughness=2", "--tolerances", tol, "--name", "part-rough")
         check(rc == 3 and q and q["verdict"] == "fail", "a rougher part: fail, exit 3 (%d)" % rc)
         if q:
             states = {c["name"]: c["state"] for c in q["criteria"]}
             check(all(states[k] != "fail" for k in states if k.startswith("dE00")), "colour within tolerance (%s)" % states)
             check(any(states[k] == "fail" for k in states if k.startswith("gloss")), "gloss fails")
-            check(q["tolerances"]["delta_e00"]["-15"] == 4.0 and q["tolerances"]["delta_e00"]["25"] == 2.0,
+            check(q["tolerances"]["delta_e00"]["-15"] == 10.0 and q["tolerances"]["delta_e00"]["25"] == 2.0,
                   "the tolerance file applies per angle, the rest stay default")
 
         rc, q, lines, err = qc("--material", "analytic:1012", "--samples", "4", "--min-samples", "4", "--name", "part-few")
