@@ -8,6 +8,7 @@
 
 #include "brdf/analytic/generator.h"
 #include "brdf/analytic/samples.h"
+#include "brdf/analytic/two_lobe.h"
 #include "brdf/error.h"
 #include "brdf/material_source.h"
 
@@ -68,7 +69,7 @@ brdf::analytic::AnalyticMaterial vary(const brdf::analytic::AnalyticMaterial& m,
       const double r = positive(spec, "roughness", value);
       for (a::Lobe& l : base)
         if (auto* mf = std::get_if<a::MicrofacetLobe>(&l)) mf->alpha = std::min(mf->alpha * r, 1.0);
-        else if (auto* g = std::get_if<a::GtrLobe>(&l)) g->alpha = std::min(g->alpha * r, 0.95);
+        else if (auto* g = std::get_if<a::GtrLobe>(&l)) g->alpha = std::min(g->alpha * r, brdf::analytic::kAlphaMax);
       if (coat) coat->alpha = std::min(coat->alpha * r, 1.0);
     } else {
       throw brdf::InputError("material \"" + spec + "\": unknown variation \"" + item + "\" (tint=R/G/B, roughness=S)");

@@ -54,9 +54,7 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
   double cost = r.squaredNorm();
   double lambda = 1e-2;
   Eigen::MatrixXd J(r.size(), kP);
-  FitResult out;
-  int it = 0;
-  for (; it < kMaxIterations; ++it) {
+  for (int it = 0; it < kMaxIterations; ++it) {
     for (int k = 0; k < kP; ++k) {
       Params zp = z;
       const double h = 1e-6 * std::max(1.0, std::abs(z[k]));
@@ -66,7 +64,7 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
     }
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
-    bool improved = false;
+    bool improved = false, converged = false;
     for (int tries = 0; tries < 12 && !improved; ++tries) {
       Eigen::MatrixXd A = JtJ;
       for (int k = 0; k < kP; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-9);
@@ -81,16 +79,16 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
         z = zn, y = yp, r = rn, cost = cn;
         lambda = std::max(lambda / 3.0, 1e-9);
         improved = true;
-        if (gain < 1e-8) it = 1000;
+        converged = gain < 1e-8;
       } else {
         lambda *= 4.0;
       }
     }
-    if (!improved) break;
+    if (!improved || converged) break;
   }
+  FitResult out;
   out.z = z;
   out.rmse = rmse_of(r);
-  out.iterations = std::min(it, kMaxIterations);
   return out;
 }
 

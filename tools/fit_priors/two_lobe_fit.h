@@ -22,7 +22,6 @@ FitCells sample_cells(int count, std::uint64_t seed, double cos_clip);
 struct FitResult {
   brdf::analytic::TwoLobeParams z{};
   double rmse = 0;  // mapped RMSE over the cells, mean over channels
-  int iterations = 0;
 };
 
 // The best of several starts. `material` must be prepared (Material::prepare).

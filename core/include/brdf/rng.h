@@ -1,7 +1,9 @@
 #pragma once
 // A small deterministic random generator (SplitMix64, Steele et al. 2014) with distributions of our own,
 // so that a seed gives the same numbers with every compiler and standard library.
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace brdf {
 
@@ -26,5 +28,11 @@ class Rng {
  private:
   std::uint64_t state_;
 };
+
+// Standard normal (Box and Muller 1958), the cosine branch of one pair of uniforms.
+inline double standard_normal(Rng& rng) {
+  const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
 
 }  // namespace brdf

@@ -71,12 +71,6 @@ ConductorFresnel random_metal(Rng& r) {
   return f;
 }
 
-// Standard normal (Box and Muller 1958).
-double normal(Rng& r) {
-  const double u = 1.0 - r.uniform();  // (0, 1]
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * r.uniform());
-}
-
 // The largest directional albedo int f cos_o dw_o over channels and incidences of 0, 45, 70 and 85 deg:
 // midpoint rule in t = sin^2 theta_o (cos dw = dt dphi / 2) and phi_o in [0, pi] (symmetric), coarse
 // (a very sharp lobe can be under-counted), enough to catch the wide lobes that break energy.
@@ -109,7 +103,7 @@ AnalyticMaterial prior_material(int index, Rng& r) {
   std::size_t f = 0;
   while (f + 1 < families.size() && (pick -= families[f].weight) > 0) ++f;
   std::array<double, kTwoLobeParams> u{};
-  for (double& x : u) x = kPriorSpread * normal(r);
+  for (double& x : u) x = kPriorSpread * standard_normal(r);
   char name[64];
   std::snprintf(name, sizeof name, "builtin-%03d-%s", index, families[f].name);
   TwoLobeParams z = draw_from_prior(families[f], u);

@@ -14,16 +14,6 @@
 
 namespace brdf::qc {
 
-namespace {
-
-// Standard normal (Box and Muller 1958) from the deterministic generator.
-double normal(Rng& rng) {
-  const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-
-}  // namespace
-
 Predictor::Predictor(const Model& model, const Design& design) : model_(&model), design_(&design) {
   const auto& dirs = design.directions();
   const Eigen::Index m = static_cast<Eigen::Index>(dirs.size()), K = model.components();
@@ -105,7 +95,7 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
   e.members.reserve(static_cast<std::size_t>(o.members));
   Eigen::VectorXd z(3 * K);
   for (int j = 0; j < o.members; ++j) {
-    for (Eigen::Index i = 0; i < 3 * K; ++i) z(i) = normal(rng);
+    for (Eigen::Index i = 0; i < 3 * K; ++i) z(i) = standard_normal(rng);
     // Cov = P^-1 = R^-T R^-1 (R^T = matrixU()): R^-T z has covariance Cov.
     const Eigen::VectorXd draw = mean + precision.matrixU().solve(z);
     e.members.push_back(p.figures(Eigen::Map<const Eigen::MatrixXd>(draw.data(), K, 3)));
