@@ -1,4 +1,12 @@
 include(Catch)
+# catch_discover_tests splits test names at ';': such a name becomes two ctest entries that run nothing.
+file(GLOB_RECURSE gantry_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source IN LISTS gantry_test_sources)
+  file(STRINGS ${source} bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(bad_names)
+    message(FATAL_ERROR "${source}: a TEST_CASE name contains ';', which ctest would split: ${bad_names}")
+  endif()
+endforeach()
 add_subdirectory(core)
 add_subdirectory(gantry)
 add_subdirectory(daemon)

@@ -30,10 +30,21 @@ std::vector<double> robust_scores(const Eigen::MatrixXd& prior, const Eigen::Mat
     const Eigen::LLT<Eigen::MatrixXd> llt(cov);  // positive definite: s2 > 0
     const Eigen::MatrixXd inv = llt.solve(Eigen::MatrixXd::Identity(n, n));
     const Eigen::VectorXd alpha = inv * yc;
-    std::vector<double> z(keep.size());
-    for (Eigen::Index i = 0; i < n; ++i) z[static_cast<std::size_t>(i)] = std::abs(alpha(i)) / std::sqrt(inv(i, i));
-    const double scale = std::max(1.0, 1.4826 * median_of(z));
-    for (std::size_t i = 0; i < z.size(); ++i) score[i] = std::max(score[i], z[i] / scale);
+    std::vector<double> others(keep.size() - 1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // Sample i's scale from the others' z with i deleted, P = C^-1 (block inverse of C without i):
+      //   alpha'_j = alpha_j - P_ji alpha_i / P_ii,   P'_jj = P_jj - P_ji^2 / P_ii.
+      std::size_t o = 0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const double a_j = alpha(j) - inv(j, i) * alpha(i) / inv(i, i);
+        const double p_jj = inv(j, j) - inv(j, i) * inv(j, i) / inv(i, i);
+        others[o++] = std::abs(a_j) / std::sqrt(p_jj);
+      }
+      const double scale = std::max(1.0, 1.4826 * median_of(others));
+      const double z = std::abs(alpha(i)) / std::sqrt(inv(i, i));
+      score[static_cast<std::size_t>(i)] = std::max(score[static_cast<std::size_t>(i)], z / scale);
+    }
   }
   return score;
 }

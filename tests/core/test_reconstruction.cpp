@@ -49,7 +49,7 @@ TEST_CASE("Rows are interpolated between bin starts", "[reconstruction]") {
   CHECK(w->rows[1] == m.row_of_cell(merl::linear_index({30, 20, 0})));
 }
 
-TEST_CASE("A training material sampled densely is recovered; lazy and full evaluation agree", "[reconstruction]") {
+TEST_CASE("A training material sampled densely is recovered, lazy and full evaluation agree", "[reconstruction]") {
   const auto& m = small().model;
   const auto& mat = small().mats[3];
   const auto samples = samples_of(mat, 80, 5);
@@ -119,18 +119,22 @@ TEST_CASE("Bad samples are rejected with the sample named", "[reconstruction]") 
   expect(v, "non-finite direction");
 }
 
-TEST_CASE("Per-sample sigmas weight the fit; uncertainty is reported", "[reconstruction]") {
+TEST_CASE("Per-sample sigmas weight the fit, uncertainty is reported", "[reconstruction]") {
   const auto& m = small().model;
   auto s = samples_of(small().mats[5], 12, 13);
   s[0].rgb = {s[0].rgb[0] * 3, s[0].rgb[1] * 3, s[0].rgb[2] * 3};  // an outlier
   auto weighted = s;
-  for (auto& x : weighted) x.sigma = brdf::Rgb{0.001, 0.001, 0.001};
-  weighted[0].sigma = brdf::Rgb{100, 100, 100};  // ... that we declare unreliable
-  const brdf::ReconstructionOptions o{brdf::Pipeline::best, 8, 0.01};
+  // The same relative uncertainty for the others (equal weights once mapped), ...
+  for (auto& x : weighted) x.sigma = brdf::Rgb{1e-3 * x.rgb[0], 1e-3 * x.rgb[1], 1e-3 * x.rgb[2]};
+  weighted[0].sigma = brdf::Rgb{100, 100, 100};  // ... the outlier declared unreliable
+  brdf::ReconstructionOptions o{brdf::Pipeline::best, 8, 0.01};
+  o.reject_outliers = false;  // the weighting alone, every sample kept
   const auto plain = brdf::reconstruct(m, s, o);
   const auto w = brdf::reconstruct(m, weighted, o);
   // Declared unreliable, the outlier is fitted less closely, and the others more closely.
   CHECK(std::abs(w.residuals()(0, 0)) > std::abs(plain.residuals()(0, 0)));
+  REQUIRE(plain.residuals().rows() == 12);
+  REQUIRE(w.residuals().rows() == 12);
   CHECK(w.residuals().bottomRows(11).norm() < plain.residuals().bottomRows(11).norm());
   const auto sig = plain.mapped_sigma(s[3].direction);
   for (double v : sig) {

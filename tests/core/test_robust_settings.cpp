@@ -87,7 +87,7 @@ TEST_CASE("best uses a held-out choice only when it beats the paper's settings b
   CHECK(brdf::choose_settings(model, rows, o).components == 10);
 }
 
-TEST_CASE("A sample far off the rest is left out and named; clean samples are kept", "[outliers]") {
+TEST_CASE("A sample far off the rest is left out and named, clean samples are kept", "[outliers]") {
   const auto& model = small().model;
   const auto& mat = small().mats[3];
   auto s = samples_of(mat, 20, 11);
@@ -96,7 +96,10 @@ TEST_CASE("A sample far off the rest is left out and named; clean samples are ke
   REQUIRE(clean.outlier_scores().size() == 20);
   const brdf::Material* p = &mat;
   const auto t = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&p, 1));
-  const double e_clean = brdf::mapped_rmse(model, t[0], clean.coefficients()).mean();
+  auto without = s;
+  without.erase(without.begin() + 7);
+  const brdf::Reconstruction nineteen = brdf::reconstruct(model, without, {});
+  REQUIRE(nineteen.rejected().empty());
   for (const double factor : {1e6, 0.0}) {
     auto bad = s;
     for (double& v : bad[7].rgb) v *= factor;
@@ -105,7 +108,10 @@ TEST_CASE("A sample far off the rest is left out and named; clean samples are ke
     CHECK(r.rejected()[0].index == 7);
     CHECK(r.rejected()[0].score > 5.0);
     CHECK(r.rows().size() == 19);
-    CHECK(brdf::mapped_rmse(model, t[0], r.coefficients()).mean() < 1.5 * e_clean + 0.02);
+    // Left out means the reconstruction of the other 19 samples.
+    CHECK(r.settings().components == nineteen.settings().components);
+    CHECK(r.settings().eta == nineteen.settings().eta);
+    CHECK((r.coefficients() - nineteen.coefficients()).norm() < 1e-9 * nineteen.coefficients().norm());
     brdf::ReconstructionOptions keep;
     keep.reject_outliers = false;
     const brdf::Reconstruction kept = brdf::reconstruct(model, bad, keep);

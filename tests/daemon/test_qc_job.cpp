@@ -92,7 +92,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
   fs::remove_all(full);
 }
 
-TEST_CASE("QC job: an earlier scan's folder is a reference; a bad reference is refused before anything moves", "[qc-job]") {
+TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is refused before anything moves", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("ref"), part = scratch("part"), bad = scratch("bad");
   auto rr = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 8);

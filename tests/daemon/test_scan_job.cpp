@@ -142,7 +142,7 @@ TEST_CASE("scan job: pause holds the scan after the current sample until resumed
   CHECK(done_at_pause == 2);
 }
 
-TEST_CASE("scan job: directions for the same request come from the cache; skipped work is reported", "[job]") {
+TEST_CASE("scan job: directions for the same request come from the cache, skipped work is reported", "[job]") {
   auto s = session();
   const auto r = request(5);
   const auto a = run_until(*s, r, scratch("cache-a"), -1, d::StopKind::none);

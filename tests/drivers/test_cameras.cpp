@@ -31,7 +31,7 @@ double mean(const std::vector<std::uint16_t>& v) {
 
 }  // namespace
 
-TEST_CASE("pixel payloads: 8, 12 and 16 bits unpacked; short payloads and 12-bit overflows refused", "[camera]") {
+TEST_CASE("pixel payloads: 8, 12 and 16 bits unpacked, short payloads and 12-bit overflows refused", "[camera]") {
   std::vector<std::uint16_t> out;
   const std::uint8_t mono8[] = {1, 2, 3, 4};
   CHECK(!gantry::drivers::unpack_pixels(mono8, 4, 2, 2, hw::PixelFormat::mono8, &out));
@@ -47,7 +47,7 @@ TEST_CASE("pixel payloads: 8, 12 and 16 bits unpacked; short payloads and 12-bit
   CHECK(!gantry::drivers::from_pfnc_code(0x02180014));  // RGB8: not a raw sensor format
 }
 
-TEST_CASE("frame ids: 16-bit GigE Vision ids wrap past 65535 to 1 as one increasing count; gaps are lost frames", "[camera]") {
+TEST_CASE("frame ids: 16-bit GigE Vision ids wrap past 65535 to 1 as one increasing count, gaps are lost frames", "[camera]") {
   gantry::drivers::FrameCounter c;
   std::uint64_t lost = 0;
   CHECK(c.next(65534, &lost) == 1);
@@ -118,7 +118,7 @@ TEST_CASE("aravis: frame ids through the 16-bit wrap, no frame lost", "[camera][
   CHECK(s.dropped == 0);
 }
 
-TEST_CASE("aravis: lost packets are incomplete frames, retried; a camera that sends nothing is a timeout, not a hang", "[camera][gige][loopback]") {
+TEST_CASE("aravis: lost packets are incomplete frames, retried, a camera that sends nothing is a timeout, not a hang", "[camera][gige][loopback]") {
   GigeRig r(nlohmann::json{{"serial", "SIMCAM1"}, {"address", "127.0.0.1"}, {"frame_retries", 8}, {"transport_latency_s", 0.2}});
   REQUIRE(r.cam->connect());
   REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));

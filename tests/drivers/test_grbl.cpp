@@ -46,7 +46,7 @@ TEST_CASE("grbl status reports: fields parsed, malformed ones refused with the r
   CHECK_THAT(grbl::alarm_text(1), Contains("hard limit"));
 }
 
-TEST_CASE("grbl: three axes on one link home and move; position read back from status reports", "[grbl][loopback]") {
+TEST_CASE("grbl: three axes on one link home and move, position read back from status reports", "[grbl][loopback]") {
   GrblRig r;
   REQUIRE(r.x->connect());
   const auto st0 = r.x->state();
@@ -91,7 +91,7 @@ TEST_CASE("grbl: streamed lines never overflow the controller's receive buffer",
   CHECK(r.x->state()->position == Approx(60).margin(0.1));
 }
 
-TEST_CASE("grbl: errors and alarms are faults with GRBL's words; alarm reset and re-homing recover", "[grbl][loopback]") {
+TEST_CASE("grbl: errors and alarms are faults with GRBL's words, alarm reset and re-homing recover", "[grbl][loopback]") {
   SECTION("error:N to a command") {
     GrblRig r("$HQ{axis}");
     REQUIRE(r.x->connect());

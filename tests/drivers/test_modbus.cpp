@@ -179,7 +179,7 @@ TEST_CASE("modbus: a drive that stops off target is a following error against th
   CHECK_THAT(w.fault().message, Contains("following error: stopped at") && Contains("from the target 50.0000"));
 }
 
-TEST_CASE("modbus: a wait shorter than the move times out; stop halts the drive from any state", "[modbus][loopback]") {
+TEST_CASE("modbus: a wait shorter than the move times out, stop halts the drive from any state", "[modbus][loopback]") {
   const std::string family = GENERATE("az", "cia402");
   CAPTURE(family);
   ModbusRig r(family, "tcp");

@@ -27,7 +27,7 @@ std::vector<std::string> peer_args(const std::string& where_flag, const std::str
 
 }  // namespace
 
-TEST_CASE("a drive killed mid-move is disconnected within twice the link timeout; the axis reconnects when it returns",
+TEST_CASE("a drive killed mid-move is disconnected within twice the link timeout, the axis reconnects when it returns",
           "[modbus][loopback][kill]") {
   const std::string transport = GENERATE("tcp", "rtu");
   CAPTURE(transport);

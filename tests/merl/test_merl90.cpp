@@ -161,7 +161,7 @@ TEST_CASE("MERL 90: the replay objective's closed form equals the direct replay"
   }
 }
 
-TEST_CASE("MERL 90: optimised directions beat Table 1 and random; best beats the paper pipeline", "[merl90][eval]") {
+TEST_CASE("MERL 90: optimised directions beat Table 1 and random, best beats the paper pipeline", "[merl90][eval]") {
   for (int n : {5, 10, 20}) {
     const auto opt = optimise(n, brdf::Objective::replay, 4);
     const auto opt_rows = blends_of(opt.rows);

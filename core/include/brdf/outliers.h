@@ -10,8 +10,9 @@
 // Conditioning on the other samples gives sample i's leave-one-out residual and variance at once
 // (Rasmussen and Williams 2006, "Gaussian Processes for Machine Learning", eq. 5.12):
 //   r_i = (C^-1 y)_i / (C^-1)_ii,   var r_i = 1 / (C^-1)_ii,   z_i = r_i / sqrt(var r_i).
-// A material unlike the training set inflates every z, so each channel's z are divided by their robust
-// scale max(1, 1.4826 median |z|). A sample's score is its largest channel |z|; the worst sample above
+// A material unlike the training set inflates every z, so sample i's z is divided by the robust scale
+// max(1, 1.4826 median |z_j|) of the others' z with i deleted from the set: an outlier enters every
+// other sample's leave-one-out residual, and would otherwise hide behind the scale it inflates. A sample's score is its largest channel |z|; the worst sample above
 // the threshold is left out and the check repeated on the rest, at most floor((n - 1) / 4) times, and
 // never for fewer than 6 samples (too few to tell which one is wrong). The prior is the broad one of the
 // whole training population, not the fit's: an optimal design leaves little redundancy between samples,
