@@ -15,7 +15,7 @@ Action add_dry_run(CLI::App& app) {
     std::uint64_t sim_seed = 0;
     bool no_render = false;
     std::string qc_reference, qc_tolerances;
-    int qc_min_samples = 3;
+    int qc_min_samples = 3, qc_confirm = 2;
     bool no_early_stop = false;
   };
   auto a = std::make_shared<Args>();
@@ -37,6 +37,8 @@ Action add_dry_run(CLI::App& app) {
                  "exit 0 pass, 3 fail, 4 could not decide (docs/qc.md)");
   app.add_option("--qc-tolerances", a->qc_tolerances, "QC tolerances JSON file (docs/qc.md)");
   app.add_option("--qc-min-samples", a->qc_min_samples, "QC: no verdict from fewer samples")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--qc-confirm", a->qc_confirm, "QC: looks in a row with the same verdict before an early stop")
+      ->capture_default_str()->check(CLI::Range(1, 10));
   app.add_flag("--no-early-stop", a->no_early_stop, "QC: measure every planned sample");
   return [a] {
     auto o = a->o;
@@ -53,6 +55,7 @@ Action add_dry_run(CLI::App& app) {
       q.reference = a->qc_reference;
       q.early_stop = !a->no_early_stop;
       q.min_samples = a->qc_min_samples;
+      q.confirm = a->qc_confirm;
       if (!a->qc_tolerances.empty()) {
         try {
           q.tolerances = tolerances_from_json(brdf::read_json_input(a->qc_tolerances, "QC tolerances"));

@@ -91,7 +91,9 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
     } catch (const brdf::InputError& e) {
       throw RequestError("qc/reference", "scan " + ref_.spec + ": " + e.what());
     }
-    reference_ = qc::ensemble(p, r, posterior_);
+    qc::PosteriorOptions ref_posterior = posterior_;
+    ref_posterior.noise_stream = 1;  // the part's is 0
+    reference_ = qc::ensemble(p, r, ref_posterior);
   } else {
     reference_ = qc::exact_ensemble(qc::figures_of(*ref_.material, p.design()), members);
   }
@@ -117,7 +119,10 @@ bool QcEvaluator::update(std::span<const brdf::Sample> samples) {
   for (const auto& c : last_->criteria)
     if (c.tolerance && c.state == qc::Verdict::undecided) s.undecided.push_back(c.name);
   steps_.push_back(std::move(s));
-  return q_.early_stop && last_->verdict != qc::Verdict::undecided;
+  if (!q_.early_stop || last_->verdict == qc::Verdict::undecided || static_cast<int>(steps_.size()) < q_.confirm) return false;
+  for (auto it = steps_.rbegin(); it != steps_.rbegin() + q_.confirm; ++it)
+    if (it->verdict != last_->verdict) return false;
+  return true;
 }
 
 qc::Verdict QcEvaluator::verdict() const { return last_ ? last_->verdict : qc::Verdict::undecided; }
@@ -131,6 +136,7 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
   j["uncertainty"] = {{"model_residual", posterior_.model_residual}, {"members", posterior_.members}, {"seed", posterior_.seed},
                       {"coverage", q_.tolerances.coverage}};
   j["min_samples"] = q_.min_samples;
+  j["confirm"] = q_.confirm;
   j["verdict"] = qc::to_string(verdict());
   j["samples_used"] = assessed_samples();
   j["samples_planned"] = samples_planned;

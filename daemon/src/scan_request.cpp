@@ -109,7 +109,7 @@ std::array<double, 3> gloss_angles() {
 
 QcRequest qc_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw RequestError("qc", brdf::json_excerpt(j) + " is not a JSON object");
-  static const std::set<std::string> known = {"reference", "tolerances", "early_stop", "min_samples", "seed", "members", "model_residual"};
+  static const std::set<std::string> known = {"reference", "tolerances", "early_stop", "min_samples", "confirm", "seed", "members", "model_residual"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw RequestError("qc/" + k.substr(0, 64), "unknown field");
   QcRequest q;
@@ -118,6 +118,7 @@ QcRequest qc_from_json(const nlohmann::json& j) {
   if (j.contains("tolerances")) q.tolerances = tolerances_from_json(j["tolerances"], "qc/tolerances");
   if (j.contains("early_stop")) q.early_stop = flag(j["early_stop"], "qc/early_stop");
   if (j.contains("min_samples")) q.min_samples = static_cast<int>(integer(j["min_samples"], "qc/min_samples", 1, kMaxScanSamples));
+  if (j.contains("confirm")) q.confirm = static_cast<int>(integer(j["confirm"], "qc/confirm", 1, 10));
   if (j.contains("seed")) q.seed = seed_value(j["seed"], "qc/seed");
   if (j.contains("members")) q.members = static_cast<int>(integer(j["members"], "qc/members", 20, 2000));
   if (j.contains("model_residual") && !j["model_residual"].is_null())
@@ -157,6 +158,7 @@ void validate(const ScanRequest& r) {
   if (r.qc) {
     check_text("qc/reference", r.qc->reference, 4096, false);
     check_range("qc/min_samples", r.qc->min_samples, 1, r.samples);
+    check_range("qc/confirm", r.qc->confirm, 1, 10);
     check_range("qc/members", r.qc->members, 20, 2000);
     if (r.qc->model_residual && !(*r.qc->model_residual >= 0 && *r.qc->model_residual <= 2))
       throw RequestError("qc/model_residual", "outside [0, 2]");
@@ -178,7 +180,7 @@ nlohmann::json to_json(const ScanRequest& r) {
   if (r.sim_seed) j["sim_seed"] = *r.sim_seed;
   if (r.qc)
     j["qc"] = {{"reference", r.qc->reference}, {"tolerances", to_json(r.qc->tolerances)}, {"early_stop", r.qc->early_stop},
-               {"min_samples", r.qc->min_samples}, {"seed", r.qc->seed}, {"members", r.qc->members}};
+               {"min_samples", r.qc->min_samples}, {"confirm", r.qc->confirm}, {"seed", r.qc->seed}, {"members", r.qc->members}};
   if (r.qc && r.qc->model_residual) j["qc"]["model_residual"] = *r.qc->model_residual;
   return j;
 }

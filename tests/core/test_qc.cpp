@@ -177,7 +177,7 @@ TEST_CASE("The decision rule: pass, fail and undecided from the ensemble's inter
   CHECK(assess(part(80, 0), ref, t).verdict == Verdict::undecided);
 }
 
-TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow the interval, paired draws cancel", "[qc]") {
+TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow the interval, paired draws cancel, scans' noise adds", "[qc]") {
   auto& s = test::small();
   const Design design;
   const Predictor p(s.model, design);
@@ -213,4 +213,18 @@ TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow t
   other_seed.seed = 2;
   const Assessment unpaired = assess(e, ensemble(p, r, other_seed), default_tolerances());
   CHECK(unpaired.criteria[3].high > 0.0);
+  // With measurement sigmas, another scan's noise stream opens the interval by the noise alone (what the
+  // model misses and what no sample constrains stay shared): less than other draws of everything.
+  auto noisy = samples;
+  for (auto& x : noisy) x.sigma = brdf::Rgb{0.05 * x.rgb[0], 0.05 * x.rgb[1], 0.05 * x.rgb[2]};
+  const brdf::Reconstruction rn = brdf::reconstruct(s.model, noisy, {});
+  const Ensemble en = ensemble(p, rn, po);
+  PosteriorOptions other_scan = po;
+  other_scan.noise_stream = 1;
+  other_seed.noise_stream = 1;
+  CHECK(assess(en, ensemble(p, rn, po), default_tolerances()).criteria[3].high == Approx(0.0).margin(1e-9));
+  const double scan_high = assess(en, ensemble(p, rn, other_scan), default_tolerances()).criteria[3].high;
+  const double seed_high = assess(en, ensemble(p, rn, other_seed), default_tolerances()).criteria[3].high;
+  CHECK(scan_high > 0.0);
+  CHECK(scan_high < seed_high);
 }

@@ -76,6 +76,27 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
     if (c["name"].get<std::string>().rfind("dE00", 0) == 0 && c["state"] == "fail") colour_failed = true;
   }
   CHECK(colour_failed);
+  // Stopped after two looks in a row said fail; with one look, at the first that did.
+  CHECK(q["confirm"] == 2);
+  const auto& steps = q["steps"];
+  REQUIRE(steps.size() >= 2);
+  CHECK(steps[steps.size() - 1]["verdict"] == "fail");
+  CHECK(steps[steps.size() - 2]["verdict"] == "fail");
+  int first_fail = 0;
+  for (const auto& st : steps)
+    if (st["verdict"] == "fail") {
+      first_fail = st["samples"].get<int>();
+      break;
+    }
+  {
+    auto once = r;
+    once.qc->confirm = 1;
+    const fs::path one = scratch("one");
+    const d::ScanReport o = run(s, once, one);
+    CHECK(o.samples_done == first_fail);
+    CHECK(*o.qc_verdict == "fail");
+    fs::remove_all(one);
+  }
   CHECK(fs::exists(early / "reconstruction.binary"));
   // The report on disk is the one returned.
   CHECK(brdf::read_json_input(early / "report.json", "report")["qc"]["verdict"] == "fail");
@@ -146,6 +167,8 @@ TEST_CASE("QC request: fields, tolerances and angles are checked by name, value 
   refused({{"reference", "a"}, {"tolerances", {{"gloss_gu", "5"}}}}, "qc/tolerances/gloss_gu");
   refused({{"reference", "a"}, {"tolerances", {{"coverage", 1.0}}}}, "qc/tolerances/coverage");
   refused({{"reference", "a"}, {"min_samples", 11}}, "qc/min_samples");
+  refused({{"reference", "a"}, {"confirm", 0}}, "qc/confirm");
+  refused({{"reference", "a"}, {"confirm", 11}}, "qc/confirm");
   refused({{"reference", "a"}, {"members", 5}}, "qc/members");
   refused({{"reference", ""}}, "qc/reference");
   nlohmann::json partial = j;

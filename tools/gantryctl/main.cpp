@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   scan->add_flag("--wait", sa.wait, "Wait until the scan ends; the exit code says how it ended");
   struct QcArgs {
     std::string reference, material, tolerances, name = "qc";
-    int samples = 20, min_samples = 3;
+    int samples = 20, min_samples = 3, confirm = 2;
     bool no_early_stop = false;
   } qa;
   auto* qcmd = app.add_subcommand("qc", "Run a QC job against a golden reference and wait for its verdict "
@@ -113,6 +113,8 @@ int main(int argc, char** argv) {
   qcmd->add_option("--name", qa.name, "The part's name (history)")->capture_default_str();
   qcmd->add_option("--samples", qa.samples, "Most samples to measure")->capture_default_str()->check(CLI::Range(1, 200));
   qcmd->add_option("--min-samples", qa.min_samples, "No verdict from fewer samples")->capture_default_str()->check(CLI::Range(1, 200));
+  qcmd->add_option("--confirm", qa.confirm, "Looks in a row with the same verdict before an early stop")
+      ->capture_default_str()->check(CLI::Range(1, 10));
   qcmd->add_flag("--no-early-stop", qa.no_early_stop, "Measure every planned sample even when the verdict is already decided");
   auto* status = app.add_subcommand("status", "The service's state, the running scan and the gantry");
   auto* pause = app.add_subcommand("pause", "Pause the running scan after its current sample");
@@ -174,7 +176,7 @@ int main(int argc, char** argv) {
       return finish(api, id, r.value("event_seq", std::uint64_t{0}), json);
     }
     if (qcmd->parsed()) {
-      nlohmann::json q = {{"reference", qa.reference}, {"early_stop", !qa.no_early_stop}, {"min_samples", qa.min_samples}};
+      nlohmann::json q = {{"reference", qa.reference}, {"early_stop", !qa.no_early_stop}, {"min_samples", qa.min_samples}, {"confirm", qa.confirm}};
       if (!qa.tolerances.empty()) q["tolerances"] = brdf::read_json_input(qa.tolerances, "tolerances");
       nlohmann::json body = {{"name", qa.name}, {"samples", qa.samples}, {"qc", q}};
       if (!qa.material.empty()) body["material"] = qa.material;

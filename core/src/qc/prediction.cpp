@@ -80,24 +80,48 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
   const double sr2 = o.model_residual * o.model_residual;
   Eigen::MatrixXd pm = p.prior_precision();
   Eigen::VectorXd b = pm * p.prior_mean();
+  Eigen::MatrixXd noise_sd = Eigen::MatrixXd::Zero(n, 3), d_inv(n, 3);
+  if (r.sample_variance()) noise_sd = r.sample_variance()->cwiseSqrt();
   for (int ch = 0; ch < 3; ++ch) {
-    Eigen::VectorXd d_inv(n);
-    for (Eigen::Index i = 0; i < n; ++i)
-      d_inv(i) = 1.0 / ((r.sample_variance() ? (*r.sample_variance())(i, ch) : 0.0) + sr2);
-    pm.block(ch * K, ch * K, K, K) += a.transpose() * d_inv.asDiagonal() * a;
-    b.segment(ch * K, K) += a.transpose() * (d_inv.asDiagonal() * r.targets().col(ch));
+    d_inv.col(ch) = (noise_sd.col(ch).array().square() + sr2).inverse().matrix();
+    pm.block(ch * K, ch * K, K, K) += a.transpose() * d_inv.col(ch).asDiagonal() * a;
+    b.segment(ch * K, K) += a.transpose() * (d_inv.col(ch).asDiagonal() * r.targets().col(ch));
   }
   const Eigen::LLT<Eigen::MatrixXd> precision(pm);
   const Eigen::VectorXd mean = precision.solve(b);
+  // Lambda's square root per component: its 3 x 3 block across the channels, L_j L_j^T = Lambda_j.
+  std::vector<Eigen::Matrix3d> prior_root(static_cast<std::size_t>(K));
+  for (Eigen::Index j = 0; j < K; ++j) {
+    Eigen::Matrix3d block;
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d) block(c, d) = p.prior_precision()(c * K + j, d * K + j);
+    prior_root[static_cast<std::size_t>(j)] = block.llt().matrixL();
+  }
   Ensemble e;
   e.estimate = p.figures(r);
-  Rng rng(o.seed);
   e.members.reserve(static_cast<std::size_t>(o.members));
-  Eigen::VectorXd z(3 * K);
-  for (int j = 0; j < o.members; ++j) {
-    for (Eigen::Index i = 0; i < 3 * K; ++i) z(i) = standard_normal(rng);
-    // Cov = P^-1 = R^-T R^-1 (R^T = matrixU()): R^-T z has covariance Cov.
-    const Eigen::VectorXd draw = mean + precision.matrixU().solve(z);
+  Rng prior_rng(o.seed), noise_rng(o.seed ^ (0xD1B54A32D192ED03ull * (o.noise_stream + 1)));
+  Eigen::VectorXd w(3 * K);
+  for (int m = 0; m < o.members; ++m) {
+    // u = u_post + P^-1 w,  w = A^T D^-1 (s o z_noise + s_r z_model) + L_Lambda z_prior (per channel):
+    // Cov(w) = A^T D^-1 (s^2 + s_r^2) D^-1 A + Lambda = P, so Cov(u) = P^-1, the posterior covariance.
+    for (Eigen::Index j = 0; j < K; ++j) {
+      Eigen::Vector3d z;
+      for (int c = 0; c < 3; ++c) z(c) = standard_normal(prior_rng);
+      const Eigen::Vector3d lz = prior_root[static_cast<std::size_t>(j)] * z;
+      for (int c = 0; c < 3; ++c) w(c * K + j) = lz(c);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // What the model misses at a direction is the material's: keyed by the sample's model row, so two
+      // scans of one material share it there.
+      Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(r.rows()[static_cast<std::size_t>(i)].rows[0]) + 1)) ^
+                    (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
+      for (int c = 0; c < 3; ++c) {
+        const double v = d_inv(i, c) * (noise_sd(i, c) * standard_normal(noise_rng) + o.model_residual * standard_normal(model_rng));
+        w.segment(c * K, K) += v * a.row(i).transpose();
+      }
+    }
+    const Eigen::VectorXd draw = mean + precision.solve(w);
     e.members.push_back(p.figures(Eigen::Map<const Eigen::MatrixXd>(draw.data(), K, 3)));
   }
   return e;

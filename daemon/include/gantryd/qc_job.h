@@ -50,7 +50,8 @@ class QcEvaluator {
               const brdf::Material* truth);
 
   // Assesses the part from its samples so far (no verdict below min_samples). True when measuring can
-  // stop: early stop is on and the verdict is decided.
+  // stop: early stop is on and the last `confirm` looks gave the same decided verdict (one look's
+  // guard band holds at its coverage, and a verdict seen at one look of many can be a chance excursion).
   bool update(std::span<const brdf::Sample> samples);
   int assessed_samples() const { return steps_.empty() ? 0 : steps_.back().samples; }
   brdf::qc::Verdict verdict() const;

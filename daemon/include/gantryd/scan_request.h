@@ -28,12 +28,13 @@ class RequestError : public brdf::InputError {
 inline constexpr int kMaxScanSamples = 200;
 
 // A QC job: the part against a golden reference (docs/qc.md). JSON "qc": {"reference", "tolerances",
-// "early_stop", "min_samples", "seed", "members", "model_residual"}; tolerances as tolerances_from_json().
+// "early_stop", "min_samples", "confirm", "seed", "members", "model_residual"}; tolerances as tolerances_from_json().
 struct QcRequest {
   std::string reference;  // a scan id (its samples), or a material spec as `material` (known exactly)
   brdf::qc::Tolerances tolerances = brdf::qc::default_tolerances();
   bool early_stop = true;  // stop measuring as soon as the verdict cannot change
   int min_samples = 3;     // [1, samples]: no verdict from fewer
+  int confirm = 2;         // [1, 10]: looks in a row with the same decided verdict before an early stop
   std::uint64_t seed = 1;  // the uncertainty ensemble's draws
   int members = 100;       // [20, 2000] draws per ensemble
   std::optional<double> model_residual;  // [0, 2] mapped units; default: the model's (docs/qc.md)

@@ -13,7 +13,8 @@ FUZZ_TARGET(scan_request) {
     if (back.name != r.name || back.samples != r.samples || back.seed != r.seed) __builtin_trap();
     if (back.qc.has_value() != r.qc.has_value()) __builtin_trap();
     if (r.qc && (back.qc->reference != r.qc->reference || back.qc->tolerances.delta_e00 != r.qc->tolerances.delta_e00 ||
-                 back.qc->tolerances.gloss_gu != r.qc->tolerances.gloss_gu || back.qc->min_samples != r.qc->min_samples))
+                 back.qc->tolerances.gloss_gu != r.qc->tolerances.gloss_gu || back.qc->min_samples != r.qc->min_samples ||
+                 back.qc->confirm != r.qc->confirm))
       __builtin_trap();
   } catch (const brdf::InputError&) {
   }

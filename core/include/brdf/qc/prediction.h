@@ -16,10 +16,14 @@
 // and s_r the model's residual on materials outside its training set. Then (3K unknowns)
 //   P = blockdiag_c(A^T D_c^-1 A) + Lambda,   u_post = P^-1 (A^T D_c^-1 y_c ; ... + Lambda ubar),
 // Lambda the prior precision (S_j^-1 across the channels of component j), D_c = diag(s_ic^2 + s_r^2).
-// The ensemble's members are draws u_post + R^-T z (P = R R^T, z ~ N(0, I)); their figures carry the
-// uncertainty through the non-linear colour pipeline without linearising it. Members are drawn from
-// the seed alone, so two ensembles with the same seed pair member by member (common random numbers:
-// what neither's samples constrain varies alike in both, and cancels in their difference).
+// The ensemble's members are draws from N(u_post, P^-1); their figures carry the uncertainty through
+// the non-linear colour pipeline without linearising it. A member is u_post + P^-1 w with
+//   w_c = A^T D_c^-1 (s_c o z_noise + s_r z_model) + (L_Lambda z_prior)_c,   Cov(w) = P,
+// so that its three sources are drawn apart: z_noise from the scan's own stream (measurement noise is
+// independent between two scans), z_model from the seed and the sample's model row (what the model
+// misses at a direction belongs to the material), z_prior from the seed (what no sample constrains).
+// Two ensembles with the same seed and different noise streams pair member by member: in their
+// difference, what is shared cancels and the two scans' noise adds.
 #include <cstdint>
 #include <vector>
 
@@ -59,6 +63,7 @@ struct PosteriorOptions {
   double model_residual = 0.04;  // s_r, mapped units (docs/qc.md)
   int members = 100;
   std::uint64_t seed = 1;
+  std::uint64_t noise_stream = 0;  // the scan's own measurement-noise draws: different for two scans compared
 };
 
 struct Ensemble {

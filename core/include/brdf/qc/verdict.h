@@ -4,7 +4,7 @@
 // or neither), applied to the set of values the uncertainty allows:
 //   Colour at each aspecular angle: the part's difference from the reference, d = Lab_part - Lab_ref,
 //   has per coordinate the central `coverage` interval of its ensemble values (qc/prediction.h; the
-//   part's member i against the reference's member i, drawn with the same random numbers), widened to
+//   part's member i against the reference's member i, drawn with the same seed), widened to
 //   hold the estimate; the box of those intervals is the uncertainty region. Its CIEDE2000 range at the
 //   reference is [lo, hi]: lo at the box's point nearest no difference (0 where an interval holds 0),
 //   hi the largest at its corners.
