@@ -1,5 +1,6 @@
 #include "brdf/qc/prediction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -97,6 +98,11 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
       for (int d = 0; d < 3; ++d) block(c, d) = p.prior_precision()(c * K + j, d * K + j);
     prior_root[static_cast<std::size_t>(j)] = block.llt().matrixL();
   }
+  // Each kept row's index among the samples given to reconstruct() (the outliers it left out skipped).
+  std::vector<std::uint64_t> sample_index;
+  for (std::uint64_t i = 0; sample_index.size() < static_cast<std::size_t>(n); ++i)
+    if (std::none_of(r.rejected().begin(), r.rejected().end(), [&](const OutlierScore& x) { return static_cast<std::uint64_t>(x.index) == i; }))
+      sample_index.push_back(i);
   Ensemble e;
   e.estimate = p.figures(r);
   e.members.reserve(static_cast<std::size_t>(o.members));
@@ -112,9 +118,10 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
       for (int c = 0; c < 3; ++c) w(c * K + j) = lz(c);
     }
     for (Eigen::Index i = 0; i < n; ++i) {
-      // What the model misses at a direction is the material's: keyed by the sample's model row, so two
-      // scans of one material share it there.
-      Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(r.rows()[static_cast<std::size_t>(i)].rows[0]) + 1)) ^
+      // What the model misses at a direction is the material's: keyed by the sample's place in the plan,
+      // so two scans of one material along one plan share it there (a model cell would not do: the
+      // measured directions of two scans differ by the gantry's pose noise, across cell boundaries).
+      Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (sample_index[static_cast<std::size_t>(i)] + 1)) ^
                     (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
       for (int c = 0; c < 3; ++c) {
         const double v = d_inv(i, c) * (noise_sd(i, c) * standard_normal(noise_rng) + o.model_residual * standard_normal(model_rng));

@@ -20,8 +20,8 @@
 // the non-linear colour pipeline without linearising it. A member is u_post + P^-1 w with
 //   w_c = A^T D_c^-1 (s_c o z_noise + s_r z_model) + (L_Lambda z_prior)_c,   Cov(w) = P,
 // so that its three sources are drawn apart: z_noise from the scan's own stream (measurement noise is
-// independent between two scans), z_model from the seed and the sample's model row (what the model
-// misses at a direction belongs to the material), z_prior from the seed (what no sample constrains).
+// independent between two scans), z_model from the seed and the sample's index in the plan (what the
+// model misses at a direction belongs to the material), z_prior from the seed (what no sample constrains).
 // Two ensembles with the same seed and different noise streams pair member by member: in their
 // difference, what is shared cancels and the two scans' noise adds.
 #include <cstdint>
