@@ -12,8 +12,9 @@
 //   r_i = (C^-1 y)_i / (C^-1)_ii,   var r_i = 1 / (C^-1)_ii,   z_i = r_i / sqrt(var r_i).
 // A material unlike the training set inflates every z, so sample i's z is divided by the robust scale
 // max(1, 1.4826 median |z_j|) of the others' z with i deleted from the set: an outlier enters every
-// other sample's leave-one-out residual, and would otherwise hide behind the scale it inflates. A sample's score is its largest channel |z|; the worst sample above
-// the threshold is left out and the check repeated on the rest, at most floor((n - 1) / 4) times, and
+// other sample's leave-one-out residual, and would otherwise hide behind the scale it inflates. A
+// sample's score is its largest channel |z|; the worst sample above the threshold is left out and
+// the check repeated on the rest, at most floor((n - 1) / 4) times, and
 // never for fewer than 6 samples (too few to tell which one is wrong). The prior is the broad one of the
 // whole training population, not the fit's: an optimal design leaves little redundancy between samples,
 // and judging a sample by a fit that has already bent to it misses it, or accuses good ones.
