@@ -68,15 +68,18 @@ DryRunResult dry_run(const DryRunOptions& o) {
   validate(o.request);
   BackendOptions bo;
   // Opened (and noted as an input) before the folder's earlier run is cleared.
-  const auto truth = open_truth_material(o.request.material.empty() ? std::string(kDefaultMaterial)
-                                                                    : o.request.material);
+  const std::string part_spec = o.request.material.empty() ? std::string(kDefaultMaterial) : o.request.material;
+  const auto truth = open_truth_material(part_spec);
   bo.sim_material = truth;
   if (o.sim_physics) bo.sim_physics = o.sim_physics();
   bo.wrap_axis = o.wrap_axis;
   ScanSession session(o.config, o.model, std::move(bo), o.request.sim_seed);
   if (!session.simulated())
     throw brdf::InputError(o.config.string() + ": dry-run needs a simulated gantry (every backend \"sim\")");
-  session.set_material_resolver([truth](const std::string&) { return truth; });
+  // The part's material is the one opened above; any other (a QC reference) is opened by its own spec.
+  session.set_material_resolver([truth, part_spec](const std::string& spec) {
+    return spec == part_spec ? truth : std::shared_ptr<const brdf::Material>(open_truth_material(spec));
+  });
   const std::string run = begin_run(o.out);
   spdlog::info("dry run {}: {} n = {} on {}", run, o.request.directions, o.request.samples, session.gantry().config.name);
   JobControl control;

@@ -1,10 +1,16 @@
 #include "gantryd/qc_job.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+
+#include <spdlog/spdlog.h>
 
 #include "brdf/dirs_file.h"
 #include "brdf/input_file.h"
 #include "brdf/qc/geometry.h"
+#include "brdf/rusinkiewicz.h"
 #include "brdf/units.h"
 #include "gantryd/plot.h"
 
@@ -22,6 +28,32 @@ nlohmann::json lab_json(const qc::Figures& f) {
 
 nlohmann::json figures_json(const qc::Figures& f) {
   return {{"lab", lab_json(f)}, {"gloss_gu", f.gloss_gu}};
+}
+
+// Angles of incidence and exitance and between light and view: the configuration up to a rotation about
+// the normal (isotropy), unlike (theta_h, theta_d, phi_d), whose phi_d jumps near theta_h = 0.
+std::array<double, 3> invariants(const brdf::HalfDiff& hd) {
+  const brdf::LightView lv = brdf::to_light_view(hd);
+  return {std::acos(std::clamp(lv.light.z(), -1.0, 1.0)), std::acos(std::clamp(lv.view.z(), -1.0, 1.0)),
+          std::acos(std::clamp(lv.light.dot(lv.view), -1.0, 1.0))};
+}
+
+// Largest angle between two configurations, light and view swapped where closer (reciprocity).
+double configuration_distance_rad(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double same = std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+  const double swapped = std::max({std::abs(a[0] - b[1]), std::abs(a[1] - b[0]), std::abs(a[2] - b[2])});
+  return std::min(same, swapped);
+}
+
+// Before the plan's last sample (and a scan reference's), "no difference where both are known" is not
+// conformity: the part is unknown at the directions still to measure. Its passes are undecided.
+void hold_passes(qc::Assessment& a) {
+  bool fail = false;
+  for (auto& c : a.criteria) {
+    if (c.state == qc::Verdict::pass) c.state = qc::Verdict::undecided;
+    fail = fail || c.state == qc::Verdict::fail;
+  }
+  a.verdict = fail ? qc::Verdict::fail : qc::Verdict::undecided;
 }
 
 nlohmann::json criterion_json(const qc::Criterion& c) {
@@ -83,17 +115,12 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   posterior_.model_residual = q_.model_residual.value_or(default_model_residual(p.model()));
   const std::size_t members = static_cast<std::size_t>(q_.members);
   if (ref_.kind == "scan") {
-    brdf::ReconstructionOptions o;
-    o.pipeline = pipeline_;
-    brdf::Reconstruction r;
     try {
-      r = brdf::reconstruct(p.model(), ref_.samples, o);
+      reference_ = scan_ensemble(ref_.samples);
     } catch (const brdf::InputError& e) {
       throw RequestError("qc/reference", "scan " + ref_.spec + ": " + e.what());
     }
-    qc::PosteriorOptions ref_posterior = posterior_;
-    ref_posterior.noise_stream = 1;  // the part's is 0
-    reference_ = qc::ensemble(p, r, ref_posterior);
+    for (const auto& s : ref_.samples) reference_invariants_.push_back(invariants(s.direction));
   } else {
     reference_ = qc::exact_ensemble(qc::figures_of(*ref_.material, p.design()), members);
   }
@@ -105,16 +132,72 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   }
 }
 
-bool QcEvaluator::update(std::span<const brdf::Sample> samples) {
+qc::Ensemble QcEvaluator::scan_ensemble(std::span<const brdf::Sample> samples) const {
+  brdf::ReconstructionOptions o;
+  o.pipeline = pipeline_;
+  qc::PosteriorOptions ref_posterior = posterior_;
+  ref_posterior.noise_stream = 1;  // the part's is 0
+  return qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), samples, o), ref_posterior);
+}
+
+std::optional<std::vector<brdf::Sample>> QcEvaluator::reference_at(std::span<const brdf::Sample> part) const {
+  std::vector<bool> used(ref_.samples.size(), false);
+  std::vector<brdf::Sample> out;
+  for (const auto& s : part) {
+    const auto a = invariants(s.direction);
+    std::size_t best = used.size();
+    double best_rad = kSameDirectionRad;
+    for (std::size_t j = 0; j < used.size(); ++j) {
+      const double d = configuration_distance_rad(a, reference_invariants_[j]);
+      if (!used[j] && d <= best_rad) {
+        best = j;
+        best_rad = d;
+      }
+    }
+    if (best == used.size()) return std::nullopt;
+    used[best] = true;
+    out.push_back(ref_.samples[best]);
+  }
+  return out;
+}
+
+std::vector<brdf::Sample> QcEvaluator::material_at(std::span<const brdf::Sample> part) const {
+  std::vector<brdf::Sample> out;
+  out.reserve(part.size());
+  for (const auto& s : part) out.push_back({s.direction, ref_.material->eval(s.direction), s.sigma});
+  return out;
+}
+
+bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) {
   const int n = static_cast<int>(samples.size());
   if (n < q_.min_samples || n == assessed_samples()) return false;
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
   const brdf::Reconstruction r = brdf::reconstruct(predictor_.model(), samples, o);
   part_ = qc::ensemble(predictor_, r, posterior_);
-  last_ = qc::assess(*part_, reference_, q_.tolerances);
+  same_directions_.reset();
+  compared_samples_ = ref_.kind == "scan" ? static_cast<int>(ref_.samples.size()) : 0;
+  const bool scan = ref_.kind == "scan";
+  qc::PosteriorOptions same_posterior = posterior_;
+  same_posterior.noise_stream = 1;  // the part's is 0
+  same_posterior.draw_noise = scan;
+  brdf::ReconstructionOptions so = o;
+  so.reject_outliers = scan;  // a material's own values are exact
+  try {
+    if (const auto same = scan ? reference_at(samples) : std::optional(material_at(samples))) {
+      qc::Ensemble e = qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), *same, so), same_posterior);
+      last_ = qc::assess(*part_, e, q_.tolerances);
+      same_directions_ = std::move(e);
+      compared_samples_ = n;
+      if (!last_look || (scan && same->size() < ref_.samples.size())) hold_passes(*last_);
+    }
+  } catch (const brdf::InputError& e) {
+    spdlog::warn("qc: the reference at the part's {} directions does not reconstruct ({}); compared with the whole reference", n, e.what());
+  }
+  if (!same_directions_) last_ = qc::assess(*part_, reference_, q_.tolerances);
   Step s;
   s.samples = n;
+  s.reference_samples = compared_samples_;
   s.verdict = last_->verdict;
   for (const auto& c : last_->criteria)
     if (c.tolerance && c.state == qc::Verdict::undecided) s.undecided.push_back(c.name);
@@ -145,7 +228,9 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
   nlohmann::json angles = nlohmann::json::array();
   for (const auto& g : qc::kGlossGeometries) angles.push_back(g.angle_deg);
   j["gloss_angles_deg"] = angles;
-  j["reference_figures"] = figures_json(reference_.estimate);
+  j["reference_figures"] = figures_json(compared().estimate);
+  j["reference_samples_compared"] = compared_samples_;
+  if (ref_.kind == "material") j["reference_exact_figures"] = figures_json(reference_.estimate);
   if (last_) {
     j["figures"] = figures_json(part_->estimate);
     nlohmann::json c = nlohmann::json::array();
@@ -156,7 +241,9 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
     j["criteria"] = nlohmann::json::array();
   }
   nlohmann::json steps = nlohmann::json::array();
-  for (const auto& s : steps_) steps.push_back({{"samples", s.samples}, {"verdict", qc::to_string(s.verdict)}, {"undecided", s.undecided}});
+  for (const auto& s : steps_)
+    steps.push_back({{"samples", s.samples}, {"reference_samples", s.reference_samples}, {"verdict", qc::to_string(s.verdict)},
+                     {"undecided", s.undecided}});
   j["steps"] = steps;
   if (truth_) {
     j["truth"] = {{"figures", figures_json(*truth_)}};
@@ -177,7 +264,7 @@ bool QcEvaluator::plot(const std::filesystem::path& png, std::string* why) const
     return false;
   }
   const qc::Figures& s = part_->estimate;
-  const qc::Figures& r = reference_.estimate;
+  const qc::Figures& r = compared().estimate;
   std::string colour = "# aspecular_deg L a b L_ref a_ref b_ref dE00 dE00_low dE00_high tolerance\n";
   for (std::size_t k = 0; k < qc::kAspecularDeg.size(); ++k) {
     const qc::Criterion& c = last_->criteria[k];

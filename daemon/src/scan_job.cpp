@@ -310,7 +310,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   };
   brdf::ReconstructionOptions ro;
   ro.pipeline = request.reconstruction;
-  if (qc) hooks.enough = [&] { return qc->update(brdf_samples(measured)); };
+  if (qc) hooks.enough = [&] { return qc->update(brdf_samples(measured), static_cast<int>(measured.size()) >= out.samples_total); };
   // Samples whose values disagree with the rest beyond their uncertainty are measured once more.
   hooks.remeasure = [&] {
     std::vector<int> again;
@@ -459,7 +459,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     rep["renderings"] = files;
   }
   if (qc) {
-    qc->update(meas);
+    qc->update(meas, true);
     out.qc_verdict = brdf::qc::to_string(qc->verdict());
     rep["qc"] = qc->report(out.samples_total);
     std::string why;

@@ -97,6 +97,22 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
     CHECK(*o.qc_verdict == "fail");
     fs::remove_all(one);
   }
+  // Decided against the reference material's own values at the part's directions.
+  CHECK(q["reference_samples_compared"] == e.samples_done);
+  CHECK(q["reference_exact_figures"]["lab"].size() == 6);
+  {
+    // The same material is never failed, though the model follows it only roughly from few samples:
+    // the comparison at the same directions cancels what the model misses. A pass only at the end.
+    const fs::path same = scratch("same");
+    const d::ScanReport p = run(s, qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12), same);
+    REQUIRE(p.status == "complete");
+    CHECK(p.json["qc"]["truth"]["verdict"] == "pass");
+    for (const auto& st : p.json["qc"]["steps"]) {
+      CHECK(st["verdict"] != "fail");
+      if (st["verdict"] == "pass") CHECK(st["samples"] == 12);
+    }
+    fs::remove_all(same);
+  }
   CHECK(fs::exists(early / "reconstruction.binary"));
   // The report on disk is the one returned.
   CHECK(brdf::read_json_input(early / "report.json", "report")["qc"]["verdict"] == "fail");
@@ -140,6 +156,37 @@ TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is r
   fs::remove_all(ref);
   fs::remove_all(part);
   fs::remove_all(bad);
+}
+
+TEST_CASE("QC job against a scan: a different part fails on the directions both measured, before the plan ends", "[qc-job]") {
+  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  const fs::path ref = scratch("scan-ref"), same = scratch("scan-same"), other = scratch("scan-other");
+  auto rr = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12);
+  rr.qc.reset();
+  REQUIRE(run(s, rr, ref).status == "complete");
+
+  const d::ScanReport f = run(s, qc_request("sample:orange-lacquer,tint=0.8/0.8/1", ref.string(), 12), other);
+  REQUIRE(f.status == "complete");
+  const nlohmann::json& q = f.json["qc"];
+  CHECK(q["verdict"] == "fail");
+  CHECK(q["truth"]["verdict"] == "fail");
+  CHECK(f.samples_done < f.samples_total);
+  // Decided against the reference's samples at the part's directions, one for each of the part's.
+  CHECK(q["reference"]["samples"] == 12);
+  CHECK(q["reference_samples_compared"] == f.samples_done);
+  CHECK(q["steps"].back()["reference_samples"] == f.samples_done);
+
+  // The same material with other noise is never failed, at any look; a pass needs the whole reference.
+  const d::ScanReport p = run(s, qc_request("sample:orange-lacquer", ref.string(), 12), same);
+  REQUIRE(p.status == "complete");
+  CHECK(p.json["qc"]["verdict"] != "fail");
+  for (const auto& st : p.json["qc"]["steps"]) {
+    CHECK(st["verdict"] != "fail");
+    if (st["verdict"] == "pass") CHECK(st["reference_samples"] == 12);
+  }
+  fs::remove_all(ref);
+  fs::remove_all(same);
+  fs::remove_all(other);
 }
 
 TEST_CASE("QC request: fields, tolerances and angles are checked by name, value and bound", "[qc-job]") {

@@ -137,6 +137,23 @@ TEST_CASE("dry run: the same seeds give the same files", "[dry-run]") {
   CHECK(b.mapped_rmse == a.mapped_rmse);
 }
 
+TEST_CASE("dry run: a QC reference material is opened by its own spec, not as the part", "[dry-run]") {
+  auto o = options("qc-material");
+  o.request.material = "sample:orange-lacquer,tint=0.8/0.8/1";
+  o.request.samples = 4;
+  o.request.qc = gantry::daemon::QcRequest{};
+  o.request.qc->reference = "sample:orange-lacquer";
+  o.request.qc->early_stop = false;
+  o.request.qc->members = 20;
+  const auto r = gantry::daemon::dry_run(o);
+  REQUIRE(r.complete);
+  const auto& t = r.report["qc"]["truth"];
+  CHECK(r.report["qc"]["reference"]["name"] == "sample-orange-lacquer");
+  CHECK(t["figures"] != t["reference_figures"]);
+  CHECK(t["verdict"] == "fail");
+  fs::remove_all(o.out);
+}
+
 TEST_CASE("dry run: degrees read as radians by the drives make the error several times larger", "[dry-run]") {
   const auto& good = reference_run();
   auto o = options("units");

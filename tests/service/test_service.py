@@ -427,8 +427,8 @@ def test_qc():
             states = {c["name"]: c["state"] for c in q["criteria"]}
             check(any(states[k] == "fail" for k in states if k.startswith("dE00")), "colour fails")
             check(all(states[k] != "fail" for k in states if k.startswith("gloss")), "gloss does not")
-            # Against a scan the verdict comes with the plan the scan measured (docs/qc.md); early stop is
-            # tests/daemon/test_qc_job.cpp's, against a material.
+            # Decided against the golden scan's samples at the part's directions, early or at the end.
+            check(q["reference_samples_compared"] == q["samples_used"], "compared at the part's directions")
             check(q["stopped_early"] == (q["samples_used"] < 20), "stopped early exactly when samples were left (%d)" % q["samples_used"])
             code, files = call(d, "GET", "/api/v1/scans/%s/files" % lines[0]["scan"])
             names = [f["name"] if isinstance(f, dict) else f for f in files.get("files", [])]
@@ -437,7 +437,10 @@ def test_qc():
 
         tol = os.path.join(TMP, "near-specular-tolerances.json")
         json.dump({"delta_e00": {"-15": 10.0, "15": 10.0}, "gloss_gu": 5}, open(tol, "w"))
-        rc, q, lines, err = qc("--material", "analytic:1012,roughness=2", "--tolerances", tol, "--name", "part-rough")
+        # The whole plan: an early fail is right, but which criteria it names beyond the measured
+        # directions is the prior's extrapolation of the difference (docs/qc.md).
+        rc, q, lines, err = qc("--material", "analytic:1012,roughness=2", "--tolerances", tol, "--name", "part-rough",
+                               "--no-early-stop")
         check(rc == 3 and q and q["verdict"] == "fail", "a rougher part: fail, exit 3 (%d)" % rc)
         if q:
             states = {c["name"]: c["state"] for c in q["criteria"]}

@@ -124,7 +124,8 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
       Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (sample_index[static_cast<std::size_t>(i)] + 1)) ^
                     (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
       for (int c = 0; c < 3; ++c) {
-        const double v = d_inv(i, c) * (noise_sd(i, c) * standard_normal(noise_rng) + o.model_residual * standard_normal(model_rng));
+        const double noise = o.draw_noise ? noise_sd(i, c) * standard_normal(noise_rng) : 0.0;
+        const double v = d_inv(i, c) * (noise + o.model_residual * standard_normal(model_rng));
         w.segment(c * K, K) += v * a.row(i).transpose();
       }
     }

@@ -1,6 +1,7 @@
 #pragma once
 // The QC part of a scan job (docs/qc.md): the golden reference, the assessment after each sample, the
 // early stop, and the report's "qc" object with its plot (qc.png).
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "brdf/material.h"
 #include "brdf/qc/prediction.h"
 #include "brdf/qc/verdict.h"
+#include "brdf/units.h"
 #include "brdf/reconstruction.h"
 #include "gantryd/scan_request.h"
 
@@ -32,6 +34,9 @@ struct QcReference {
 // s_r of qc/prediction.h: the model's held-out projection RMSE when its file records one, else
 // kDefaultModelResidual (the MERL model's held-out projection error, docs/accuracy.md).
 inline constexpr double kDefaultModelResidual = 0.04;
+// Two samples measure the same direction when incidence, exitance and the angle between light and
+// view all agree within this (the gantry's pose noise is 0.01-0.02 deg, config/sim.json).
+inline constexpr double kSameDirectionRad = brdf::deg_to_rad(0.5);
 double default_model_residual(const brdf::Model& model);
 
 // An earlier scan's folder as a reference: its samples.json (InputError naming the file). When its
@@ -52,7 +57,13 @@ class QcEvaluator {
   // Assesses the part from its samples so far (no verdict below min_samples). True when measuring can
   // stop: early stop is on and the last `confirm` looks gave the same decided verdict (one look's
   // guard band holds at its coverage, and a verdict seen at one look of many can be a chance excursion).
-  bool update(std::span<const brdf::Sample> samples);
+  // The part is compared with the reference at its own directions, paired in its order: a scan's
+  // samples there (each within kSameDirectionRad), a material's values there (known without noise).
+  // The two posteriors then rest on the same directions, so what no sample constrains, and what the
+  // model cannot follow, cancels: the comparison is differential, as against a physical standard.
+  // A fail decides at any look; a pass only at `last_look` (the plan's last sample) and, against a
+  // scan, with all its samples paired. A scan measured along other directions is compared whole.
+  bool update(std::span<const brdf::Sample> samples, bool last_look);
   int assessed_samples() const { return steps_.empty() ? 0 : steps_.back().samples; }
   brdf::qc::Verdict verdict() const;
   // The report's "qc" object.
@@ -64,6 +75,7 @@ class QcEvaluator {
  private:
   struct Step {
     int samples = 0;
+    int reference_samples = 0;  // reference directions in the comparison (0: the exact material, unpaired)
     brdf::qc::Verdict verdict = brdf::qc::Verdict::undecided;
     std::vector<std::string> undecided;
   };
@@ -73,11 +85,21 @@ class QcEvaluator {
   brdf::Pipeline pipeline_;
   brdf::qc::PosteriorOptions posterior_;
   brdf::qc::Ensemble reference_;
+  std::vector<std::array<double, 3>> reference_invariants_;  // per reference sample: theta_i, theta_o, angle(l, v)
+  std::optional<brdf::qc::Ensemble> same_directions_;        // the reference at the last look's directions
+  int compared_samples_ = 0;
   std::optional<brdf::qc::Figures> truth_, reference_truth_;
   std::optional<brdf::qc::Assessment> truth_assessment_;
   std::optional<brdf::qc::Ensemble> part_;
   std::optional<brdf::qc::Assessment> last_;
   std::vector<Step> steps_;
+
+  brdf::qc::Ensemble scan_ensemble(std::span<const brdf::Sample> samples) const;  // noise stream 1
+  std::vector<brdf::Sample> material_at(std::span<const brdf::Sample> part) const;  // its f_r, the part's sigmas
+  // The reference scan's samples nearest each part sample, in the part's order (so their model-misfit
+  // draws pair); nullopt when one has none within kSameDirectionRad.
+  std::optional<std::vector<brdf::Sample>> reference_at(std::span<const brdf::Sample> part) const;
+  const brdf::qc::Ensemble& compared() const { return same_directions_ ? *same_directions_ : reference_; }
 };
 
 }  // namespace gantry::daemon

@@ -64,6 +64,11 @@ struct PosteriorOptions {
   int members = 100;
   std::uint64_t seed = 1;
   std::uint64_t noise_stream = 0;  // the scan's own measurement-noise draws: different for two scans compared
+  // False for values known without noise (a reference material's own values at a part's directions):
+  // the samples' sigmas still weight the fit as the part's do, but no noise is drawn, so the members'
+  // covariance is P^-1 (P - A^T D^-1 S D^-1 A) P^-1 (S the samples' mapped variances): that of the same
+  // estimator given noiseless values.
+  bool draw_noise = true;
 };
 
 struct Ensemble {
