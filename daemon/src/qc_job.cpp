@@ -170,7 +170,10 @@ std::vector<brdf::Sample> QcEvaluator::material_at(std::span<const brdf::Sample>
 
 bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) {
   const int n = static_cast<int>(samples.size());
-  if (n < q_.min_samples || n == assessed_samples()) return false;
+  // A look at the same samples again only when it is now the last (a scan that ended with poses left).
+  if (n < q_.min_samples || (n == assessed_samples() && (last_look_ || !last_look))) return false;
+  if (n == assessed_samples()) steps_.pop_back();
+  last_look_ = last_look;
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
   const brdf::Reconstruction r = brdf::reconstruct(predictor_.model(), samples, o);

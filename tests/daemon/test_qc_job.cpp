@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "brdf/dirs_file.h"
 #include "brdf/input_file.h"
+#include "gantryd/qc_job.h"
 #include "gantryd/scan_job.h"
 #include "scratch.h"
 #include "gantryd/truth_material.h"
@@ -187,6 +189,35 @@ TEST_CASE("QC job against a scan: a different part fails on the directions both 
   fs::remove_all(ref);
   fs::remove_all(same);
   fs::remove_all(other);
+}
+
+TEST_CASE("QC evaluator: a pass waits for the last look, and the same samples are looked at again when they are the last", "[qc-job]") {
+  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  const fs::path scan = scratch("evaluator");
+  auto plain = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12);
+  plain.qc.reset();
+  REQUIRE(run(s, plain, scan).status == "complete");
+  const auto samples = brdf::read_samples(scan / "samples.json");
+  REQUIRE(samples.size() == 12);
+
+  d::QcRequest q = *qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12).qc;
+  const std::string spec = "sample:orange-lacquer";
+  d::QcEvaluator ev(s.qc_predictor(), q, d::material_reference(spec, d::open_truth_material(spec)), brdf::Pipeline::best, nullptr);
+  // Samples left to measure: a pass is held (undecided), whatever the samples so far show.
+  CHECK_FALSE(ev.update(samples, false));
+  CHECK(ev.verdict() == brdf::qc::Verdict::undecided);
+  CHECK(ev.report(12)["steps"].size() == 1);
+  // The scan ended there (its other poses failed, say): the same samples, now the last look.
+  ev.update(samples, true);
+  CHECK(ev.verdict() == brdf::qc::Verdict::pass);
+  const nlohmann::json r = ev.report(12);
+  REQUIRE(r["steps"].size() == 1);
+  CHECK(r["steps"][0]["verdict"] == "pass");
+  CHECK(r["reference_samples_compared"] == 12);
+  // Nothing new: no further look.
+  CHECK_FALSE(ev.update(samples, true));
+  CHECK(ev.report(12)["steps"].size() == 1);
+  fs::remove_all(scan);
 }
 
 TEST_CASE("QC request: fields, tolerances and angles are checked by name, value and bound", "[qc-job]") {

@@ -88,6 +88,7 @@ class QcEvaluator {
   std::vector<std::array<double, 3>> reference_invariants_;  // per reference sample: theta_i, theta_o, angle(l, v)
   std::optional<brdf::qc::Ensemble> same_directions_;        // the reference at the last look's directions
   int compared_samples_ = 0;
+  bool last_look_ = false;
   std::optional<brdf::qc::Figures> truth_, reference_truth_;
   std::optional<brdf::qc::Assessment> truth_assessment_;
   std::optional<brdf::qc::Ensemble> part_;
