@@ -436,7 +436,9 @@ def test_qc():
             check(journal_lines(d, lines[0]["scan"]) == q["samples_used"], "the journal holds exactly the samples used")
 
         tol = os.path.join(TMP, "near-specular-tolerances.json")
-        json.dump({"delta_e00": {"-15": 10.0, "15": 10.0}, "gloss_gu": 5}, open(tol, "w"))
+        # Wide where a rougher finish moves the colour (its true differences: 8.1, 5.9, 2.2 and 1.7 at
+        # -15, 15, 25 and 45 deg), the default elsewhere (0.6 and 0.4 at 75 and 110 deg).
+        json.dump({"delta_e00": {"-15": 15.0, "15": 10.0, "25": 5.0, "45": 5.0}, "gloss_gu": 5}, open(tol, "w"))
         # The whole plan: an early fail is right, but which criteria it names beyond the measured
         # directions is the prior's extrapolation of the difference (docs/qc.md).
         rc, q, lines, err = qc("--material", "analytic:1012,roughness=2", "--tolerances", tol, "--name", "part-rough",
@@ -446,7 +448,7 @@ def test_qc():
             states = {c["name"]: c["state"] for c in q["criteria"]}
             check(all(states[k] != "fail" for k in states if k.startswith("dE00")), "colour within tolerance (%s)" % states)
             check(any(states[k] == "fail" for k in states if k.startswith("gloss")), "gloss fails")
-            check(q["tolerances"]["delta_e00"]["-15"] == 10.0 and q["tolerances"]["delta_e00"]["25"] == 2.0,
+            check(q["tolerances"]["delta_e00"]["-15"] == 15.0 and q["tolerances"]["delta_e00"]["75"] == 2.0,
                   "the tolerance file applies per angle, the rest stay default")
 
         rc, q, lines, err = qc("--material", "analytic:1012", "--samples", "4", "--min-samples", "4", "--name", "part-few")
