@@ -78,7 +78,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
     throw brdf::InputError(o.config.string() + ": dry-run needs a simulated gantry (every backend \"sim\")");
   // The part's material is the one opened above; any other (a QC reference) is opened by its own spec.
   session.set_material_resolver([truth, part_spec](const std::string& spec) {
-    return spec == part_spec ? truth : std::shared_ptr<const brdf::Material>(open_truth_material(spec));
+    return spec == part_spec ? truth : open_truth_material(spec);
   });
   const std::string run = begin_run(o.out);
   spdlog::info("dry run {}: {} n = {} on {}", run, o.request.directions, o.request.samples, session.gantry().config.name);

@@ -116,7 +116,7 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   const std::size_t members = static_cast<std::size_t>(q_.members);
   if (ref_.kind == "scan") {
     try {
-      reference_ = scan_ensemble(ref_.samples);
+      reference_ = reference_ensemble(ref_.samples, false);
     } catch (const brdf::InputError& e) {
       throw RequestError("qc/reference", "scan " + ref_.spec + ": " + e.what());
     }
@@ -132,11 +132,13 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   }
 }
 
-qc::Ensemble QcEvaluator::scan_ensemble(std::span<const brdf::Sample> samples) const {
+qc::Ensemble QcEvaluator::reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const {
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
+  o.reject_outliers = !exact;
   qc::PosteriorOptions ref_posterior = posterior_;
   ref_posterior.noise_stream = 1;  // the part's is 0
+  ref_posterior.draw_noise = !exact;
   return qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), samples, o), ref_posterior);
 }
 
@@ -179,19 +181,13 @@ bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) 
   const brdf::Reconstruction r = brdf::reconstruct(predictor_.model(), samples, o);
   part_ = qc::ensemble(predictor_, r, posterior_);
   same_directions_.reset();
-  compared_samples_ = ref_.kind == "scan" ? static_cast<int>(ref_.samples.size()) : 0;
   const bool scan = ref_.kind == "scan";
-  qc::PosteriorOptions same_posterior = posterior_;
-  same_posterior.noise_stream = 1;  // the part's is 0
-  same_posterior.draw_noise = scan;
-  brdf::ReconstructionOptions so = o;
-  so.reject_outliers = scan;  // a material's own values are exact
   try {
+    // A material's own values are exact: no outlier check, no noise drawn.
     if (const auto same = scan ? reference_at(samples) : std::optional(material_at(samples))) {
-      qc::Ensemble e = qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), *same, so), same_posterior);
+      qc::Ensemble e = reference_ensemble(*same, !scan);
       last_ = qc::assess(*part_, e, q_.tolerances);
       same_directions_ = std::move(e);
-      compared_samples_ = n;
       if (!last_look || (scan && same->size() < ref_.samples.size())) hold_passes(*last_);
     }
   } catch (const brdf::InputError& e) {
@@ -200,7 +196,7 @@ bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) 
   if (!same_directions_) last_ = qc::assess(*part_, reference_, q_.tolerances);
   Step s;
   s.samples = n;
-  s.reference_samples = compared_samples_;
+  s.reference_samples = compared_samples(n);
   s.verdict = last_->verdict;
   for (const auto& c : last_->criteria)
     if (c.tolerance && c.state == qc::Verdict::undecided) s.undecided.push_back(c.name);
@@ -232,7 +228,7 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
   for (const auto& g : qc::kGlossGeometries) angles.push_back(g.angle_deg);
   j["gloss_angles_deg"] = angles;
   j["reference_figures"] = figures_json(compared().estimate);
-  j["reference_samples_compared"] = compared_samples_;
+  j["reference_samples_compared"] = compared_samples(assessed_samples());
   if (ref_.kind == "material") j["reference_exact_figures"] = figures_json(reference_.estimate);
   if (last_) {
     j["figures"] = figures_json(part_->estimate);

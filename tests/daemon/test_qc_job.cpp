@@ -52,6 +52,13 @@ d::ScanReport run(d::ScanSession& s, const d::ScanRequest& r, const fs::path& fo
   return d::run_scan_job(s, r, c, o);
 }
 
+// A plain scan of `material` (no QC) into `folder`: a golden reference.
+void golden_scan(d::ScanSession& s, const std::string& material, int n, const fs::path& folder) {
+  auto r = qc_request(material, material, n);
+  r.qc.reset();
+  REQUIRE(run(s, r, folder).status == "complete");
+}
+
 }  // namespace
 
 TEST_CASE("QC job: a clearly different part fails early, parks, and journals only what it measured", "[qc-job]") {
@@ -134,9 +141,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
 TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is refused before anything moves", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("ref"), part = scratch("part"), bad = scratch("bad");
-  auto rr = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 8);
-  rr.qc.reset();
-  REQUIRE(run(s, rr, ref).status == "complete");
+  golden_scan(s, "sample:orange-lacquer", 8, ref);
   auto r = qc_request("sample:orange-lacquer", ref.string(), 8);
   r.qc->min_samples = 8;
   const d::ScanReport p = run(s, r, part);
@@ -163,9 +168,7 @@ TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is r
 TEST_CASE("QC job against a scan: a different part fails on the directions both measured, before the plan ends", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("scan-ref"), same = scratch("scan-same"), other = scratch("scan-other");
-  auto rr = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12);
-  rr.qc.reset();
-  REQUIRE(run(s, rr, ref).status == "complete");
+  golden_scan(s, "sample:orange-lacquer", 12, ref);
 
   const d::ScanReport f = run(s, qc_request("sample:orange-lacquer,tint=0.8/0.8/1", ref.string(), 12), other);
   REQUIRE(f.status == "complete");
@@ -194,9 +197,7 @@ TEST_CASE("QC job against a scan: a different part fails on the directions both 
 TEST_CASE("QC evaluator: a pass waits for the last look, and the same samples are looked at again when they are the last", "[qc-job]") {
   d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
   const fs::path scan = scratch("evaluator");
-  auto plain = qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12);
-  plain.qc.reset();
-  REQUIRE(run(s, plain, scan).status == "complete");
+  golden_scan(s, "sample:orange-lacquer", 12, scan);
   const auto samples = brdf::read_samples(scan / "samples.json");
   REQUIRE(samples.size() == 12);
 

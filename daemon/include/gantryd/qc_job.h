@@ -87,7 +87,6 @@ class QcEvaluator {
   brdf::qc::Ensemble reference_;
   std::vector<std::array<double, 3>> reference_invariants_;  // per reference sample: theta_i, theta_o, angle(l, v)
   std::optional<brdf::qc::Ensemble> same_directions_;        // the reference at the last look's directions
-  int compared_samples_ = 0;
   bool last_look_ = false;
   std::optional<brdf::qc::Figures> truth_, reference_truth_;
   std::optional<brdf::qc::Assessment> truth_assessment_;
@@ -95,12 +94,18 @@ class QcEvaluator {
   std::optional<brdf::qc::Assessment> last_;
   std::vector<Step> steps_;
 
-  brdf::qc::Ensemble scan_ensemble(std::span<const brdf::Sample> samples) const;  // noise stream 1
+  // Noise stream 1; `exact` (a material's own values): no outlier check and no noise drawn.
+  brdf::qc::Ensemble reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const;
   std::vector<brdf::Sample> material_at(std::span<const brdf::Sample> part) const;  // its f_r, the part's sigmas
   // The reference scan's samples nearest each part sample, in the part's order (so their model-misfit
   // draws pair); nullopt when one has none within kSameDirectionRad.
   std::optional<std::vector<brdf::Sample>> reference_at(std::span<const brdf::Sample> part) const;
   const brdf::qc::Ensemble& compared() const { return same_directions_ ? *same_directions_ : reference_; }
+  // Reference directions in the last comparison, that of n part samples: n when paired, else a scan's
+  // all (a material, unpaired: 0).
+  int compared_samples(int n) const {
+    return same_directions_ ? n : ref_.kind == "scan" ? static_cast<int>(ref_.samples.size()) : 0;
+  }
 };
 
 }  // namespace gantry::daemon
