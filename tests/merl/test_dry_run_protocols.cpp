@@ -5,6 +5,8 @@
 #define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -32,11 +34,34 @@ gantry::daemon::DryRunOptions options(const std::string& config, const std::stri
 
 nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
 
+// GANTRY_TEST_TIME_SCALE (the sanitizer build sets 10): how much slower than a plain build this one
+// runs. The camera peer's frames come that much later, past the real-time floor a grab waits
+// (transport_latency_s, 0.5 s), so the run uses a copy of the config with the floor scaled, beside
+// copies of the files it names.
+double time_scale() {
+  const char* v = std::getenv("GANTRY_TEST_TIME_SCALE");
+  return v ? std::max(1.0, std::atof(v)) : 1.0;
+}
+
+fs::path scaled_config(const fs::path& dir, double scale) {
+  const fs::path source = fs::path(GANTRY_SOURCE_DIR) / "config";
+  fs::create_directories(dir);
+  for (const char* sub : {"drives", "lights"})
+    fs::copy(source / sub, dir / sub, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  nlohmann::json c = read(source / "sim-protocols.json");
+  auto& latency = c["camera"]["backend"]["transport_latency_s"];
+  latency = std::min(30.0, scale * latency.get<double>());
+  std::ofstream(dir / "sim-protocols.json") << c.dump(1);
+  return dir / "sim-protocols.json";
+}
+
 }  // namespace
 
 TEST_CASE("dry run over real protocols: the plan of sim.json, the result within the noise", "[dry-run][loopback]") {
   const auto so = options("sim.json", "sim");
-  const auto po = options("sim-protocols.json", "protocols");
+  auto po = options("sim-protocols.json", "protocols");
+  const fs::path config_dir = fs::temp_directory_path() / ("gantry-dry-config-" + std::to_string(::getpid()));
+  if (time_scale() > 1) po.config = scaled_config(config_dir, time_scale());
   const auto sim = gantry::daemon::dry_run(so);
   const auto proto = gantry::daemon::dry_run(po);
   INFO(proto.report.dump(1).substr(0, 3000));
@@ -54,4 +79,5 @@ TEST_CASE("dry run over real protocols: the plan of sim.json, the result within 
   CHECK(proto.report["skipped"]["calibrations"] == 1);
   fs::remove_all(so.out);
   fs::remove_all(po.out);
+  fs::remove_all(config_dir);
 }

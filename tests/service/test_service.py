@@ -21,6 +21,9 @@ import urllib.request
 BIN, SRC, MODEL, MATERIALS = sys.argv[1:5]
 GANTRYD, GANTRYCTL = os.path.join(BIN, "gantryd"), os.path.join(BIN, "gantryctl")
 TMP = tempfile.mkdtemp(prefix="gantry-service-")
+# How much slower than a plain build this one runs (the sanitizer build sets 10): every wait on real
+# time is scaled by it.
+SCALE = max(1.0, float(os.environ.get("GANTRY_TEST_TIME_SCALE", "1")))
 failures = []
 
 
@@ -52,7 +55,7 @@ class Daemon:
         self.p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=self.log, text=True, env=env)
         self.url = None
         if expect_start:
-            deadline = time.time() + 60
+            deadline = time.time() + 60 * SCALE
             line = ""
             while time.time() < deadline:
                 line = self.p.stdout.readline()
@@ -72,7 +75,7 @@ class Daemon:
     def stop(self):
         if self.p.poll() is None:
             self.p.kill()
-            self.p.wait(10)
+            self.p.wait(10 * SCALE)
 
 
 def call(d, method, path, body=None, raw=None, token=None, timeout=30):
@@ -83,7 +86,7 @@ def call(d, method, path, body=None, raw=None, token=None, timeout=30):
     if token:
         req.add_header("Authorization", "Bearer " + token)
     try:
-        with urllib.request.urlopen(req, timeout=timeout) as r:
+        with urllib.request.urlopen(req, timeout=timeout * SCALE) as r:
             b = r.read()
             return r.status, (json.loads(b) if b[:1] in (b"{", b"[") else b)
     except urllib.error.HTTPError as e:
@@ -99,12 +102,12 @@ def ctl(d, *args, token_file=None):
     env.pop("GANTRY_TOKEN_FILE", None)
     if token_file:
         env["GANTRY_TOKEN_FILE"] = token_file
-    r = subprocess.run([GANTRYCTL] + list(args), env=env, capture_output=True, text=True, timeout=600)
+    r = subprocess.run([GANTRYCTL] + list(args), env=env, capture_output=True, text=True, timeout=600 * SCALE)
     return r.returncode, r.stdout, r.stderr
 
 
 def wait_for(pred, timeout=120, every=0.05):
-    deadline = time.time() + timeout
+    deadline = time.time() + timeout * SCALE
     while time.time() < deadline:
         v = pred()
         if v:
@@ -214,7 +217,7 @@ def test_scan_and_bad_requests():
 
         # Two services on one data folder.
         other = Daemon(d.data, expect_start=False)
-        other.p.wait(60)
+        other.p.wait(60 * SCALE)
         check(other.p.returncode == 2 and "another gantryd uses this folder" in other.logs(), "a second service on the same data folder is refused")
     finally:
         d.stop()
@@ -276,7 +279,7 @@ def test_pause_abort_estop_and_queue():
         sid = submit(d, samples=4)
         req = urllib.request.Request(d.url + "/api/v1/events?scan=%s&after=0" % sid)
         seen = []
-        with urllib.request.urlopen(req, timeout=60) as r:
+        with urllib.request.urlopen(req, timeout=60 * SCALE) as r:
             for line in r:
                 line = line.decode().strip()
                 if line.startswith("event: "):
@@ -295,7 +298,7 @@ def test_kill_and_sigterm():
         sid = submit(d, samples=10, seed=5)
         wait_for(lambda: journal_lines(d, sid) >= 4, every=0.01)
         d.p.send_signal(signal.SIGKILL)
-        d.p.wait(10)
+        d.p.wait(10 * SCALE)
         k = journal_lines(d, sid)
         check(k >= 4, "kill -9 in the middle of a scan: %d samples journaled" % k)
         d = Daemon(data)
@@ -314,8 +317,8 @@ def test_kill_and_sigterm():
         wait_for(lambda: journal_lines(d, sid) >= 2, every=0.01)
         t0 = time.time()
         d.p.send_signal(signal.SIGTERM)
-        rc = d.p.wait(30)
-        check(rc == 0 and time.time() - t0 < 20, "SIGTERM: clean exit 0 in %.1f s" % (time.time() - t0))
+        rc = d.p.wait(30 * SCALE)
+        check(rc == 0 and time.time() - t0 < 20 * SCALE, "SIGTERM: clean exit 0 in %.1f s" % (time.time() - t0))
         check("stopping the axes" in d.logs(), "SIGTERM stops the axes")
         k = journal_lines(d, sid)
         d = Daemon(data)
@@ -331,10 +334,10 @@ def test_token():
     os.chmod(token, 0o644)
     data = os.path.join(TMP, "data-d")
     d = Daemon(data, extra=["--listen", "0.0.0.0:0"], expect_start=False)
-    d.p.wait(60)
+    d.p.wait(60 * SCALE)
     check(d.p.returncode == 2 and "needs --token-file" in d.logs(), "a non-loopback bind without a token is refused")
     d = Daemon(data, extra=["--listen", "0.0.0.0:0", "--token-file", token], expect_start=False)
-    d.p.wait(60)
+    d.p.wait(60 * SCALE)
     check(d.p.returncode == 2 and "chmod 600" in d.logs(), "a token file others can read is refused")
     os.chmod(token, 0o600)
     d = Daemon(data, extra=["--listen", "0.0.0.0:0", "--token-file", token])
@@ -360,18 +363,18 @@ def test_systemd_notify():
     path = os.path.join(TMP, "notify")
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
     sock.bind(path)
-    sock.settimeout(30)
+    sock.settimeout(30 * SCALE)
     env = dict(os.environ, NOTIFY_SOCKET=path, WATCHDOG_USEC="1000000")
     d = Daemon(os.path.join(TMP, "data-e"), env=env)
     try:
         got = []
-        deadline = time.time() + 30
+        deadline = time.time() + 30 * SCALE
         while time.time() < deadline and not any("WATCHDOG=1" in m for m in got):
             got.append(sock.recv(4096).decode())
         check(any(m.startswith("READY=1") for m in got), "sd_notify READY=1")
         check(any("WATCHDOG=1" in m for m in got), "sd_notify WATCHDOG=1 while idle")
         d.p.send_signal(signal.SIGTERM)
-        d.p.wait(30)
+        d.p.wait(30 * SCALE)
         more = []
         sock.settimeout(2)
         try:
