@@ -1,4 +1,5 @@
-// Decode time per material onto the MERL grid, one core.
+// Decode time per material onto the MERL grid, and eval() one direction at a time (as the simulator's
+// renderer calls it), one core.
 //   build/bin/bench_decode [FILE.json|FILE.binary ...]   (default: every ../shared/data/nbrdf/merl material)
 #include <omp.h>
 
@@ -28,6 +29,16 @@ double time_decode(const brdf::Material& m, std::vector<float>& out, const std::
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Seconds per eval() call over the cells in `cells`, one direction each.
+double time_eval(const brdf::Material& m, const std::vector<std::uint32_t>& cells) {
+  double sink = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto l : cells) sink += m.eval(brdf::merl::cell_angles(brdf::merl::cell_of(l)))[1];
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!(sink == sink)) std::printf("(NaN in eval)\n");
+  return s / static_cast<double>(cells.size());
+}
+
 void report(const char* what, std::vector<double> t) {
   std::sort(t.begin(), t.end());
   std::printf("%-28s n=%3zu  median %.3f s  min %.3f s  max %.3f s\n", what, t.size(), t[t.size() / 2], t.front(),
@@ -55,4 +66,13 @@ int main(int argc, char** argv) {
     for (const auto& m : builtin) t.push_back(time_decode(m, out, *cells));
     report("built-in analytic", t);
   }
+  // Every 97th horizon-valid cell: 11,458 directions spread over the domain.
+  std::vector<std::uint32_t> some;
+  for (std::size_t i = 0; i < valid.size(); i += 97) some.push_back(valid[i]);
+  std::printf("-- eval(), one direction a call, %zu directions per material\n", some.size());
+  std::vector<double> t;
+  for (const auto& m : materials) t.push_back(1e6 * time_eval(*m, some));
+  std::sort(t.begin(), t.end());
+  std::printf("%-28s n=%3zu  median %.3f us  min %.3f us  max %.3f us\n", "measured (files given)", t.size(),
+              t[t.size() / 2], t.front(), t.back());
 }

@@ -115,55 +115,62 @@ NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesyste
   return m;
 }
 
-// Forward pass over a block of kLanes inputs, lane-innermost so the compiler vectorises across cells.
-// x: in0 x kLanes (unit-major), y: 3 x kLanes.
-void NbrdfMaterial::forward_block(const float* x, float* y, std::vector<float>& scratch) const {
-  scratch.resize(2 * max_units_ * kLanes);
-  float* a = scratch.data();
-  float* z = a + max_units_ * kLanes;
-  std::copy(x, x + layers_.front().kernel_t.cols() * kLanes, a);
+// Lane-innermost so that the compiler vectorises across inputs. eval() (one lane) and decode() (64)
+// agree to float rounding: the compiler may contract a lane's multiply-adds differently.
+template <int Lanes>
+void NbrdfMaterial::forward(const float* x, float* y, float* scratch) const {
+  float* a = scratch;
+  float* z = a + max_units_ * Lanes;
+  std::copy(x, x + layers_.front().kernel_t.cols() * Lanes, a);
   for (const Layer& L : layers_) {
     const Eigen::Index n_out = L.kernel_t.rows(), n_in = L.kernel_t.cols();
     for (Eigen::Index o = 0; o < n_out; ++o) {
-      float acc[kLanes];
-      for (int q = 0; q < kLanes; ++q) acc[q] = L.bias(o);
+      float acc[Lanes];
+      for (int q = 0; q < Lanes; ++q) acc[q] = L.bias(o);
       for (Eigen::Index i = 0; i < n_in; ++i) {
         const float w = L.kernel_t(o, i);
-        const float* ai = a + i * kLanes;
-        for (int q = 0; q < kLanes; ++q) acc[q] += w * ai[q];
+        const float* ai = a + i * Lanes;
+        for (int q = 0; q < Lanes; ++q) acc[q] += w * ai[q];
       }
-      float* zo = z + o * kLanes;
+      float* zo = z + o * Lanes;
       if (L.relu)
-        for (int q = 0; q < kLanes; ++q) zo[q] = std::max(acc[q], 0.0f);
+        for (int q = 0; q < Lanes; ++q) zo[q] = std::max(acc[q], 0.0f);
       else
-        for (int q = 0; q < kLanes; ++q) zo[q] = std::max(std::expm1(acc[q]), 0.0f);  // exp(v) - 1 without cancellation
+        for (int q = 0; q < Lanes; ++q) zo[q] = std::max(std::expm1(acc[q]), 0.0f);  // exp(v) - 1 without cancellation
     }
     std::swap(a, z);
   }
-  std::copy(a, a + 3 * kLanes, y);
+  std::copy(a, a + 3 * Lanes, y);
 }
 
+// One direction through a one-lane pass: the 64-lane block would compute 63 unused lanes.
 Rgb NbrdfMaterial::eval(const HalfDiff& hd) const {
-  const std::array<float, 6> f = features(hd);
-  float x[6 * kLanes] = {}, y[3 * kLanes];
-  for (int i = 0; i < 6; ++i) x[i * kLanes] = f[i];
-  std::vector<float> scratch;
-  forward_block(x, y, scratch);
-  return {y[0], y[kLanes], y[2 * kLanes]};
+  const std::array<float, 6> x = features(hd);
+  float y[3];
+  constexpr Eigen::Index kStackUnits = 256;
+  float stack[2 * kStackUnits];
+  std::vector<float> heap;
+  float* scratch = stack;
+  if (max_units_ > kStackUnits) {
+    heap.resize(2 * max_units_);
+    scratch = heap.data();
+  }
+  forward<1>(x.data(), y, scratch);
+  return {y[0], y[1], y[2]};
 }
 
 void NbrdfMaterial::decode(std::span<const std::uint32_t> cells, float* out) const {
   const auto& grid = grid_features();
   const std::size_t n = cells.size();
   float x[6 * kLanes], y[3 * kLanes];
-  std::vector<float> scratch;
+  std::vector<float> scratch(2 * max_units_ * kLanes);
   for (std::size_t s = 0; s < n; s += kLanes) {
     const std::size_t b = std::min<std::size_t>(kLanes, n - s);
     for (std::size_t q = 0; q < kLanes; ++q) {
       const float* f = grid[cells[s + std::min(q, b - 1)]].data();
       for (int i = 0; i < 6; ++i) x[i * kLanes + q] = f[i];
     }
-    forward_block(x, y, scratch);
+    forward<kLanes>(x, y, scratch.data());
     for (int c = 0; c < 3; ++c)
       for (std::size_t q = 0; q < b; ++q) out[c * n + s + q] = y[c * kLanes + q];
   }

@@ -41,10 +41,13 @@ TEST_CASE("Decoding onto the grid equals per-direction evaluation", "[nbrdf]") {
   for (std::uint32_t l = 0; l < brdf::merl::kCells; l += 1013) cells.push_back(l);
   std::vector<float> out(3 * cells.size());
   m.decode(cells, out.data());
+  // eval() runs one lane, decode() 64: the compiler contracts their float multiply-adds differently
+  // (at -O3), so they agree to the network's float rounding, not bit for bit. Over every 7th cell of the
+  // 100 MERL materials the largest difference is 0.55 of this bound (as check-values: 1e-4 relative).
   for (std::size_t q = 0; q < cells.size(); ++q) {
     const auto v = m.eval(brdf::merl::cell_angles(brdf::merl::cell_of(cells[q])));
     for (int c = 0; c < 3; ++c) {
-      REQUIRE(out[c * cells.size() + q] == Approx(v[c]).epsilon(1e-6).margin(1e-9));
+      REQUIRE(out[c * cells.size() + q] == Approx(v[c]).epsilon(1e-4).margin(1e-6));
       REQUIRE(out[c * cells.size() + q] >= 0.0f);
     }
   }

@@ -37,7 +37,10 @@ class NbrdfMaterial final : public Material {
 
  private:
   static constexpr int kLanes = 64;
-  void forward_block(const float* x, float* y, std::vector<float>& scratch) const;
+  // Forward pass over Lanes inputs at once. x: 6 x Lanes, y: 3 x Lanes (unit-major);
+  // scratch: 2 * max_units_ * Lanes floats.
+  template <int Lanes>
+  void forward(const float* x, float* y, float* scratch) const;
 
   std::string name_;
   std::vector<Layer> layers_;
