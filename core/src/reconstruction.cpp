@@ -86,7 +86,7 @@ SettingsChoice choose_settings_cv(const Model& model, std::span<const RowBlend> 
     if (o.eta) out.settings.eta = etas.front();
     return out;
   }
-  const auto errs = cv_errors(model, *folds, rows, ks, etas, o.cv_noise);
+  const auto errs = cv_errors(model, *folds, rows, ks, etas, o.misfit_sigma);
   double best_err = std::numeric_limits<double>::infinity();
   RidgeSettings best = out.settings;
   for (std::size_t a = 0; a < ks.size(); ++a)
@@ -97,7 +97,7 @@ SettingsChoice choose_settings_cv(const Model& model, std::span<const RowBlend> 
       }
   const int paper_k[] = {out.settings.components};
   const double paper_eta[] = {40.0};
-  out.paper_cv_rmse = cv_errors(model, *folds, rows, paper_k, paper_eta, o.cv_noise)[0][0];
+  out.paper_cv_rmse = cv_errors(model, *folds, rows, paper_k, paper_eta, o.misfit_sigma)[0][0];
   out.cv_rmse = best_err;
   if (o.components || o.eta || best_err <= (1.0 - o.cv_margin) * out.paper_cv_rmse) {
     out.settings = best;
@@ -230,10 +230,18 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
   }
   if (any_sigma && !all_sigma) throw InputError("either every sample has a sigma or none has");
   const Eigen::MatrixXd y = mapped_targets(model, rows, rgb);
+  // `weights` are the inverse noise variances (the outlier check and sample_variance() keep them); the
+  // fit's weights add the misfit: 1 / (sigma_x^2 + tau^2).
+  const double tau2 = o.misfit_sigma * o.misfit_sigma;
+  const Eigen::MatrixXd fit_weights = (weights.cwiseInverse().array() + tau2).inverse().matrix();
+  const auto noise_only = [&](Reconstruction& r, const Eigen::MatrixXd& w) {
+    if (all_sigma) r.sample_variance_ = w.cwiseInverse();
+  };
   OutlierCheck check;
   if (o.reject_outliers) check = find_outliers(model, rows, y, all_sigma ? &weights : nullptr, o.outliers);
   if (check.rejected.empty()) {
-    Reconstruction r = reconstruct_rows(model, rows, y, all_sigma ? &weights : nullptr, choose_settings(model, rows, o));
+    Reconstruction r = reconstruct_rows(model, rows, y, all_sigma ? &fit_weights : nullptr, choose_settings(model, rows, o));
+    noise_only(r, weights);
     r.outlier_scores_ = std::move(check.scores);
     return r;
   }
@@ -247,8 +255,9 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
       kept.push_back(static_cast<Eigen::Index>(i));
     }
   const Eigen::MatrixXd ky = y(kept, Eigen::all);
-  const Eigen::MatrixXd kw = weights(kept, Eigen::all);
-  Reconstruction r = reconstruct_rows(model, kept_rows, ky, all_sigma ? &kw : nullptr, choose_settings(model, kept_rows, o));
+  const Eigen::MatrixXd kw = weights(kept, Eigen::all), kfw = fit_weights(kept, Eigen::all);
+  Reconstruction r = reconstruct_rows(model, kept_rows, ky, all_sigma ? &kfw : nullptr, choose_settings(model, kept_rows, o));
+  noise_only(r, kw);
   r.rejected_ = std::move(check.rejected);
   r.outlier_scores_ = std::move(check.scores);
   return r;

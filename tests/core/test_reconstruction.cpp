@@ -7,6 +7,7 @@
 #include "brdf/rng.h"
 
 #include "brdf/analytic/generator.h"
+#include "brdf/analytic/samples.h"
 #include "brdf/directions.h"
 #include "brdf/error.h"
 #include "brdf/evaluation.h"
@@ -141,6 +142,36 @@ TEST_CASE("Per-sample sigmas weight the fit, uncertainty is reported", "[reconst
     CHECK(std::isfinite(v));
     CHECK(v > 0.0);
   }
+}
+
+TEST_CASE("Noise far below the model's misfit weights the samples nearly equally", "[reconstruction]") {
+  // A material outside the model: its misfit (tau = 0.1 mapped) dwarfs noise of 0.001 % to 1 %, so
+  // weighting by the noise alone would let the quietest half decide the fit.
+  const auto& m = small().model;
+  const auto lacquer = *brdf::analytic::reference_sample("orange-lacquer");
+  auto s = samples_of(lacquer, 20, 17);
+  auto noisy = s;
+  for (std::size_t i = 0; i < noisy.size(); ++i) {
+    const double rel = i % 2 ? 1e-2 : 1e-5;
+    noisy[i].sigma = brdf::Rgb{rel * s[i].rgb[0] + 1e-9, rel * s[i].rgb[1] + 1e-9, rel * s[i].rgb[2] + 1e-9};
+  }
+  brdf::ReconstructionOptions o{brdf::Pipeline::best, 8, 1.0};
+  o.reject_outliers = false;
+  const auto plain = brdf::reconstruct(m, s, o);
+  const auto w = brdf::reconstruct(m, noisy, o);
+  brdf::ReconstructionOptions o0 = o;
+  o0.misfit_sigma = 0;
+  const auto w0 = brdf::reconstruct(m, noisy, o0);
+  const double d = (w.coefficients() - plain.coefficients()).norm();
+  const double d0 = (w0.coefficients() - plain.coefficients()).norm();
+  CAPTURE(d, d0, plain.coefficients().norm());
+  CHECK(d < 0.01 * plain.coefficients().norm());
+  CHECK(d0 > 10 * d);
+  // sample_variance() is the noise alone, whatever tau: the QC posterior adds its own model term.
+  REQUIRE(w.sample_variance());
+  REQUIRE(w0.sample_variance());
+  CHECK((*w.sample_variance() - *w0.sample_variance()).norm() <= 1e-12 * w0.sample_variance()->norm());
+  CHECK((*w.sample_variance())(1, 1) > 1e5 * (*w.sample_variance())(0, 1));
 }
 
 TEST_CASE("The optimiser keeps to the mask", "[directions]") {

@@ -2,8 +2,11 @@
 // Reconstruction of a full BRDF from a few samples (Nielsen et al. 2015, Sec. 5, eq. 12), per colour
 // channel:  c = (Q~^T W Q~ + eta I)^-1 Q~^T W (x~ - mu~),  x = Q c + mu,  then the inverse mapping.
 // Q~ are the (interpolated) rows of Q at the sample directions, first k columns; W the per-sample
-// weights (1 without uncertainties; with 1-sigma values, 1 / sigma_x^2 normalised to mean 1, sigma_x
-// the mapped-space sigma from the delta method  sigma_x = sigma_rho cw / (rho cw + eps)).
+// weights: 1 without uncertainties; with 1-sigma values, 1 / (sigma_x^2 + tau^2) normalised to mean 1,
+// sigma_x the mapped-space sigma from the delta method  sigma_x = sigma_rho cw / (rho cw + eps), and tau
+// the mapped sigma of what the model cannot explain of a material it was not trained on. A sample's
+// error against the model is its noise plus that misfit: weighting by the noise alone (tau = 0) lets
+// the few quietest samples decide the fit (on the main job: mapped RMSE 0.44 against 0.18 unweighted).
 //
 // Pipelines:
 //   paper: k = n (the first n components for n samples), eta = 40, as the reference code.
@@ -48,7 +51,8 @@ struct ReconstructionOptions {
   bool reject_outliers = true;    // leave out samples that disagree with the rest (reconstruct() only)
   OutlierOptions outliers{};
   double cv_margin = 0.03;        // best: required relative gain over the paper's settings, held out
-  double cv_noise = 0.1;          // best: tau, mapped sigma of what a new material's model cannot explain
+  double misfit_sigma = 0.1;      // tau, mapped sigma of what a new material's model cannot explain: in the
+                                  // weights (above) and in best's held-out criterion (settings_cv.h)
 };
 
 // The replay error: mean full-volume mapped MSE of the training observations themselves reconstructed
@@ -96,8 +100,8 @@ class Reconstruction {
   // Noise variance per channel assumed for the uncertainty (mapped units^2).
   const Eigen::Vector3d& noise_variance() const { return noise_var_; }
   // The model rows the samples were measured at, their mapped, mean-subtracted values (n x 3), and
-  // their mapped-space variances (n x 3, the inverse weights) when the samples had uncertainties: what
-  // a posterior over the model's coefficients needs (qc/prediction.h).
+  // their mapped-space noise variances sigma_x^2 (n x 3, the misfit tau not included) when the samples
+  // had uncertainties: what a posterior over the model's coefficients needs (qc/prediction.h).
   const std::vector<RowBlend>& rows() const { return rows_; }
   const Eigen::MatrixXd& targets() const { return targets_; }
   const std::optional<Eigen::MatrixXd>& sample_variance() const { return sample_variance_; }
