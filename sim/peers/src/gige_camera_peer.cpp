@@ -3,6 +3,8 @@
 #include <arv.h>
 
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -42,6 +44,7 @@ struct GigeCameraPeer::Impl {
   std::unique_ptr<TempDir> dir;
   ArvGvFakeCamera* gv = nullptr;
   std::atomic<long> frames{0};
+  bool slow_fill_reported = false;
 
   static void fill(ArvBuffer* buffer, void* data, guint32 exposure_us, guint32 gain, ArvPixelFormat pixel_format) {
     auto* self = static_cast<Impl*>(data);
@@ -53,7 +56,16 @@ struct GigeCameraPeer::Impl {
         r.y + r.height > self->camera.height_px)
       return;
     const long id = ++self->frames;
+    const auto t0 = std::chrono::steady_clock::now();
     const hw::Frame f = self->sensor->capture(r, exposure_us, gain * self->gain_db_per_raw, *format, static_cast<std::uint64_t>(id));
+    const double fill_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (fill_s > 1.0 && !self->slow_fill_reported) {
+      self->slow_fill_reported = true;
+      std::fprintf(stderr,
+                   "gige peer %s: frame %ld (%dx%d) took %.2f s to render; the fake camera answers no GVCP meanwhile "
+                   "and drops its controller after its 3 s heartbeat timeout\n",
+                   self->address.c_str(), id, r.width, r.height, fill_s);
+    }
     const bool wide = hw::pixel_format_bits(*format) > 8;
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
       if (wide) {

@@ -4,6 +4,9 @@
 // simulated world at the moment of the exposure. Its GenICam description is Aravis's own with the
 // 12- and 16-bit formats (Mono12, BayerRG12, BayerRG16) added to PixelFormat, its sensor size that of
 // the configured camera, and its trigger polled at 1 kHz. Only one can run per address (GVCP port 3956).
+// The fake camera answers GVCP on the thread that fills the image, so a fill longer than the 3 s
+// heartbeat timeout drops the controller and stops the stream (a real camera answers during readout):
+// a fill over 1 s is reported on standard error, once.
 #include <memory>
 #include <string>
 
