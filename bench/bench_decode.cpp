@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     for (const auto& m : builtin) t.push_back(time_decode(m, out, *cells));
     report("built-in analytic", t);
   }
-  // Every 97th horizon-valid cell: 11,458 directions spread over the domain.
+  // Every 97th horizon-valid cell: 11,459 directions spread over the domain.
   std::vector<std::uint32_t> some;
   for (std::size_t i = 0; i < valid.size(); i += 97) some.push_back(valid[i]);
   std::printf("-- eval(), one direction a call, %zu directions per material\n", some.size());
