@@ -1,6 +1,8 @@
 # The reflectance core: pure maths and data. Eigen, OpenMP, and the file formats' libraries
 # (nlohmann-json, libpng, libxxhash) only.
-add_library(brdf_core STATIC
+# The file formats and what their readers fill (directions, QC verdicts): all that the fuzz build
+# (scripts/fuzz) compiles of the core; the rest is the estimation maths.
+set(brdf_format_sources
   src/input_file.cpp
   src/output_file.cpp
   src/rusinkiewicz.cpp
@@ -8,27 +10,32 @@ add_library(brdf_core STATIC
   src/merl_binary.cpp
   src/nbrdf.cpp
   src/material_source.cpp
+  src/checksum.cpp
+  src/model_file.cpp
+  src/dirs_file.cpp
+  src/model_lookup.cpp
+  src/direction_sets.cpp
+  src/directions.cpp
+  src/replay_objective.cpp
+  src/direction_source.cpp
+  src/qc/colour.cpp
+  src/qc/geometry.cpp
+  src/qc/verdict.cpp
+)
+set(brdf_maths_sources
   src/median.cpp
   src/large_buffer.cpp
   src/pca.cpp
-  src/checksum.cpp
-  src/model_file.cpp
   src/training.cpp
   src/material_split.cpp
-  src/model_lookup.cpp
   src/reconstruction.cpp
-  src/direction_sets.cpp
-  src/directions.cpp
   src/evaluation.cpp
-  src/replay_objective.cpp
   src/settings_cv.cpp
   src/outliers.cpp
   src/image_difference.cpp
   src/render.cpp
   src/sphere_mode.cpp
   src/stress.cpp
-  src/dirs_file.cpp
-  src/direction_source.cpp
   src/holdout_sets.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
@@ -40,12 +47,14 @@ add_library(brdf_core STATIC
   src/analytic/generator.cpp
   src/analytic/samples.cpp
   src/analytic/ward.cpp
-  src/qc/colour.cpp
-  src/qc/geometry.cpp
   src/qc/figures.cpp
   src/qc/prediction.cpp
-  src/qc/verdict.cpp
 )
+if(GANTRY_FUZZ)
+  add_library(brdf_core STATIC ${brdf_format_sources})
+else()
+  add_library(brdf_core STATIC ${brdf_format_sources} ${brdf_maths_sources})
+endif()
 target_include_directories(brdf_core PUBLIC include)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
