@@ -7,6 +7,10 @@ foreach(source IN LISTS gantry_test_sources)
     message(FATAL_ERROR "${source}: a TEST_CASE name contains ';', which ctest would split: ${bad_names}")
   endif()
 endforeach()
+# Catch2's main, compiled once (it is the slowest file of every test executable to compile).
+add_library(catch_main STATIC catch_main.cpp)
+target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+
 add_subdirectory(core)
 add_subdirectory(gantry)
 add_subdirectory(daemon)
@@ -29,7 +33,7 @@ add_test(NAME fixture_merl90_train
 set_tests_properties(fixture_merl90_train PROPERTIES FIXTURES_SETUP merl90 RUN_SERIAL TRUE)
 
 add_executable(test_merl90 merl/test_merl90.cpp)
-target_link_libraries(test_merl90 PRIVATE brdf_core Catch2::Catch2)
+target_link_libraries(test_merl90 PRIVATE brdf_core catch_main)
 target_compile_definitions(test_merl90 PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
                                                GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
 add_test(NAME merl90 COMMAND test_merl90)
@@ -37,7 +41,7 @@ set_tests_properties(merl90 PROPERTIES FIXTURES_REQUIRED merl90)
 
 # End-to-end dry runs with MERL materials on the 90-material model.
 add_executable(test_dry_run merl/test_dry_run.cpp)
-target_link_libraries(test_dry_run PRIVATE gantry_daemon Catch2::Catch2)
+target_link_libraries(test_dry_run PRIVATE gantry_daemon catch_main)
 target_compile_definitions(test_dry_run PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
                                                 GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}"
                                                 GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -46,7 +50,7 @@ set_tests_properties(dry_run PROPERTIES FIXTURES_REQUIRED merl90)
 
 # The dry run with every device behind a real protocol, against the in-process simulation.
 add_executable(test_dry_run_protocols merl/test_dry_run_protocols.cpp)
-target_link_libraries(test_dry_run_protocols PRIVATE gantry_daemon Catch2::Catch2)
+target_link_libraries(test_dry_run_protocols PRIVATE gantry_daemon catch_main)
 target_compile_definitions(test_dry_run_protocols PRIVATE GANTRY_FIXTURE_DIR="${GANTRY_FIXTURE_DIR}"
                                                           GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}"
                                                           GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,5 +1,4 @@
 add_executable(test_core
-  main.cpp
   test_rusinkiewicz.cpp
   test_merl_grid.cpp
   test_merl_binary.cpp
@@ -12,6 +11,6 @@ add_executable(test_core
   test_robust_settings.cpp
   test_qc.cpp
 )
-target_link_libraries(test_core PRIVATE brdf_core Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(test_core PRIVATE brdf_core catch_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_core PRIVATE GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
 catch_discover_tests(test_core)

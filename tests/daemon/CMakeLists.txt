@@ -1,11 +1,10 @@
 # The scan job, its journal and requests, and (test_service) the service end to end.
 add_executable(test_daemon
-  ../core/main.cpp
   test_scan_job.cpp
   test_qc_job.cpp
   test_journal.cpp
 )
-target_link_libraries(test_daemon PRIVATE gantry_daemon Catch2::Catch2)
+target_link_libraries(test_daemon PRIVATE gantry_daemon catch_main)
 target_compile_definitions(test_daemon PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 catch_discover_tests(test_daemon)

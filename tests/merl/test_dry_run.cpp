@@ -1,6 +1,5 @@
 // End-to-end dry runs on the simulated gantry with a MERL material from ../shared/data (NBRDF) and the
 // 90-material model of the `merl90` fixture: plan, move, measure, reconstruct, compare with the truth.
-#define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
 #include <filesystem>

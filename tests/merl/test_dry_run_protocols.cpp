@@ -2,7 +2,6 @@
 // RTU drives, a GRBL controller, a serial light controller, a GigE Vision camera, all peers on
 // 127.0.0.1 or pty pairs) against the in-process simulation (config/sim.json): the same plan, and the
 // same result within the noise.
-#define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
 #include <algorithm>

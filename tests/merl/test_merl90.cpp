@@ -1,10 +1,10 @@
 // Checks on the model learned from the 90 MERL materials outside the paper's test set (NBRDF-decoded),
 // against the independent figures of ../shared/docs/reference-facts.md. The model is trained once by
 // the ctest fixture `merl90` (tests/CMakeLists.txt) and shared by the tests that need it.
-#define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include "brdf/merl_grid.h"
