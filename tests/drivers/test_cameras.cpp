@@ -125,12 +125,15 @@ TEST_CASE("aravis: lost packets are incomplete frames, retried, a camera that se
   REQUIRE(r.cam->set_region({0, 0, 256, 128}));  // 8 packets of 9000 bytes
   REQUIRE(r.cam->set_exposure_us(20));
   r.peer.set_lost_packet_ratio(0.3);
+  // At 30 % loss a frame of 8 packets comes whole 6 % of the time before a retry: grab until the
+  // camera has seen a loss, retried and delivered (a few grabs; 6 were once not enough under load).
   int delivered = 0;
-  for (int i = 0; i < 6; ++i) {
+  auto s = r.cam->stats().value();
+  for (int i = 0; i < 40 && !(delivered > 0 && s.incomplete + s.dropped > 0 && s.retried > 0); ++i) {
     REQUIRE(r.cam->trigger());
     if (r.cam->grab(1.0)) ++delivered;
+    s = r.cam->stats().value();
   }
-  const auto s = r.cam->stats().value();
   CHECK(s.incomplete + s.dropped > 0);
   CHECK(s.retried > 0);
   CHECK(delivered > 0);
