@@ -29,6 +29,7 @@ set(brdf_maths_sources
   src/training.cpp
   src/material_split.cpp
   src/reconstruction.cpp
+  src/kernel_prior.cpp
   src/evaluation.cpp
   src/settings_cv.cpp
   src/outliers.cpp

@@ -86,7 +86,7 @@ Eigen::MatrixXd material_targets(const Model& model, const TestMaterial& t, std:
 
 Eigen::Vector3d evaluate_rows(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows,
                               const RidgeSettings& s) {
-  const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, t, rows), nullptr, s);
+  const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, t, rows), nullptr, s, false);
   return mapped_rmse(model, t, r.coefficients());
 }
 

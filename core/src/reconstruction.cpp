@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "brdf/error.h"
+#include "brdf/kernel_prior.h"
 #include "brdf/mapping.h"
 #include "brdf/settings_cv.h"
 #include "brdf/units.h"
@@ -60,6 +62,24 @@ std::vector<double> replay_errors(const Model& model, const Eigen::MatrixXd& a_f
   return out;
 }
 
+// best: the chosen eta becomes the kernel prior's noise, on all components, unless k was fixed.
+void use_kernel_prior(const Model& model, const ReconstructionOptions& o, RidgeSettings& s) {
+  if (o.kernel_width <= 0 || o.components) return;
+  s.components = model.components();
+  s.kernel_width = o.kernel_width;
+  s.kernel_exclude_material = o.exclude_material;
+}
+
+// The training coordinates the kernel prior is made of: all of U, or U without one material's rows.
+Eigen::MatrixXd kernel_centres(const Model& model, int exclude_material) {
+  const auto u = model.u();
+  if (exclude_material < 0 || 3 * exclude_material + 3 > u.rows()) return u;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index j = 0; j < u.rows(); ++j)
+    if (j / 3 != exclude_material) keep.push_back(j);
+  return u(keep, Eigen::all);
+}
+
 }  // namespace
 
 double replay_mse(const Model& model, std::span<const RowBlend> rows, const RidgeSettings& s) {
@@ -84,6 +104,7 @@ SettingsChoice choose_settings_cv(const Model& model, std::span<const RowBlend> 
     out.fallback = true;
     if (o.components) out.settings.components = ks.front();
     if (o.eta) out.settings.eta = etas.front();
+    use_kernel_prior(model, o, out.settings);
     return out;
   }
   const auto errs = cv_errors(model, *folds, rows, ks, etas, o.misfit_sigma);
@@ -105,6 +126,7 @@ SettingsChoice choose_settings_cv(const Model& model, std::span<const RowBlend> 
     out.fallback = true;
     out.cv_rmse = out.paper_cv_rmse;
   }
+  use_kernel_prior(model, o, out.settings);
   return out;
 }
 
@@ -124,7 +146,7 @@ Eigen::MatrixXd mapped_targets(const Model& model, std::span<const RowBlend> row
 }
 
 Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
-                                const Eigen::MatrixXd* weights, const RidgeSettings& s) {
+                                const Eigen::MatrixXd* weights, const RidgeSettings& s, bool covariance) {
   const int k = s.components;
   const Eigen::Index n = static_cast<Eigen::Index>(rows.size());
   const Eigen::MatrixXd a = q_rows(model, rows, k);
@@ -133,6 +155,19 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
   r.settings_ = s;
   r.coef_.resize(k, 3);
   r.residuals_.resize(n, 3);
+  if (s.kernel_width > 0) {
+    if (k != model.components()) throw std::logic_error("reconstruct_rows: the kernel prior uses all components");
+    const Eigen::MatrixXd centres = kernel_centres(model, s.kernel_exclude_material);
+    for (int c = 0; c < 3; ++c) {
+      Eigen::VectorXd w;
+      if (weights) w = weights->col(c) / weights->col(c).mean();
+      KernelPosterior p = kernel_posterior(a, centres, y.col(c), w, s.kernel_width, s.eta, covariance);
+      r.coef_.col(c) = p.mean;
+      r.residuals_.col(c) = a * p.mean - y.col(c);
+      r.noise_var_(c) = s.eta / static_cast<double>(centres.rows());
+      r.cov_[c] = std::move(p.cov);
+    }
+  } else {
   const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());
   // Variance per cell of the components left out, per observation: the floor of the noise estimate.
   const double tail_var = sigma.tail(model.components() - k).squaredNorm() /
@@ -159,6 +194,7 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
     }
     r.noise_var_(c) = unit_var;
     r.cov_[c] = unit_var * m_inv;
+  }
   }
   r.coef_interleaved_.resize(static_cast<std::size_t>(3 * k));
   for (int j = 0; j < k; ++j)

@@ -111,7 +111,9 @@ std::vector<StressCase> run_stress(const Model& model, int n, int observations, 
       Rng nr(seed * 31 + static_cast<std::uint64_t>(j));
       if (sp.mutate) sp.mutate(s, nr);
       try {
-        const Reconstruction r = reconstruct(model, s, sp.opt);
+        ReconstructionOptions opt = sp.opt;
+        opt.exclude_material = j / 3;  // held out of the kernel prior: the replay is of a material it lacks
+        const Reconstruction r = reconstruct(model, s, opt);
         const double e = replay_error(model, j, r.coefficients().col(0));
         finite &= std::isfinite(e) && r.coefficients().allFinite();
         sum += e;

@@ -9,6 +9,7 @@ add_executable(test_core
   test_reconstruction.cpp
   test_stability.cpp
   test_robust_settings.cpp
+  test_kernel_prior.cpp
   test_qc.cpp
 )
 target_link_libraries(test_core PRIVATE brdf_core catch_main nlohmann_json::nlohmann_json)

@@ -81,8 +81,13 @@ TEST_CASE("best uses a held-out choice only when it beats the paper's settings b
   o.cv_margin = 1.0;  // nothing can be that much better: the paper's settings
   const brdf::SettingsChoice paper = brdf::choose_settings_cv(model, rows, o);
   CHECK(paper.fallback);
-  CHECK(paper.settings.components == 10);
-  CHECK(paper.settings.eta == 40.0);
+  CHECK(paper.settings.eta == 40.0);  // the kernel prior on all components, with the paper's eta
+  CHECK(paper.settings.kernel_width == 1.0);
+  CHECK(paper.settings.components == model.components());
+  o.kernel_width = 0;  // `ridge`: eq. 12 with the paper's k
+  const brdf::SettingsChoice ridge = brdf::choose_settings_cv(model, rows, o);
+  CHECK(ridge.settings.components == 10);
+  CHECK(ridge.settings.kernel_width == 0);
   o.pipeline = brdf::Pipeline::paper;
   CHECK(brdf::choose_settings(model, rows, o).components == 10);
 }

@@ -11,5 +11,6 @@ add_executable(brdf
   cmd_crossval.cpp
   cmd_report.cpp
   eval_runner.cpp
+  test_materials.cpp
 )
 target_link_libraries(brdf PRIVATE brdf_core gantry_cli nlohmann_json::nlohmann_json)

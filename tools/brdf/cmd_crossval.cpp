@@ -101,7 +101,7 @@ Action add_crossval(CLI::App& app) {
   app.add_option("--materials", a->materials, "The whole material set (files or folders)")->required();
   app.add_option("--folds", a->folds, "Number of folds")->capture_default_str()->check(CLI::Range(2, 1000));
   app.add_option("--directions", a->directions, "table1, industry, random, optimized (re-run per fold)")->capture_default_str();
-  app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
+  app.add_option("--reconstruction", a->reconstruction, "paper, best or ridge")->capture_default_str();
   app.add_option("-n", a->ns, "Comma-separated sample counts")->capture_default_str();
   app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--seed", a->seed, "Seed")->capture_default_str();

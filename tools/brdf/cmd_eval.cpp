@@ -7,6 +7,7 @@
 #include "brdf/evaluation.h"
 #include "brdf/material_source.h"
 #include "commands.h"
+#include "test_materials.h"
 #include "brdf/direction_source.h"
 #include "brdf/dirs_file.h"
 #include "brdf/holdout_sets.h"
@@ -37,8 +38,8 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& a) {
   const Model model = Model::open(a.model);
-  if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ward")
-    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best or ward");
+  if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ridge" && a.reconstruction != "ward")
+    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best, ridge or ward");
   const bool ward = a.reconstruction == "ward";  // the parametric baseline instead of eq. 12
   const ReconstructionOptions ro = reconstruction_options(ward ? "best" : a.reconstruction, a.components, a.eta);
 
@@ -66,8 +67,7 @@ int run_eval(const EvalArgs& a) {
     req.mask = &mask;
   }
 
-  std::vector<std::filesystem::path> paths(a.test.begin(), a.test.end());
-  const auto owned = open_materials(paths);
+  const auto owned = open_test_materials(a.test);
   if (!a.json.empty()) check_output_target(a.json, "REPORT.json");
   std::vector<const Material*> mats;
   for (const auto& m : owned) mats.push_back(m.get());
@@ -130,10 +130,10 @@ int run_eval(const EvalArgs& a) {
 Action add_eval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   app.add_option("--model", a->model, "The model file")->required();
-  app.add_option("--test", a->test, "Test materials: MERL .binary, NBRDF .json, or folders")->required();
+  app.add_option("--test", a->test, "Test materials: MERL .binary, NBRDF .json, folders, or sample:NAME (a reference sample)")->required();
   app.add_option("--directions", a->directions, "table1, industry, random, optimized, or a DIRS.json file")->required();
   app.add_option("-n", a->ns, "Comma-separated sample counts (default 1,2,5,10,20; industry 5; a file its own n)");
-  app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40), best, or ward (an isotropic Ward fit per channel)")->capture_default_str();
+  app.add_option("--reconstruction", a->reconstruction, "paper (eq. 12, k = n, eta = 40), best (held-out eta, kernel prior), ridge (held-out k and eta, eq. 12), or ward (an isotropic Ward fit per channel)")->capture_default_str();
   app.add_option("--components", a->components, "Override k, the number of components used")->check(CLI::Range(1, 100000));
   app.add_option("--eta", a->eta, "Override the ridge parameter eta")->check(finite_positive());
   app.add_option("--restarts", a->restarts, "Optimiser restarts (optimized)")->capture_default_str()->check(CLI::Range(1, 100000));

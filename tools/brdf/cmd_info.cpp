@@ -9,6 +9,7 @@
 #include "brdf/material_source.h"
 #include "brdf/model_file.h"
 #include "commands.h"
+#include "test_materials.h"
 #include "brdf/units.h"
 
 namespace brdf::cli {
@@ -33,8 +34,7 @@ double projection_at(const Model& m, const TestMaterial& t, int k) {
 
 // How well the model spans materials outside its training: projection errors at k = 0, 1, 5, 10, 20, all.
 void print_test_projection(const Model& m, const std::vector<std::string>& test) {
-  std::vector<std::filesystem::path> paths(test.begin(), test.end());
-  const auto owned = open_materials(paths);
+  const auto owned = open_test_materials(test);
   std::vector<const Material*> mats;
   for (const auto& x : owned) mats.push_back(x.get());
   const auto tests = prepare_test_materials(m, mats);
@@ -121,7 +121,7 @@ Action add_info(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   app.add_option("MODEL", a->model, "The model file")->required();
   app.add_option("--test", a->test,
-                 "Materials (MERL .binary, nbrdf-mlp-1 .json, or folders) to project onto the model: how well it spans them");
+                 "Materials (MERL .binary, nbrdf-mlp-1 .json, folders, or sample:NAME) to project onto the model: how well it spans them");
   return [a] { return run_info(*a); };
 }
 

@@ -106,7 +106,7 @@ Action add_reconstruct(CLI::App& app) {
   app.add_option("--model", a->model, "The model file")->required();
   app.add_option("--samples", a->samples, "SAMPLES.json")->required();
   app.add_option("--out", a->out, "The MERL .binary to write")->required();
-  app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
+  app.add_option("--reconstruction", a->reconstruction, "paper, best or ridge")->capture_default_str();
   app.add_option("--components", a->components, "Override k")->check(CLI::Range(1, 100000));
   app.add_option("--eta", a->eta, "Override eta")->check(finite_positive());
   app.add_option("--json", a->json, "Write a summary: settings, residuals, uncertainty, albedo, samples left out");

@@ -16,6 +16,7 @@
 #include "brdf/render.h"
 #include "brdf/output_file.h"
 #include "commands.h"
+#include "test_materials.h"
 #include "brdf/dirs_file.h"
 #include "eval_runner.h"
 #include "pipeline_args.h"
@@ -43,8 +44,7 @@ int run_report(const ReportArgs& a) {
   const std::filesystem::path out = a.out;
   std::filesystem::create_directories(out);
   const Model model = Model::open(a.model);
-  std::vector<std::filesystem::path> paths(a.test.begin(), a.test.end());
-  const auto owned = open_materials(paths);
+  const auto owned = open_test_materials(a.test);
   std::vector<const Material*> mats;
   for (const auto& m : owned) mats.push_back(m.get());
   const auto tests = prepare_test_materials(model, mats);
@@ -134,7 +134,7 @@ int run_report(const ReportArgs& a) {
           rows.push_back(*cell_row(model, {d["cell"][0].get<int>(), d["cell"][1].get<int>(), d["cell"][2].get<int>()}));
     const RidgeSettings s = choose_settings(model, rows, reconstruction_options("best", 0, 0));
     for (std::size_t t = 0; t < tests.size(); ++t) {
-      const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, tests[t], rows), nullptr, s);
+      const Reconstruction r = reconstruct_rows(model, rows, material_targets(model, tests[t], rows), nullptr, s, false);
       const ReconstructedMaterial rec(tests[t].name + "-n" + std::to_string(n), r);
       const RenderOptions ro{192, 2.0};
       write_png(out / ("render-" + tests[t].name + "-n" + std::to_string(n) + ".png"),
@@ -225,7 +225,7 @@ int run_report(const ReportArgs& a) {
 Action add_report(CLI::App& app) {
   auto a = std::make_shared<ReportArgs>();
   app.add_option("--model", a->model, "The model file")->required();
-  app.add_option("--test", a->test, "Test materials")->required();
+  app.add_option("--test", a->test, "Test materials: MERL .binary, NBRDF .json, folders, or sample:NAME")->required();
   app.add_option("--out", a->out, "Folder for the report")->required();
   app.add_option("--max-n", a->max_n, "Largest sample count")->capture_default_str()->check(CLI::Range(1, 50));
   app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));

@@ -42,7 +42,7 @@ Action add_stress(CLI::App& app) {
   app.add_option("-n", a->n, "Samples per reconstruction")->capture_default_str()->check(CLI::Range(2, 1000));
   app.add_option("--observations", a->observations, "Training observations replayed")->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  app.add_option("--reconstruction", a->reconstruction, "paper or best")->capture_default_str();
+  app.add_option("--reconstruction", a->reconstruction, "paper, best or ridge")->capture_default_str();
   app.add_option("--seed", a->seed, "Seed of the cells and the noise")->capture_default_str();
   app.add_option("--json", a->json, "Write the results");
   return [a] { return run_stress_cmd(*a); };

@@ -68,7 +68,7 @@ Json evaluate_point_set(const Model& model, const std::vector<TestMaterial>& tes
       }
       const Eigen::MatrixXd y = material_targets(model, tests[t], d.rows);
       flagged += static_cast<int>(find_outliers(model, d.rows, y, nullptr, ro.outliers).rejected.size());
-      const Reconstruction r = reconstruct_rows(model, d.rows, y, nullptr, s);
+      const Reconstruction r = reconstruct_rows(model, d.rows, y, nullptr, s, false);
       per[t] += mapped_rmse(model, tests[t], r.coefficients()) / draws.size();
       if (images && static_cast<int>(di) < images->max_draws) {
         const ReconstructedMaterial rm(tests[t].name, r);
@@ -94,6 +94,7 @@ Json evaluate_point_set(const Model& model, const std::vector<TestMaterial>& tes
     if (!ward) {
       r["components"] = s.components;
       r["eta"] = s.eta;
+      if (s.kernel_width > 0) r["kernel_width"] = s.kernel_width;
     }
   } else {
     r["draws"] = draws.size();

@@ -1,5 +1,5 @@
 #pragma once
-// `--reconstruction paper|best` with the `--components` / `--eta` overrides, shared by the commands.
+// `--reconstruction paper|best|ridge` (ridge: best's held-out (k, eta) with eq. 12, no kernel prior) with the `--components` / `--eta` overrides, shared by the commands.
 #include <string>
 
 #include "brdf/error.h"
@@ -8,10 +8,11 @@
 namespace brdf::cli {
 
 inline ReconstructionOptions reconstruction_options(const std::string& name, int components, double eta) {
-  if (name != "paper" && name != "best")
-    throw InputError("--reconstruction \"" + name + "\": expected paper or best");
+  if (name != "paper" && name != "best" && name != "ridge")
+    throw InputError("--reconstruction \"" + name + "\": expected paper, best or ridge");
   ReconstructionOptions o;
   o.pipeline = name == "paper" ? Pipeline::paper : Pipeline::best;
+  if (name == "ridge") o.kernel_width = 0;
   if (components > 0) o.components = components;
   if (eta > 0) o.eta = eta;
   return o;

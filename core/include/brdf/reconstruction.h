@@ -15,6 +15,9 @@
 //          PCA of the other folds, its full-volume mapped error computed exactly in coefficient space.
 //          The (k, eta) with the least mean held-out RMSE is used only if it beats the paper's settings
 //          under the same criterion by the safety margin; otherwise the paper's settings are used.
+//          The estimate is then the posterior mean under a kernel-density prior over the training
+//          materials (kernel_prior.h) with that eta as its noise, on all components: eq. 12 assumes one
+//          Gaussian over every material and averages away what near neighbours share.
 //
 // Samples that disagree with the rest beyond their uncertainty (outliers.h) are left out before either
 // pipeline, and named in Reconstruction::rejected().
@@ -42,6 +45,8 @@ enum class Pipeline { paper, best };
 struct RidgeSettings {
   int components = 0;  // k, columns of Q used
   double eta = 40.0;
+  double kernel_width = 0;  // h > 0: the kernel prior (kernel_prior.h) on all components instead of eq. 12
+  int kernel_exclude_material = -1;  // >= 0: training material t (observations 3t..3t+2) left out of the prior
 };
 
 struct ReconstructionOptions {
@@ -53,6 +58,10 @@ struct ReconstructionOptions {
   double cv_margin = 0.03;        // best: required relative gain over the paper's settings, held out
   double misfit_sigma = 0.1;      // tau, mapped sigma of what a new material's model cannot explain: in the
                                   // weights (above) and in best's held-out criterion (settings_cv.h)
+  double kernel_width = 1.0;      // best: h of the kernel prior, with the chosen eta; 0 keeps eq. 12 with the
+                                  // chosen k (`ridge`). Not used with a --components override.
+  int exclude_material = -1;      // replays of training material t (brdf stress): its own observations are
+                                  // left out of the kernel prior, so the replay is held out
 };
 
 // The replay error: mean full-volume mapped MSE of the training observations themselves reconstructed
@@ -112,7 +121,7 @@ class Reconstruction {
 
  private:
   friend Reconstruction reconstruct_rows(const Model&, std::span<const RowBlend>, const Eigen::MatrixXd&,
-                                         const Eigen::MatrixXd*, const RidgeSettings&);
+                                         const Eigen::MatrixXd*, const RidgeSettings&, bool);
   friend Reconstruction reconstruction_from_coefficients(const Model&, const RidgeSettings&, const Eigen::MatrixXd&);
   friend Reconstruction reconstruct(const Model&, std::span<const Sample>, const ReconstructionOptions&);
   const Model* model_ = nullptr;
@@ -129,9 +138,11 @@ class Reconstruction {
   std::vector<double> outlier_scores_;
 };
 
-// Core solver: mapped, mean-subtracted targets y (n x 3) at `rows`, optional weights (n x 3).
+// Core solver: mapped, mean-subtracted targets y (n x 3) at `rows`, optional weights (n x 3). Eq. 12, or
+// the kernel prior when s.kernel_width > 0. Without `covariance` mapped_sigma() is not available
+// (evaluations skip the kernel prior's K x K covariance).
 Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
-                                const Eigen::MatrixXd* weights, const RidgeSettings& s);
+                                const Eigen::MatrixXd* weights, const RidgeSettings& s, bool covariance = true);
 
 // A reconstruction with given coefficients (k x 3), e.g. from whole sphere-mode slices; no residuals
 // and no uncertainty.
