@@ -413,7 +413,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   emit("writing");
   brdf::write_merl_binary(o.folder / "reconstruction.binary", rec.to_merl_table());
   rep["reconstruction"] = {{"file", "reconstruction.binary"}, {"components", rec.settings().components},
-                           {"eta", rec.settings().eta}};
+                           {"eta", rec.settings().eta}, {"kernel_width", rec.settings().kernel_width}};
   if (truth) {
     // Against the ground truth: this scan, and noise-free samples of the truth at the same directions.
     const brdf::Material* tm = truth.get();

@@ -52,12 +52,14 @@ int run_reconstruct(const ReconstructArgs& a) {
                          {"reconstruction", a.reconstruction},
                          {"components", r.settings().components},
                          {"eta", r.settings().eta},
+                         {"kernel_width", r.settings().kernel_width},
                          {"samples", samples.size()},
                          {"model_role", role},
                          {"used_model_checksum", r.model().checksum_hex()},
                          {"out", a.out}};
-  std::printf("reconstructed %s from %zu samples (%s: k = %d, eta = %g), model %s\n", a.out.c_str(), samples.size(),
-              a.reconstruction.c_str(), r.settings().components, r.settings().eta, model.checksum_hex().c_str());
+  std::printf("reconstructed %s from %zu samples (%s: k = %d, eta = %g%s), model %s\n", a.out.c_str(), samples.size(),
+              a.reconstruction.c_str(), r.settings().components, r.settings().eta,
+              r.settings().kernel_width > 0 ? ", kernel prior" : "", model.checksum_hex().c_str());
   if (a.soft_specular)
     std::printf("  Sec. 8: peak ratio %.4g on the joint reconstruction -> %s model\n", ratio, role.c_str());
   std::printf("  sample  residual (mapped, r g b)      sigma of the fit (mapped)   outlier score\n");
