@@ -19,7 +19,8 @@ KernelPosterior kernel_posterior(const Eigen::MatrixXd& a, const Eigen::Ref<cons
   if (w.size() == n) noise.array() /= w.array();
   Eigen::MatrixXd mm = s2 * a * a.transpose();
   mm.diagonal() += noise;
-  const Eigen::LLT<Eigen::MatrixXd> llt(mm);
+  mm.diagonal().array() += 1e-12 * mm.diagonal().mean();  // keeps M definite for a vanishing eta
+  const Eigen::LDLT<Eigen::MatrixXd> llt(mm);
   const Eigen::MatrixXd r = (-(a * u.transpose())).colwise() + y;  // n x m: r_j = y - A u_j
   const Eigen::MatrixXd mr = llt.solve(r);
   Eigen::VectorXd logw = -0.5 * r.cwiseProduct(mr).colwise().sum().transpose();
@@ -30,6 +31,7 @@ KernelPosterior kernel_posterior(const Eigen::MatrixXd& a, const Eigen::Ref<cons
   const Eigen::MatrixXd b = s2 * llt.solve(a).transpose();  // K x n: h^2/m A^T M^-1
   KernelPosterior out;
   out.mean = ubar + b * (r * weight);
+  if (!out.mean.allFinite()) throw std::runtime_error("kernel_posterior: the posterior is not finite (M singular)");
   if (with_covariance) {
     const Eigen::MatrixXd ib = Eigen::MatrixXd::Identity(K, K) - b * a;
     Eigen::MatrixXd d = Eigen::MatrixXd::Zero(K, K);

@@ -168,33 +168,33 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
       r.cov_[c] = std::move(p.cov);
     }
   } else {
-  const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());
-  // Variance per cell of the components left out, per observation: the floor of the noise estimate.
-  const double tail_var = sigma.tail(model.components() - k).squaredNorm() /
-                          (static_cast<double>(model.observations()) * static_cast<double>(model.cell_count()));
-  for (int c = 0; c < 3; ++c) {
-    Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
-    double unit_var = 1.0;  // noise variance of a sample of weight 1
-    if (weights) {
-      w = weights->col(c);
-      const double mean_w = w.mean();
-      w /= mean_w;
-      unit_var = 1.0 / mean_w;
+    const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());
+    // Variance per cell of the components left out, per observation: the floor of the noise estimate.
+    const double tail_var = sigma.tail(model.components() - k).squaredNorm() /
+                            (static_cast<double>(model.observations()) * static_cast<double>(model.cell_count()));
+    for (int c = 0; c < 3; ++c) {
+      Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
+      double unit_var = 1.0;  // noise variance of a sample of weight 1
+      if (weights) {
+        w = weights->col(c);
+        const double mean_w = w.mean();
+        w /= mean_w;
+        unit_var = 1.0 / mean_w;
+      }
+      const Eigen::MatrixXd m = a.transpose() * w.asDiagonal() * a + s.eta * Eigen::MatrixXd::Identity(k, k);
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
+      r.coef_.col(c) = ldlt.solve(a.transpose() * w.asDiagonal() * y.col(c));
+      r.residuals_.col(c) = a * r.coef_.col(c) - y.col(c);
+      const Eigen::MatrixXd m_inv = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
+      if (!weights) {
+        const double dof = (a * m_inv * a.transpose()).trace();
+        const double resid = r.residuals_.col(c).squaredNorm();
+        unit_var = n - dof > 0.5 ? resid / (n - dof) : 0.0;
+        unit_var = std::max(unit_var, tail_var);
+      }
+      r.noise_var_(c) = unit_var;
+      r.cov_[c] = unit_var * m_inv;
     }
-    const Eigen::MatrixXd m = a.transpose() * w.asDiagonal() * a + s.eta * Eigen::MatrixXd::Identity(k, k);
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
-    r.coef_.col(c) = ldlt.solve(a.transpose() * w.asDiagonal() * y.col(c));
-    r.residuals_.col(c) = a * r.coef_.col(c) - y.col(c);
-    const Eigen::MatrixXd m_inv = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
-    if (!weights) {
-      const double dof = (a * m_inv * a.transpose()).trace();
-      const double resid = r.residuals_.col(c).squaredNorm();
-      unit_var = n - dof > 0.5 ? resid / (n - dof) : 0.0;
-      unit_var = std::max(unit_var, tail_var);
-    }
-    r.noise_var_(c) = unit_var;
-    r.cov_[c] = unit_var * m_inv;
-  }
   }
   r.coef_interleaved_.resize(static_cast<std::size_t>(3 * k));
   for (int j = 0; j < k; ++j)
@@ -353,6 +353,7 @@ double Reconstruction::mapped_at_row(std::size_t row, int channel) const {
 }
 
 Rgb Reconstruction::mapped_sigma(const HalfDiff& hd) const {
+  if (cov_[0].size() == 0) throw std::logic_error("mapped_sigma: reconstructed without its covariance");
   const auto blend = blend_rows(*model_, hd);
   if (!blend) return {std::nan(""), std::nan(""), std::nan("")};
   const Eigen::VectorXd q = model_point(*model_, *blend, settings_.components).q;

@@ -1,5 +1,6 @@
 #pragma once
-// `--reconstruction paper|best|ridge` (ridge: best's held-out (k, eta) with eq. 12, no kernel prior) with the `--components` / `--eta` overrides, shared by the commands.
+// `--reconstruction paper|best|ridge` with the `--components` / `--eta` overrides, shared by the commands
+// (ridge: best's held-out k and eta with eq. 12 instead of the kernel prior).
 #include <string>
 
 #include "brdf/error.h"
