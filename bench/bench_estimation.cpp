@@ -65,7 +65,21 @@ int main(int argc, char** argv) {
   std::vector<brdf::RowBlend> rows;
   for (const auto& d : brdf::table1_directions(20)) rows.push_back(*brdf::cell_row(model, brdf::merl::lookup(d)));
   Eigen::MatrixXd y = Eigen::MatrixXd::Random(20, 3);
-  for (int k : {20, 40}) {
+  // One reconstruction from 20 samples, settings chosen: best (kernel prior, with and without its
+  // covariance) against ridge (eq. 12), the choice (held-out folds, cached per model) included.
+  {
+    brdf::ReconstructionOptions best, ridge;
+    ridge.kernel_width = 0;
+    const auto sb = brdf::choose_settings(model, rows, best), sr = brdf::choose_settings(model, rows, ridge);
+    std::printf("20 samples: choice of settings %.2f ms; reconstruction best (kernel prior) %.2f ms, "
+                "without covariance %.2f ms; ridge (eq. 12, k = %d) %.2f ms\n",
+                per_call_us([&](int) { sink = sink + brdf::choose_settings(model, rows, best).eta; }, 20) / 1000,
+                per_call_us([&](int) { sink = sink + brdf::reconstruct_rows(model, rows, y, nullptr, sb).coefficients()(0, 0); }, 20) / 1000,
+                per_call_us([&](int) { sink = sink + brdf::reconstruct_rows(model, rows, y, nullptr, sb, false).coefficients()(0, 0); }, 20) / 1000,
+                sr.components,
+                per_call_us([&](int) { sink = sink + brdf::reconstruct_rows(model, rows, y, nullptr, sr).coefficients()(0, 0); }, 20) / 1000);
+  }
+  for (int k : {20, 40, model.components()}) {  // all components: what the kernel prior evaluates
     const auto r = brdf::reconstruct_rows(model, rows, y, nullptr, {k, 1.0});
     std::vector<brdf::HalfDiff> dirs;
     for (int i = 0; i < 1000; ++i) dirs.push_back({rng.uniform(0, 1.2), rng.uniform(0, 1.2), rng.uniform(0, 3.1)});
