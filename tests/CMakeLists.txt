@@ -16,6 +16,7 @@ add_subdirectory(gantry)
 add_subdirectory(daemon)
 add_subdirectory(drivers)
 add_subdirectory(fuzz)
+add_subdirectory(tools)
 
 # Command-line contract.
 add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

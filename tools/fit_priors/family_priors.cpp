@@ -25,21 +25,11 @@ std::string describe(const a::TwoLobeParams& mean) {
   return std::string(finish) + "-" + balance;
 }
 
-}  // namespace
-
-std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int k, std::uint64_t seed, double shrink) {
-  const int n = static_cast<int>(z.size());
-  Eigen::MatrixXd X(n, kP);
-  for (int i = 0; i < n; ++i)
-    for (int p = 0; p < kP; ++p) X(i, p) = z[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
-  const Eigen::RowVectorXd mu = X.colwise().mean();
-  Eigen::RowVectorXd sd = ((X.rowwise() - mu).array().square().colwise().sum() / std::max(n - 1, 1)).sqrt();
-  for (int p = 0; p < kP; ++p) sd[p] = std::max(sd[p], 1e-6);
-  const Eigen::MatrixXd S = (X.rowwise() - mu).array().rowwise() / sd.array();
-
-  // k-means++ seeding (Arthur and Vassilvitskii 2007), then Lloyd iterations.
+// One k-means run on the rows of S: labels into `label`, returns the inertia.
+double lloyd(const Eigen::MatrixXd& S, int k, std::uint64_t seed, std::vector<int>& label) {
+  const int n = static_cast<int>(S.rows());
   brdf::Rng rng(seed);
-  Eigen::MatrixXd C(k, kP);
+  Eigen::MatrixXd C(k, S.cols());
   C.row(0) = S.row(static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n))));
   for (int c = 1; c < k; ++c) {
     Eigen::VectorXd d2(n);
@@ -53,7 +43,7 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
       }
     C.row(c) = S.row(pick);
   }
-  std::vector<int> label(static_cast<std::size_t>(n), -1);
+  label.assign(static_cast<std::size_t>(n), -1);
   for (int iter = 0; iter < 100; ++iter) {
     bool changed = false;
     for (int i = 0; i < n; ++i) {
@@ -63,7 +53,7 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
       label[static_cast<std::size_t>(i)] = static_cast<int>(best);
     }
     for (int c = 0; c < k; ++c) {
-      Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(kP);
+      Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(S.cols());
       int count = 0;
       for (int i = 0; i < n; ++i)
         if (label[static_cast<std::size_t>(i)] == c) sum += S.row(i), ++count;
@@ -71,6 +61,36 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
     }
     if (!changed) break;
   }
+  double inertia = 0;
+  for (int i = 0; i < n; ++i) inertia += (C.row(label[static_cast<std::size_t>(i)]) - S.row(i)).squaredNorm();
+  return inertia;
+}
+
+}  // namespace
+
+std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int k, std::uint64_t seed, double shrink,
+                                     int restarts, double& inertia_out, int& kept_restart) {
+  const int n = static_cast<int>(z.size());
+  Eigen::MatrixXd X(n, kP);
+  for (int i = 0; i < n; ++i)
+    for (int p = 0; p < kP; ++p) X(i, p) = z[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
+  const Eigen::RowVectorXd mu = X.colwise().mean();
+  Eigen::RowVectorXd sd = ((X.rowwise() - mu).array().square().colwise().sum() / std::max(n - 1, 1)).sqrt();
+  for (int p = 0; p < kP; ++p) sd[p] = std::max(sd[p], 1e-6);
+  const Eigen::MatrixXd S = (X.rowwise() - mu).array().rowwise() / sd.array();
+
+  // k-means++ seeding (Arthur and Vassilvitskii 2007), then Lloyd iterations, from `restarts` seeds;
+  // the labelling of least inertia (sum of squared distances to the centres) is kept, ties to the
+  // lower restart (restart 0 is seeded with `seed` itself). One seeding alone lands on different families when the fits move in the 4th digit.
+  std::vector<int> label;
+  double best_inertia = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < restarts; ++r) {
+    std::vector<int> l;
+    const std::uint64_t run_seed = r == 0 ? seed : seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(r);
+    const double inertia = lloyd(S, k, run_seed, l);
+    if (inertia < best_inertia) best_inertia = inertia, label = std::move(l), kept_restart = r;
+  }
+  inertia_out = best_inertia;
 
   std::vector<Family> out;
   for (int c = 0; c < k; ++c) {
@@ -102,7 +122,7 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
   for (std::size_t i = 0; i < out.size(); ++i) {
     int same = 0;
     for (std::size_t j = 0; j < i; ++j) same += out[j].name.rfind(out[i].name, 0) == 0;
-    if (same > 0) out[i].name += "-" + std::to_string(same + 1);
+    if (same > 0) out[i].name.append(1, '-').append(std::to_string(same + 1));
   }
   return out;
 }

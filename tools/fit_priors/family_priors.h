@@ -1,6 +1,6 @@
 #pragma once
-// Families of fitted parameter vectors (k-means on standardised parameters, k-means++ seeding from a
-// seed) and their Gaussian priors (mean; covariance shrunk towards its diagonal, Ledoit-Wolf style with
+// Families of fitted parameter vectors (k-means on standardised parameters, k-means++ seeding, the
+// least-inertia run of `restarts` seeds derived from `seed`) and their Gaussian priors (mean; covariance shrunk towards its diagonal, Ledoit-Wolf style with
 // a fixed weight, so that a family smaller than the dimension still has a proper covariance), written
 // as the C++ table core/src/analytic/fitted_priors.cpp.
 #include <cstdint>
@@ -18,8 +18,9 @@ struct Family {
   std::vector<double> chol;  // kTwoLobeParams^2, lower, row-major
 };
 
+// inertia_out: the kept run's sum of squared (standardised) distances to its centres; kept_restart: its index.
 std::vector<Family> cluster_families(const std::vector<brdf::analytic::TwoLobeParams>& z, int k, std::uint64_t seed,
-                                     double shrink);
+                                     double shrink, int restarts, double& inertia_out, int& kept_restart);
 
 // Weights are over the materials in kept families (a family of one is dropped: no covariance).
 std::string priors_source(const std::vector<Family>& families, const std::string& provenance);

@@ -22,6 +22,7 @@ struct Args {
   std::vector<std::string> materials;
   std::string out, fits;
   int families = 4;
+  int kmeans_restarts = 1;
   int cells = 3000;
   int check_cells = 40000;
   std::uint64_t seed = 1;
@@ -63,15 +64,20 @@ int run(const Args& a) {
                  {"check_rmse", check_rmse[static_cast<std::size_t>(i)]}});
   }
   std::printf("mean mapped RMSE of the fits: %.4f (fit cells), %.4f (check cells)\n", mean_fit, mean_check);
-  const auto families = fit_priors::cluster_families(z, a.families, a.seed, a.shrink);
+  double inertia = 0;
+  int kept = 0;
+  const auto families = fit_priors::cluster_families(z, a.families, a.seed, a.shrink, a.kmeans_restarts, inertia, kept);
+  std::printf("k-means: inertia %.6g (standardised), restart %d of %d\n", inertia, kept, a.kmeans_restarts);
   for (const auto& f : families) std::printf("family %-22s %zu materials\n", f.name.c_str(), f.members.size());
+  const std::string restarts_note =
+      a.kmeans_restarts > 1 ? " (least inertia of " + std::to_string(a.kmeans_restarts) + " seedings)" : "";
   char prov[512];
   std::snprintf(prov, sizeof prov,
                 "// From %d NBRDF fits of the MERL materials (Matusik et al. 2003; Sztrajman et al. 2021), fitted on\n"
                 "// %zu cells (seed %llu, eps %g, cos clip %g): mean mapped RMSE %.4f on %zu check cells;\n"
-                "// %d families by k-means, covariance shrink %g.\n",
+                "// %d families by k-means%s, covariance shrink %g.\n",
                 n, cells.cw.size(), static_cast<unsigned long long>(a.seed), a.eps, a.cos_clip, mean_check,
-                check.cw.size(), a.families, a.shrink);
+                check.cw.size(), a.families, restarts_note.c_str(), a.shrink);
   brdf::write_output_file(a.out, fit_priors::priors_source(families, prov), "priors source");
   if (!a.fits.empty()) brdf::write_output_file(a.fits, j.dump(1) + "\n", "fits file");
   return 0;
@@ -86,6 +92,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", a.out, "The C++ table to write (core/src/analytic/fitted_priors.cpp)")->required();
   app.add_option("--fits", a.fits, "Also write each material's fitted parameters (JSON)");
   app.add_option("--families", a.families, "Number of families")->capture_default_str()->check(CLI::Range(1, 20));
+  app.add_option("--kmeans-restarts", a.kmeans_restarts, "k-means++ seedings; the least inertia is kept")
+      ->capture_default_str()->check(CLI::Range(1, 10000));
   app.add_option("--cells", a.cells, "Cells per fit")->capture_default_str()->check(CLI::Range(100, 200000));
   app.add_option("--seed", a.seed, "Seed of the cells and the clustering")->capture_default_str();
   app.add_option("--shrink", a.shrink, "Covariance shrink towards the diagonal")->capture_default_str()
