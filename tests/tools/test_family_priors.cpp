@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "brdf/rng.h"
 #include "family_priors.h"
@@ -86,4 +87,41 @@ TEST_CASE("Family priors: means of their members, weights over kept members, pro
   const std::string src = fit_priors::priors_source(fam, "// test\n");
   CHECK(src.find("kFamilies[]") != std::string::npos);
   CHECK(src.find(", 10, 0.33333333333333331,") != std::string::npos);  // 10 of 30 kept materials
+}
+
+TEST_CASE("A mixture over k-means partitions: every partition's families, weights summing to one", "[fit_priors]") {
+  brdf::Rng rng(11);
+  std::vector<TwoLobeParams> z(60);
+  for (auto& p : z)
+    for (double& x : p) x = brdf::standard_normal(rng);
+  std::vector<double> inertia;
+  const auto one = fit_priors::partition_mixture(z, 4, 7, 0.2, 1, 1, inertia);
+  REQUIRE(inertia.size() == 1);
+  double single = 0;
+  int kept = 0;
+  const auto direct = fit_priors::cluster_families(z, 4, 7, 0.2, 1, single, kept);
+  CHECK(inertia[0] == single);
+  REQUIRE(one.size() == direct.size());
+  for (std::size_t i = 0; i < one.size(); ++i) CHECK(one[i].name == direct[i].name);  // P = 1: names unchanged
+
+  const auto mix = fit_priors::partition_mixture(z, 4, 7, 0.2, 1, 3, inertia);
+  REQUIRE(inertia.size() == 3);
+  CHECK(inertia[0] == single);  // partition p is seeded with seed + p
+  std::size_t members = 0;
+  for (const auto& f : mix) members += f.members.size();
+  CHECK(members == 3 * 60);  // each partition assigns every material (no family of one here)
+  std::vector<std::string> names;
+  for (const auto& f : mix) names.push_back(f.name);
+  std::sort(names.begin(), names.end());
+  CHECK(std::adjacent_find(names.begin(), names.end()) == names.end());
+  CHECK(mix.front().name.rfind("p1-", 0) == 0);
+  CHECK(mix.back().name.rfind("p3-", 0) == 0);
+  // The table's weights are members over all kept members: each partition carries a third.
+  const std::string src = fit_priors::priors_source(mix, "// test\n");
+  double sum = 0;
+  for (std::size_t at = src.find("{\"p"); at != std::string::npos; at = src.find("{\"p", at + 1)) {
+    const std::size_t c1 = src.find(", ", at), c2 = src.find(", ", c1 + 2);
+    sum += std::stod(src.substr(c2 + 2));
+  }
+  CHECK(sum == Approx(1.0).margin(1e-12));
 }

@@ -127,6 +127,31 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
   return out;
 }
 
+std::vector<Family> partition_mixture(const std::vector<a::TwoLobeParams>& z, int k, std::uint64_t seed, double shrink,
+                                      int restarts, int partitions, std::vector<double>& inertia_out) {
+  inertia_out.clear();
+  if (partitions == 1) {
+    double inertia = 0;
+    int kept = 0;
+    auto out = cluster_families(z, k, seed, shrink, restarts, inertia, kept);
+    inertia_out.push_back(inertia);
+    return out;
+  }
+  std::vector<Family> out;
+  for (int p = 0; p < partitions; ++p) {
+    double inertia = 0;
+    int kept = 0;
+    for (Family& f : cluster_families(z, k, seed + static_cast<std::uint64_t>(p), shrink, restarts, inertia, kept)) {
+      std::string name(1, 'p');
+      name.append(std::to_string(p + 1)).append(1, '-').append(f.name);
+      f.name = std::move(name);
+      out.push_back(std::move(f));
+    }
+    inertia_out.push_back(inertia);
+  }
+  return out;
+}
+
 std::string priors_source(const std::vector<Family>& families, const std::string& provenance) {
   std::size_t kept = 0;
   for (const Family& f : families) kept += f.members.size();

@@ -22,6 +22,12 @@ struct Family {
 std::vector<Family> cluster_families(const std::vector<brdf::analytic::TwoLobeParams>& z, int k, std::uint64_t seed,
                                      double shrink, int restarts, double& inertia_out, int& kept_restart);
 
+// The families of `partitions` clusterings (seeds seed, seed + 1, ...; each as cluster_families), named
+// "pN-..." when there is more than one: a mixture over partitions, since k-means has many optima of
+// similar inertia and one partition alone moves the database (docs/model.md). inertia_out: per partition.
+std::vector<Family> partition_mixture(const std::vector<brdf::analytic::TwoLobeParams>& z, int k, std::uint64_t seed,
+                                      double shrink, int restarts, int partitions, std::vector<double>& inertia_out);
+
 // Weights are over the materials in kept families (a family of one is dropped: no covariance).
 std::string priors_source(const std::vector<Family>& families, const std::string& provenance);
 

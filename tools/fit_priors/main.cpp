@@ -23,6 +23,7 @@ struct Args {
   std::string out, fits;
   int families = 4;
   int kmeans_restarts = 1;
+  int partitions = 1;
   int cells = 3000;
   int check_cells = 40000;
   std::uint64_t seed = 1;
@@ -64,13 +65,19 @@ int run(const Args& a) {
                  {"check_rmse", check_rmse[static_cast<std::size_t>(i)]}});
   }
   std::printf("mean mapped RMSE of the fits: %.4f (fit cells), %.4f (check cells)\n", mean_fit, mean_check);
-  double inertia = 0;
-  int kept = 0;
-  const auto families = fit_priors::cluster_families(z, a.families, a.seed, a.shrink, a.kmeans_restarts, inertia, kept);
-  std::printf("k-means: inertia %.6g (standardised), restart %d of %d\n", inertia, kept, a.kmeans_restarts);
+  std::vector<double> inertia;
+  const auto families =
+      fit_priors::partition_mixture(z, a.families, a.seed, a.shrink, a.kmeans_restarts, a.partitions, inertia);
+  for (std::size_t p = 0; p < inertia.size(); ++p)
+    std::printf("k-means partition %zu (seed %llu): inertia %.6g (standardised)\n", p + 1,
+                static_cast<unsigned long long>(a.seed + p), inertia[p]);
   for (const auto& f : families) std::printf("family %-22s %zu materials\n", f.name.c_str(), f.members.size());
-  const std::string restarts_note =
-      a.kmeans_restarts > 1 ? " (least inertia of " + std::to_string(a.kmeans_restarts) + " seedings)" : "";
+  std::string restarts_note;
+  if (a.kmeans_restarts > 1)
+    restarts_note.append(" (least inertia of ").append(std::to_string(a.kmeans_restarts)).append(" seedings)");
+  if (a.partitions > 1)
+    restarts_note.append(" in each of ").append(std::to_string(a.partitions)).append(" partitions (seeds from ")
+        .append(std::to_string(a.seed)).append("), mixed");
   char prov[512];
   std::snprintf(prov, sizeof prov,
                 "// From %d NBRDF fits of the MERL materials (Matusik et al. 2003; Sztrajman et al. 2021), fitted on\n"
@@ -94,6 +101,8 @@ int main(int argc, char** argv) {
   app.add_option("--families", a.families, "Number of families")->capture_default_str()->check(CLI::Range(1, 20));
   app.add_option("--kmeans-restarts", a.kmeans_restarts, "k-means++ seedings; the least inertia is kept")
       ->capture_default_str()->check(CLI::Range(1, 10000));
+  app.add_option("--partitions", a.partitions, "k-means partitions (seeds seed, seed + 1, ...) whose families are mixed")
+      ->capture_default_str()->check(CLI::Range(1, 100));
   app.add_option("--cells", a.cells, "Cells per fit")->capture_default_str()->check(CLI::Range(100, 200000));
   app.add_option("--seed", a.seed, "Seed of the cells and the clustering")->capture_default_str();
   app.add_option("--shrink", a.shrink, "Covariance shrink towards the diagonal")->capture_default_str()
