@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 
@@ -81,7 +82,8 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
 
   // k-means++ seeding (Arthur and Vassilvitskii 2007), then Lloyd iterations, from `restarts` seeds;
   // the labelling of least inertia (sum of squared distances to the centres) is kept, ties to the
-  // lower restart (restart 0 is seeded with `seed` itself). One seeding alone lands on different families when the fits move in the 4th digit.
+  // lower restart (restart 0 is seeded with `seed` itself).
+  if (restarts < 1 || k < 1 || n < k) throw std::logic_error("cluster_families: needs restarts >= 1 and 1 <= k <= materials");
   std::vector<int> label;
   double best_inertia = std::numeric_limits<double>::infinity();
   for (int r = 0; r < restarts; ++r) {
@@ -129,6 +131,7 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
 
 std::vector<Family> partition_mixture(const std::vector<a::TwoLobeParams>& z, int k, std::uint64_t seed, double shrink,
                                       int restarts, int partitions, std::vector<double>& inertia_out) {
+  if (partitions < 1) throw std::logic_error("partition_mixture: needs partitions >= 1");
   inertia_out.clear();
   if (partitions == 1) {
     double inertia = 0;

@@ -40,6 +40,9 @@ int run(const Args& a) {
   const fit_priors::FitCells cells = fit_priors::sample_cells(a.cells, a.seed, a.cos_clip);
   const fit_priors::FitCells check = fit_priors::sample_cells(a.check_cells, a.seed + 1, a.cos_clip);
   const int n = static_cast<int>(mats.size());
+  if (a.families > n)
+    throw brdf::InputError("--families " + std::to_string(a.families) + " exceeds the " + std::to_string(n) +
+                           " materials given");
   std::vector<fit_priors::FitResult> fits(static_cast<std::size_t>(n));
   std::vector<double> check_rmse(static_cast<std::size_t>(n));
   for (const auto& m : mats) m->prepare();
