@@ -70,10 +70,11 @@ void use_kernel_prior(const Model& model, const ReconstructionOptions& o, RidgeS
   s.kernel_exclude_material = o.exclude_material;
 }
 
-// The training coordinates the kernel prior is made of: all of U, or U without one material's rows.
-Eigen::MatrixXd kernel_centres(const Model& model, int exclude_material) {
+// U without one training material's rows (a held-out replay), or empty when none is left out: the
+// kernel prior then uses the model's U in place, uncopied.
+Eigen::MatrixXd centres_without(const Model& model, int exclude_material) {
   const auto u = model.u();
-  if (exclude_material < 0 || 3 * exclude_material + 3 > u.rows()) return u;
+  if (exclude_material < 0 || 3 * exclude_material + 3 > u.rows()) return {};
   std::vector<Eigen::Index> keep;
   for (Eigen::Index j = 0; j < u.rows(); ++j)
     if (j / 3 != exclude_material) keep.push_back(j);
@@ -157,15 +158,17 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
   r.residuals_.resize(n, 3);
   if (s.kernel_width > 0) {
     if (k != model.components()) throw std::logic_error("reconstruct_rows: the kernel prior uses all components");
-    const Eigen::MatrixXd centres = kernel_centres(model, s.kernel_exclude_material);
+    const Eigen::MatrixXd without = centres_without(model, s.kernel_exclude_material);
+    const Eigen::Ref<const Eigen::MatrixXd> centres =
+        without.size() ? Eigen::Ref<const Eigen::MatrixXd>(without) : Eigen::Ref<const Eigen::MatrixXd>(model.u());
+    Eigen::MatrixXd w;
+    if (weights) w = weights->array().rowwise() / weights->colwise().mean().array();
+    std::vector<KernelPosterior> p = kernel_posterior(a, centres, y, w, s.kernel_width, s.eta, covariance);
     for (int c = 0; c < 3; ++c) {
-      Eigen::VectorXd w;
-      if (weights) w = weights->col(c) / weights->col(c).mean();
-      KernelPosterior p = kernel_posterior(a, centres, y.col(c), w, s.kernel_width, s.eta, covariance);
-      r.coef_.col(c) = p.mean;
-      r.residuals_.col(c) = a * p.mean - y.col(c);
+      r.coef_.col(c) = p[c].mean;
+      r.residuals_.col(c) = a * p[c].mean - y.col(c);
       r.noise_var_(c) = s.eta / static_cast<double>(centres.rows());
-      r.cov_[c] = std::move(p.cov);
+      r.cov_[c] = std::move(p[c].cov);
     }
   } else {
     const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());

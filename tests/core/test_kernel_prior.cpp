@@ -33,7 +33,7 @@ TEST_CASE("One kernel at the origin of width 1 is eq. 12 on all components", "[k
   const double eta = 3.0;
   // m identical centres at 0: the mixture is the single Gaussian N(0, I / m).
   const Eigen::MatrixXd u = Eigen::MatrixXd::Zero(m, K);
-  const brdf::KernelPosterior p = brdf::kernel_posterior(a, u, y, {}, 1.0, eta, true);
+  const brdf::KernelPosterior p = brdf::kernel_posterior(a, u, y, {}, 1.0, eta, true).at(0);
   const Eigen::MatrixXd normal = a.transpose() * a + eta * Eigen::MatrixXd::Identity(K, K);
   const Eigen::VectorXd ridge = normal.ldlt().solve(a.transpose() * y);
   CHECK((p.mean - ridge).norm() < 1e-10 * ridge.norm());
@@ -43,11 +43,26 @@ TEST_CASE("One kernel at the origin of width 1 is eq. 12 on all components", "[k
   // Weights: with sample weights w, eq. 12 of the weighted normal equations.
   Eigen::VectorXd w(n);
   w << 0.5, 1.5, 1.0, 2.0, 0.25, 0.75;
-  const brdf::KernelPosterior pw = brdf::kernel_posterior(a, u, y, w, 1.0, eta, false);
+  const brdf::KernelPosterior pw = brdf::kernel_posterior(a, u, y, w, 1.0, eta, false).at(0);
   const Eigen::MatrixXd wn = a.transpose() * w.asDiagonal() * a + eta * Eigen::MatrixXd::Identity(K, K);
   const Eigen::VectorXd wridge = wn.ldlt().solve(a.transpose() * w.asDiagonal() * y);
   CHECK((pw.mean - wridge).norm() < 1e-10 * wridge.norm());
   CHECK(pw.cov.size() == 0);
+  // Channels together: each column is the posterior of that column alone.
+  Eigen::MatrixXd y2(n, 2), w2(n, 2);
+  y2 << y, random_matrix(n, 1, 5);
+  w2 << w, w.reverse();
+  for (const bool weighted : {true, false}) {
+    const Eigen::MatrixXd none;
+    const auto both = brdf::kernel_posterior(a, u, y2, weighted ? w2 : none, 1.0, eta, true);
+    REQUIRE(both.size() == 2);
+    for (int c = 0; c < 2; ++c) {
+      const Eigen::MatrixXd wc = weighted ? Eigen::MatrixXd(w2.col(c)) : none;
+      const brdf::KernelPosterior one = brdf::kernel_posterior(a, u, y2.col(c), wc, 1.0, eta, true).at(0);
+      CHECK((both[c].mean - one.mean).norm() <= 1e-12 * one.mean.norm());
+      CHECK((both[c].cov - one.cov).norm() <= 1e-12 * one.cov.norm());
+    }
+  }
 }
 
 TEST_CASE("Samples of one training material pick out its kernel", "[kernel]") {
@@ -56,7 +71,7 @@ TEST_CASE("Samples of one training material pick out its kernel", "[kernel]") {
   const Eigen::MatrixXd u = 4.0 * random_matrix(m, K, 4);  // well separated centres
   const Eigen::VectorXd target = u.row(17).transpose();
   const Eigen::VectorXd y = a * target;
-  const brdf::KernelPosterior p = brdf::kernel_posterior(a, u, y, {}, 0.3, 0.01, true);
+  const brdf::KernelPosterior p = brdf::kernel_posterior(a, u, y, {}, 0.3, 0.01, true).at(0);
   CHECK((p.mean - target).norm() < 1e-2 * target.norm());
   // The mixture's covariance is symmetric and positive semi-definite.
   CHECK((p.cov - p.cov.transpose()).norm() < 1e-12 * p.cov.norm());

@@ -14,6 +14,8 @@
 // Near a training material the samples pick out its neighbours and the highlight shape they share,
 // which one Gaussian over all materials averages away. With h = 1 each kernel has the training set's
 // own covariance; far from every training material the weights spread and the estimate tends to eq. 12.
+#include <vector>
+
 #include <Eigen/Core>
 
 namespace brdf {
@@ -23,10 +25,11 @@ struct KernelPosterior {
   Eigen::MatrixXd cov;   // K x K; empty unless asked for
 };
 
-// a: n x K rows of Q at the samples (all K components); u: m x K training coordinates; y: n mapped,
-// mean-subtracted values; w: n sample weights (empty for none); width h > 0, eta > 0.
-KernelPosterior kernel_posterior(const Eigen::MatrixXd& a, const Eigen::Ref<const Eigen::MatrixXd>& u,
-                                 const Eigen::VectorXd& y, const Eigen::VectorXd& w, double width, double eta,
-                                 bool with_covariance);
+// a: n x K rows of Q at the samples (all K components); u: m x K training coordinates; y: n x C mapped,
+// mean-subtracted values, one column per channel; w: n x C sample weights (empty for none); width h > 0,
+// eta > 0. One posterior per column: the centres at the samples, A u_j, are computed once for all.
+std::vector<KernelPosterior> kernel_posterior(const Eigen::MatrixXd& a, const Eigen::Ref<const Eigen::MatrixXd>& u,
+                                              const Eigen::MatrixXd& y, const Eigen::MatrixXd& w, double width,
+                                              double eta, bool with_covariance);
 
 }  // namespace brdf
