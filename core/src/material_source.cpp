@@ -83,10 +83,14 @@ std::vector<std::unique_ptr<Material>> open_materials(const std::vector<std::fil
       throw InputError(p.string() + ": no such material file or folder");
     }
   }
-  std::set<std::string> seen;
-  for (const auto& m : out)
-    if (!seen.insert(m->name()).second) throw InputError("material \"" + m->name() + "\" is given twice");
+  require_unique_names(out);
   return out;
+}
+
+void require_unique_names(const std::vector<std::unique_ptr<Material>>& materials) {
+  std::set<std::string> seen;
+  for (const auto& m : materials)
+    if (!seen.insert(m->name()).second) throw InputError("material \"" + m->name() + "\" is given twice");
 }
 
 }  // namespace brdf

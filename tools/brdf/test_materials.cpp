@@ -1,7 +1,6 @@
 #include "test_materials.h"
 
 #include <filesystem>
-#include <set>
 
 #include "brdf/analytic/samples.h"
 #include "brdf/error.h"
@@ -34,9 +33,7 @@ std::vector<std::unique_ptr<Material>> open_test_materials(const std::vector<std
     out.push_back(std::make_unique<analytic::AnalyticMaterial>(std::move(*m)));
   }
   flush();
-  std::set<std::string> names;
-  for (const auto& m : out)
-    if (!names.insert(m->name()).second) throw InputError("test material \"" + m->name() + "\" is given twice");
+  require_unique_names(out);
   return out;
 }
 

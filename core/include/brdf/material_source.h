@@ -38,4 +38,7 @@ class MerlFileMaterial final : public Material {
 // extension, an empty folder, or two materials with the same name.
 std::vector<std::unique_ptr<Material>> open_materials(const std::vector<std::filesystem::path>& paths);
 
+// Throws InputError naming the first material whose name an earlier one already has.
+void require_unique_names(const std::vector<std::unique_ptr<Material>>& materials);
+
 }  // namespace brdf
