@@ -101,16 +101,25 @@ TEST_CASE("A sample far off the rest is left out and named, clean samples are ke
   REQUIRE(clean.outlier_scores().size() == 20);
   const brdf::Material* p = &mat;
   const auto t = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&p, 1));
+  // The sample made bad is the one that reflects most (largest f cw): a zero where the material is
+  // darker than the mapping's floor (f cw below eps, eq. 1) is not off the rest, in any mapping.
+  std::size_t bright = 0;
+  const auto fcw = [&](const brdf::Sample& x) {
+    const auto c = brdf::normal_cosines(x.direction);
+    return x.rgb[1] * c.cos_light * c.cos_view;
+  };
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (fcw(s[i]) > fcw(s[bright])) bright = i;
   auto without = s;
-  without.erase(without.begin() + 7);
+  without.erase(without.begin() + static_cast<std::ptrdiff_t>(bright));
   const brdf::Reconstruction nineteen = brdf::reconstruct(model, without, {});
   REQUIRE(nineteen.rejected().empty());
   for (const double factor : {1e6, 0.0}) {
     auto bad = s;
-    for (double& v : bad[7].rgb) v *= factor;
+    for (double& v : bad[bright].rgb) v *= factor;
     const brdf::Reconstruction r = brdf::reconstruct(model, bad, {});
     REQUIRE(r.rejected().size() == 1);
-    CHECK(r.rejected()[0].index == 7);
+    CHECK(r.rejected()[0].index == static_cast<int>(bright));
     CHECK(r.rejected()[0].score > 5.0);
     CHECK(r.rows().size() == 19);
     // Left out means the reconstruction of the other 19 samples.

@@ -82,18 +82,23 @@ TEST_CASE("Multiplicative noise degrades the error gracefully and monotonically"
   std::vector<double> err;
   for (double level : {0.0, 0.01, 0.05, 0.10}) {
     double sum = 0;
-    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      brdf::Rng rng(seed);
-      auto s = clean;
-      for (auto& x : s)
-        for (double& v : x.rgb) {
-          // Gaussian by Box-Muller, multiplicative.
-          const double g = std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * std::numbers::pi * rng.uniform());
-          v *= std::max(1 + level * g, 0.0);
-        }
-      sum += error_of(s, mat, {brdf::Pipeline::best, 12, 0.1});
-    }
-    err.push_back(sum / 8);
+    // The expected error rises with the noise, but one draw of noise can cancel part of the clean
+    // reconstruction's own error: the cross term 2 e0 . L n is first order in the noise, the rise
+    // second order. Antithetic pairs (n and -n, the same draw) cancel the cross term, so the mean over
+    // 8 pairs follows the expectation (for a linear estimate it is then convex and even in the level).
+    for (std::uint64_t seed = 1; seed <= 8; ++seed)
+      for (const double sign : {1.0, -1.0}) {
+        brdf::Rng rng(seed);
+        auto s = clean;
+        for (auto& x : s)
+          for (double& v : x.rgb) {
+            // Gaussian by Box-Muller, multiplicative.
+            const double g = std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * std::numbers::pi * rng.uniform());
+            v *= std::max(1 + sign * level * g, 0.0);
+          }
+        sum += error_of(s, mat, {brdf::Pipeline::best, 12, 0.1});
+      }
+    err.push_back(sum / 16);
   }
   CAPTURE(err[0], err[1], err[2], err[3]);
   for (std::size_t i = 1; i < err.size(); ++i) CHECK(err[i] >= err[i - 1]);

@@ -1,3 +1,3 @@
-add_executable(test_tools test_family_priors.cpp)
+add_executable(test_tools test_family_priors.cpp test_two_lobe_fit.cpp)
 target_link_libraries(test_tools PRIVATE fit_priors_lib catch_main)
 catch_discover_tests(test_tools)

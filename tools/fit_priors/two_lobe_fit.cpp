@@ -62,15 +62,28 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
       model_log(zp, cells, eps, yp);
       J.col(k) = (yp - y) / h;
     }
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
+    Eigen::MatrixXd JtJ = J.transpose() * J;
+    Eigen::VectorXd g = J.transpose() * r;
+    // Bounds by an active set: a parameter on its bound whose descent leads out of the box is held.
+    for (int k = 0; k < kP; ++k) {
+      const a::ParamRange b = a::two_lobe_param_range(k);
+      if ((z[k] <= b.lo && g[k] > 0) || (z[k] >= b.hi && g[k] < 0)) {
+        JtJ.row(k).setZero();
+        JtJ.col(k).setZero();
+        JtJ(k, k) = 1.0;
+        g[k] = 0.0;
+      }
+    }
     bool improved = false, converged = false;
     for (int tries = 0; tries < 12 && !improved; ++tries) {
       Eigen::MatrixXd A = JtJ;
       for (int k = 0; k < kP; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-9);
       const Eigen::VectorXd step = A.ldlt().solve(-g);
       Params zn = z;
-      for (int k = 0; k < kP; ++k) zn[k] = std::clamp(z[k] + step[k], -30.0, 30.0);
+      for (int k = 0; k < kP; ++k) {
+        const a::ParamRange b = a::two_lobe_param_range(k);
+        zn[k] = std::clamp(z[k] + step[k], b.lo, b.hi);
+      }
       model_log(zn, cells, eps, yp);
       const Eigen::VectorXd rn = yp - target;
       const double cn = rn.squaredNorm();
@@ -120,6 +133,7 @@ Params start(const Eigen::VectorXd& target, const FitCells& cells, double eps, d
     z[b + 4] = logit(((j == 0 ? alpha0 : alpha1) - a::kAlphaMin) / (a::kAlphaMax - a::kAlphaMin));
     z[b + 5] = logit(((j == 0 ? gamma0 : gamma1) - 1.0 - a::kGammaMinusOneMin) / (a::kGammaMinusOneMax - a::kGammaMinusOneMin));
   }
+  for (int k = 0; k < kP; ++k) z[k] = std::clamp(z[k], a::two_lobe_param_range(k).lo, a::two_lobe_param_range(k).hi);
   return z;
 }
 

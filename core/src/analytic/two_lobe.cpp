@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace brdf::analytic {
 namespace {
@@ -10,6 +11,13 @@ double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourMax)); }
 
 }  // namespace
+
+ParamRange two_lobe_param_range(int k) {
+  if (k < 0 || k >= kTwoLobeParams) std::abort();
+  if (k < 6 || (k >= 9 && k < 12)) return {kLnColourMin, kLnColourMax};
+  if (k == 6 || k == 12) return {std::log(kGainMin), std::log(kGainMax)};
+  return {-kLogitBound, kLogitBound};
+}
 
 TwoLobe two_lobe_from_params(const TwoLobeParams& z) {
   TwoLobe t;

@@ -34,6 +34,16 @@ inline constexpr double kGainMin = 1e-3;
 inline constexpr double kGainMax = 1e6;
 inline constexpr double kLnColourMin = -14.0;  // rho_d, s_j >= 8e-7
 inline constexpr double kLnColourMax = 6.0;    // s_j <= 400 (a sharp lobe's peak colour is not bounded by 1)
+// Logits beyond +-kLogitBound leave a parameter within 3.4e-4 of its bound: f no longer changes there.
+inline constexpr double kLogitBound = 8.0;
+
+// The box of z in which every parameter still changes f: colours and gains within their clamps, logits
+// within +-kLogitBound. Beyond it f is flat in that parameter, so a fit must stay inside (a free fit
+// drifts out to arbitrary values that would enter the families' covariances).
+struct ParamRange {
+  double lo, hi;
+};
+ParamRange two_lobe_param_range(int k);
 
 struct TwoLobe {
   Rgb diffuse{};               // rho_d
