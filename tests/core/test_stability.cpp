@@ -91,11 +91,7 @@ TEST_CASE("Multiplicative noise degrades the error gracefully and monotonically"
         brdf::Rng rng(seed);
         auto s = clean;
         for (auto& x : s)
-          for (double& v : x.rgb) {
-            // Gaussian by Box-Muller, multiplicative.
-            const double g = std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * std::numbers::pi * rng.uniform());
-            v *= std::max(1 + sign * level * g, 0.0);
-          }
+          for (double& v : x.rgb) v *= std::max(1 + sign * level * brdf::standard_normal(rng), 0.0);
         sum += error_of(s, mat, {brdf::Pipeline::best, 12, 0.1});
       }
     err.push_back(sum / 16);

@@ -14,8 +14,13 @@ double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourM
 
 ParamRange two_lobe_param_range(int k) {
   if (k < 0 || k >= kTwoLobeParams) std::abort();
-  if (k < 6 || (k >= 9 && k < 12)) return {kLnColourMin, kLnColourMax};
-  if (k == 6 || k == 12) return {std::log(kGainMin), std::log(kGainMax)};
+  const ParamRange colour_range{kLnColourMin, kLnColourMax};
+  if (k < 3) return colour_range;
+  if (k < 15) {  // lobe j's block from b = 3 + 6 j: colour b..b+2, gain b+3, alpha and gamma logits
+    const int offset = (k - 3) % 6;
+    if (offset < 3) return colour_range;
+    if (offset == 3) return {std::log(kGainMin), std::log(kGainMax)};
+  }
   return {-kLogitBound, kLogitBound};
 }
 
