@@ -192,6 +192,24 @@ TEST_CASE("Two-lobe parameters: colours at normal incidence, smooth bounds, graz
   for (double x : v) CHECK((std::isfinite(x) && x > 0));
 }
 
+TEST_CASE("Listing a two-lobe material's sharper lobe first changes no value", "[analytic]") {
+  TwoLobeParams z{};
+  z[0] = std::log(0.05), z[1] = std::log(0.1), z[2] = std::log(0.2);
+  z[3] = -2.0, z[4] = -2.2, z[5] = -2.5, z[6] = 3.0, z[7] = 1.0, z[8] = -2.0;   // lobe 0: broad
+  z[9] = 0.5, z[10] = 0.3, z[11] = 0.1, z[12] = 0.5, z[13] = -3.5, z[14] = -3.0;  // lobe 1: sharp
+  z[15] = -1.0, z[16] = 2.0, z[17] = 0.5;
+  const TwoLobeParams s = sharper_lobe_first(z);
+  CHECK(two_lobe_from_params(s).lobe[0].alpha < two_lobe_from_params(s).lobe[1].alpha);
+  CHECK(sharper_lobe_first(s) == s);
+  const AnalyticMaterial a = two_lobe_material("as given", z), b = two_lobe_material("sharper first", s);
+  for (double ti : {0.1, 0.6, 1.2})
+    for (double to : {0.05, 0.7, 1.4})
+      for (double phi : {0.0, 2.0, std::numbers::pi}) {
+        const brdf::Rgb u = a.eval_vectors(dir(ti, 0), dir(to, phi)), v = b.eval_vectors(dir(ti, 0), dir(to, phi));
+        for (int c = 0; c < 3; ++c) CHECK(v[c] == Approx(u[c]).epsilon(1e-12));
+      }
+}
+
 TEST_CASE("The fitted family priors are proper distributions", "[analytic]") {
   const auto families = fitted_priors();
   REQUIRE(families.size() >= 2);

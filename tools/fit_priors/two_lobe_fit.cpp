@@ -178,11 +178,7 @@ FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, do
     FitResult r = levenberg_marquardt(start(target, cells, eps, s.a0, s.a1, s.g0, s.g1), target, cells, eps);
     if (r.rmse < best.rmse) best = r;
   }
-  // Lobe 0 is the sharper one, so that families compare like with like.
-  const a::TwoLobe t = a::two_lobe_from_params(best.z);
-  if (t.lobe[1].alpha < t.lobe[0].alpha)
-    for (int k = 0; k < 6; ++k) std::swap(best.z[3 + k], best.z[9 + k]);
-  if (t.lobe[1].alpha < t.lobe[0].alpha) std::swap(best.z[16], best.z[17]);
+  best.z = a::sharper_lobe_first(best.z);
   return best;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 namespace brdf::analytic {
 namespace {
@@ -39,6 +40,14 @@ TwoLobe two_lobe_from_params(const TwoLobeParams& z) {
     l.gamma = 1.0 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) * logistic(z[b + 5]);
   }
   return t;
+}
+
+TwoLobeParams sharper_lobe_first(const TwoLobeParams& z) {
+  TwoLobeParams out = z;
+  if (z[13] >= z[7]) return out;  // alpha is increasing in its logit
+  for (int k = 0; k < 6; ++k) std::swap(out[3 + k], out[9 + k]);
+  std::swap(out[16], out[17]);
+  return out;
 }
 
 Rgb eval_two_lobe(const TwoLobe& t, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {

@@ -52,6 +52,9 @@ struct TwoLobe {
 };
 
 TwoLobe two_lobe_from_params(const TwoLobeParams& z);
+// The same material with its lobes listed sharper first (lobe 0 has the smaller alpha), every per-lobe
+// parameter moved with its lobe: so that fits, and the families fitted to them, compare like with like.
+TwoLobeParams sharper_lobe_first(const TwoLobeParams& z);
 // f of the family for unit light and view vectors above the horizon (what two_lobe_material evaluates).
 Rgb eval_two_lobe(const TwoLobe& t, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo);
 AnalyticMaterial two_lobe_material(std::string name, const TwoLobeParams& z);
