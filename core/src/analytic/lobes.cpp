@@ -20,9 +20,8 @@ struct LobeEval {
   Rgb operator()(const Lambertian& l) const { return scale(l.albedo, kInvPi); }
 
   Rgb operator()(const EdgeDarkDiffuse& l) const {
-    // x = (1 - cos)^5 as Schlick's term with f0 = 0: three multiplications instead of pow
-    const double ti = 1.0 - l.edge * fresnel_schlick(0.0, wi.z());
-    const double to = 1.0 - l.edge * fresnel_schlick(0.0, wo.z());
+    const double ti = 1.0 - l.edge * std::pow(1.0 - std::clamp(wi.z(), 0.0, 1.0), 5.0);
+    const double to = 1.0 - l.edge * std::pow(1.0 - std::clamp(wo.z(), 0.0, 1.0), 5.0);
     return scale(l.albedo, kInvPi * ti * to);
   }
   Rgb operator()(const OrenNayar& l) const {
