@@ -13,6 +13,8 @@ double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourM
 
 }  // namespace
 
+static_assert(kTwoLobeParams == 18, "sharper_lobe_first and two_lobe_param_range list this layout's per-lobe indices");
+
 ParamRange two_lobe_param_range(int k) {
   if (k < 0 || k >= kTwoLobeParams) std::abort();
   const ParamRange colour_range{kLnColourMin, kLnColourMax};
