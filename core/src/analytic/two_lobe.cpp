@@ -13,7 +13,7 @@ double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourM
 
 }  // namespace
 
-static_assert(kTwoLobeParams == 18, "sharper_lobe_first and two_lobe_param_range list this layout's per-lobe indices");
+static_assert(kTwoLobeParams == 18, "this file (and tools/fit_priors, core/src/analytic/generator.cpp) index the 18-parameter layout by hand");
 
 ParamRange two_lobe_param_range(int k) {
   if (k < 0 || k >= kTwoLobeParams) std::abort();
