@@ -14,6 +14,7 @@
 #include "brdf/input_file.h"
 #include "brdf/output_file.h"
 #include "gantryd/scan_job.h"
+#include "gantryd/scan_folder.h"
 #include "gantryd/truth_material.h"
 
 namespace gantry::daemon {
@@ -34,17 +35,13 @@ std::string begin_run(const std::filesystem::path& out) {
   fs::create_directories(out);
   const fs::path marker = out / "run.json";
   if (fs::exists(marker)) {
-    const nlohmann::json prev = brdf::read_json_input(marker, "run.json of an earlier run");
     std::vector<fs::path> stale;
-    if (prev.is_object() && prev.contains("files") && prev["files"].is_array())
-      for (const auto& f : prev["files"]) {
-        if (!f.is_string()) continue;
-        const std::string name = f.get<std::string>();
-        if (name == "run.json" || std::find(kRunFiles.begin(), kRunFiles.end(), name) == kRunFiles.end()) continue;
-        if (!fs::is_regular_file(fs::symlink_status(out / name))) continue;
-        brdf::check_output_target(out / name, "file of an earlier run");  // never an input of this run
-        stale.push_back(out / name);
-      }
+    for (const std::string& name : earlier_run_files(brdf::read_json_input(marker, "run.json of an earlier run"), marker.string())) {
+      if (name == "run.json" || std::find(kRunFiles.begin(), kRunFiles.end(), name) == kRunFiles.end()) continue;
+      if (!fs::is_regular_file(fs::symlink_status(out / name))) continue;
+      brdf::check_output_target(out / name, "file of an earlier run");  // never an input of this run
+      stale.push_back(out / name);
+    }
     for (const fs::path& p : stale) fs::remove(p);
     fs::remove(marker);  // read just now, so an input of this run: replaced, not overwritten
   }

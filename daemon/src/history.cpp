@@ -109,6 +109,15 @@ HistoryRecord row(const Statement& s) {
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 nlohmann::json opt(const std::string& v) { return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
+// The QC figures as stored; a value the database holds that is not JSON (an edited file) is reported
+// as such rather than passed on: a discarded value would serialise as "<discarded>", not as JSON.
+nlohmann::json stored_qc(const std::string& text) {
+  if (text.empty()) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) return {{"error", "the history database holds QC figures that are not JSON"}};
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const HistoryRecord& r) {
@@ -129,7 +138,7 @@ nlohmann::json to_json(const HistoryRecord& r) {
           {"scan_time_s", opt(r.scan_time_s)},
           {"error", opt(r.error)},
           {"qc_verdict", opt(r.qc_verdict)},
-          {"qc", r.qc_figures.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(r.qc_figures, nullptr, false)}};
+          {"qc", stored_qc(r.qc_figures)}};
 }
 
 History::History(const std::filesystem::path& file) : file_(file) {

@@ -13,6 +13,7 @@
 #include "brdf/rusinkiewicz.h"
 #include "brdf/units.h"
 #include "gantryd/plot.h"
+#include "gantryd/scan_folder.h"
 
 namespace gantry::daemon {
 
@@ -87,11 +88,12 @@ QcReference scan_reference(const std::filesystem::path& folder, const std::strin
   r.samples = brdf::read_samples(file);
   if (r.samples.empty()) throw brdf::InputError(file.string() + ": no samples (the reference scan measured nothing)");
   if (resolve && std::filesystem::is_regular_file(folder / "report.json")) {
+    const auto report = folder / "report.json";
     try {
-      const nlohmann::json rep = brdf::read_json_input(folder / "report.json", "reference scan report");
-      if (rep.contains("seeds") && rep["seeds"].contains("simulation") && rep.contains("material") && rep["material"]["spec"].is_string())
-        r.truth = resolve(rep["material"]["spec"].get<std::string>());
-    } catch (const brdf::InputError&) {
+      if (const auto spec = simulated_material_spec(brdf::read_json_input(report, "reference scan report"), report.string()))
+        r.truth = resolve(*spec);
+    } catch (const brdf::InputError& e) {
+      spdlog::warn("qc: the reference's simulated truth is not shown: {}", e.what());
       r.truth = nullptr;
     }
   }

@@ -22,6 +22,7 @@
 #include "brdf/rusinkiewicz.h"
 #include "gantryd/journal.h"
 #include "gantryd/plot.h"
+#include "gantryd/scan_folder.h"
 #include "gantryd/truth_material.h"
 #include "sim/world.h"
 
@@ -224,10 +225,8 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   std::vector<ScanSample> resumed, remeasured;
   std::set<int> done;
   if (o.resume) {
-    const nlohmann::json saved = brdf::read_json_input(o.folder / "plan.json", "plan of the scan");
-    if (saved.value("poses", nlohmann::json()) != sp.json["poses"])
-      throw brdf::InputError((o.folder / "plan.json").string() +
-                             ": the scan planned other poses than the gantry and model plan now (config or model changed): not resumable");
+    const fs::path saved = o.folder / "plan.json";
+    require_same_poses(brdf::read_json_input(saved, "plan of the scan"), sp.json["poses"], saved.string());
     if (fs::exists(journal_path)) {
       JournalContents j = read_journal(journal_path, cfg, static_cast<int>(sp.directions.size()));
       if (j.torn) {

@@ -170,12 +170,13 @@ TEST_CASE("GTR lobes are normalised for every gamma and reduce to GGX at gamma =
 }
 
 TEST_CASE("Two-lobe parameters: colours at normal incidence, smooth bounds, grazing gain", "[analytic]") {
+  namespace zi = two_lobe_z;
   TwoLobeParams z{};
-  z[0] = std::log(0.3), z[1] = std::log(0.2), z[2] = std::log(0.1);
-  for (int c = 0; c < 3; ++c) z[3 + c] = std::log(0.5), z[9 + c] = std::log(0.05);
-  z[6] = std::log(20.0), z[12] = std::log(0.5);
-  z[7] = -1e3, z[13] = 1e3;  // roughness at its bounds
-  z[8] = 0.0, z[14] = 0.0;
+  z[zi::diffuse(0)] = std::log(0.3), z[zi::diffuse(1)] = std::log(0.2), z[zi::diffuse(2)] = std::log(0.1);
+  for (int c = 0; c < 3; ++c) z[zi::lobe_colour(0, c)] = std::log(0.5), z[zi::lobe_colour(1, c)] = std::log(0.05);
+  z[zi::lobe_gain(0)] = std::log(20.0), z[zi::lobe_gain(1)] = std::log(0.5);
+  z[zi::lobe_alpha(0)] = -1e3, z[zi::lobe_alpha(1)] = 1e3;  // roughness at its bounds
+  z[zi::lobe_gamma(0)] = 0.0, z[zi::lobe_gamma(1)] = 0.0;
   const TwoLobe t = two_lobe_from_params(z);
   CHECK(t.diffuse[0] == Approx(0.3));
   CHECK(t.lobe[0].alpha == Approx(kAlphaMin));
@@ -193,11 +194,16 @@ TEST_CASE("Two-lobe parameters: colours at normal incidence, smooth bounds, graz
 }
 
 TEST_CASE("Listing a two-lobe material's sharper lobe first changes no value", "[analytic]") {
+  namespace zi = two_lobe_z;
   TwoLobeParams z{};
-  z[0] = std::log(0.05), z[1] = std::log(0.1), z[2] = std::log(0.2);
-  z[3] = -2.0, z[4] = -2.2, z[5] = -2.5, z[6] = 3.0, z[7] = 1.0, z[8] = -2.0;   // lobe 0: broad
-  z[9] = 0.5, z[10] = 0.3, z[11] = 0.1, z[12] = 0.5, z[13] = -3.5, z[14] = -3.0;  // lobe 1: sharp
-  z[15] = -1.0, z[16] = 2.0, z[17] = 0.5;
+  for (int c = 0; c < 3; ++c) {
+    z[zi::diffuse(c)] = std::log(0.05 * (c + 1));
+    z[zi::lobe_colour(0, c)] = -2.0 - 0.2 * c;  // lobe 0: broad
+    z[zi::lobe_colour(1, c)] = 0.5 - 0.2 * c;   // lobe 1: sharp
+  }
+  z[zi::lobe_gain(0)] = 3.0, z[zi::lobe_alpha(0)] = 1.0, z[zi::lobe_gamma(0)] = -2.0, z[zi::cos_power(0)] = 2.0;
+  z[zi::lobe_gain(1)] = 0.5, z[zi::lobe_alpha(1)] = -3.5, z[zi::lobe_gamma(1)] = -3.0, z[zi::cos_power(1)] = 0.5;
+  z[zi::edge()] = -1.0;
   const TwoLobeParams s = sharper_lobe_first(z);
   CHECK(two_lobe_from_params(s).lobe[0].alpha < two_lobe_from_params(s).lobe[1].alpha);
   CHECK(sharper_lobe_first(s) == s);

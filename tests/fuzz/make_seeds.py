@@ -95,4 +95,10 @@ for i, line in enumerate(["<Idle|MPos:0.000,10.000,0.000|Bf:15,128|FS:0,0>", "<H
 put("pixel_payload", "mono8", bytes([0, 5, 5]) + bytes(range(16)))
 put("pixel_payload", "bayer12", bytes([4, 3, 3]) + struct.pack("<4H", 4095, 0, 4096, 12))
 put("pixel_payload", "mono16-ids", bytes([2, 2, 2]) + struct.pack(">6H", 65534, 65535, 1, 4, 4, 2))
+# Files of an earlier scan read back: a simulated and a real scan's report.json, a plan.json, a run.json.
+put("scan_folder", "report-simulated", json.dumps({"seeds": {"simulation": 7}, "material": {"spec": "sample:orange-lacquer"}}))
+put("scan_folder", "report-real", json.dumps({"seeds": {}, "material": {"name": "part 17"}}))
+put("scan_folder", "report-bad-material", json.dumps({"seeds": {"simulation": 7}, "material": "sample:orange-lacquer"}))
+put("scan_folder", "plan", json.dumps({"poses": [{"index": 0, "axes": {"light": 10.0}}], "unreachable": []}))
+put("scan_folder", "run", json.dumps({"run": "dry-run-1", "files": ["report.json", "samples.json", "../x"]}))
 print("seeds written to", corpus)

@@ -24,6 +24,7 @@ GANTRY_FUZZ_DECLARE(grbl_status)
 GANTRY_FUZZ_DECLARE(pixel_payload)
 GANTRY_FUZZ_DECLARE(scan_request)
 GANTRY_FUZZ_DECLARE(journal)
+GANTRY_FUZZ_DECLARE(scan_folder)
 
 namespace {
 
@@ -39,7 +40,7 @@ const Target kTargets[] = {
     {"mask", fuzz_mask},                 {"register_map", fuzz_register_map},
     {"light_protocol", fuzz_light_protocol}, {"grbl_status", fuzz_grbl_status},
     {"pixel_payload", fuzz_pixel_payload}, {"scan_request", fuzz_scan_request},
-    {"journal", fuzz_journal},
+    {"journal", fuzz_journal},           {"scan_folder", fuzz_scan_folder},
 };
 
 }  // namespace

@@ -27,11 +27,16 @@ const fit_priors::FitCells& check_cells() {
 
 TEST_CASE("A two-lobe fit recovers a member of its family, inside the parameter box", "[fit_priors]") {
   // A metal-like member: no diffuse part (its colour on the lower bound), a sharp and a broad lobe.
+  namespace zi = a::two_lobe_z;
   a::TwoLobeParams z{};
-  z[0] = z[1] = z[2] = a::kLnColourMin;
-  z[3] = 0.5, z[4] = 0.2, z[5] = -0.1, z[6] = 0.0, z[7] = -3.0, z[8] = -3.5;
-  z[9] = -3.0, z[10] = -3.2, z[11] = -3.5, z[12] = 2.0, z[13] = -0.5, z[14] = -2.0;
-  z[15] = 0.0, z[16] = 1.0, z[17] = 2.0;
+  for (int c = 0; c < 3; ++c) {
+    z[zi::diffuse(c)] = a::kLnColourMin;
+    z[zi::lobe_colour(0, c)] = 0.5 - 0.3 * c;
+    z[zi::lobe_colour(1, c)] = -3.0 - 0.25 * c;
+  }
+  z[zi::lobe_gain(0)] = 0.0, z[zi::lobe_alpha(0)] = -3.0, z[zi::lobe_gamma(0)] = -3.5, z[zi::cos_power(0)] = 1.0;
+  z[zi::lobe_gain(1)] = 2.0, z[zi::lobe_alpha(1)] = -0.5, z[zi::lobe_gamma(1)] = -2.0, z[zi::cos_power(1)] = 2.0;
+  z[zi::edge()] = 0.0;
   const a::AnalyticMaterial m = a::two_lobe_material("member", z);
   m.prepare();
   const fit_priors::FitResult f = fit_priors::fit_two_lobe(m, cells(), 1e-3);

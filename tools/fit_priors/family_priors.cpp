@@ -14,12 +14,13 @@ namespace fit_priors {
 namespace a = brdf::analytic;
 namespace {
 constexpr int kP = a::kTwoLobeParams;
+namespace zi = a::two_lobe_z;
 
 // A short name from what the family's mean looks like: its sharp lobe's roughness and the balance of
 // the lobes' colour at normal incidence against the diffuse albedo (green channel).
 std::string describe(const a::TwoLobeParams& mean) {
   const a::TwoLobe t = a::two_lobe_from_params(mean);
-  const double spec = std::exp(mean[4]) + std::exp(mean[10]);
+  const double spec = std::exp(mean[zi::lobe_colour(0, 1)]) + std::exp(mean[zi::lobe_colour(1, 1)]);
   const double diffuse = t.diffuse[1];
   const char* balance = spec > 10 * diffuse ? "specular" : spec > diffuse ? "glossy" : "diffuse";
   const char* finish = t.lobe[0].alpha < 0.02 ? "sharp" : t.lobe[0].alpha < 0.08 ? "smooth" : "rough";
@@ -119,7 +120,8 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
   }
   // A deterministic order: by the sharp lobe's roughness, then size.
   std::sort(out.begin(), out.end(), [](const Family& x, const Family& y) {
-    return x.mean[7] != y.mean[7] ? x.mean[7] < y.mean[7] : x.members.size() > y.members.size();
+    const int alpha0 = zi::lobe_alpha(0);
+    return x.mean[alpha0] != y.mean[alpha0] ? x.mean[alpha0] < y.mean[alpha0] : x.members.size() > y.members.size();
   });
   for (std::size_t i = 0; i < out.size(); ++i) {
     int same = 0;

@@ -18,6 +18,8 @@
 
 namespace {
 
+namespace zi = brdf::analytic::two_lobe_z;
+
 struct Args {
   std::vector<std::string> materials;
   std::string out, fits;
@@ -60,7 +62,7 @@ int run(const Args& a) {
     const auto t = brdf::analytic::two_lobe_from_params(f.z);
     std::printf("%-28s fit %.4f check %.4f  rho_d %.3f  alpha %.4f/%.3f  gamma %.2f/%.2f  gain %.2f/%.2f\n",
                 mats[static_cast<std::size_t>(i)]->name().c_str(), f.rmse, check_rmse[static_cast<std::size_t>(i)],
-                t.diffuse[1], t.lobe[0].alpha, t.lobe[1].alpha, t.lobe[0].gamma, t.lobe[1].gamma, std::exp(f.z[6]), std::exp(f.z[12]));
+                t.diffuse[1], t.lobe[0].alpha, t.lobe[1].alpha, t.lobe[0].gamma, t.lobe[1].gamma, std::exp(f.z[zi::lobe_gain(0)]), std::exp(f.z[zi::lobe_gain(1)]));
     mean_fit += f.rmse / n;
     mean_check += check_rmse[static_cast<std::size_t>(i)] / n;
     z.push_back(f.z);

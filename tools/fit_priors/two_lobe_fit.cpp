@@ -11,6 +11,7 @@
 
 namespace fit_priors {
 namespace a = brdf::analytic;
+namespace zi = a::two_lobe_z;
 namespace {
 
 using Params = a::TwoLobeParams;
@@ -120,18 +121,17 @@ Params start(const Eigen::VectorXd& target, const FitCells& cells, double eps, d
     std::nth_element(sorted.begin(), sorted.begin() + n / 5, sorted.end());
     const double diffuse = sorted[n / 5];
     const double peak = *std::max_element(f.begin(), f.end());
-    z[c] = std::log(std::max(std::numbers::pi * diffuse, 1e-6));
+    z[zi::diffuse(c)] = std::log(std::max(std::numbers::pi * diffuse, 1e-6));
     const double spec = std::max(peak - diffuse, 1e-5);
-    z[3 + c] = std::log(std::clamp(4 * std::numbers::pi * alpha0 * alpha0 * spec, 1e-6, 100.0));
-    z[9 + c] = std::log(std::clamp(0.3 * 4 * std::numbers::pi * alpha1 * alpha1 * diffuse, 1e-6, 100.0));
+    z[zi::lobe_colour(0, c)] = std::log(std::clamp(4 * std::numbers::pi * alpha0 * alpha0 * spec, 1e-6, 100.0));
+    z[zi::lobe_colour(1, c)] = std::log(std::clamp(0.3 * 4 * std::numbers::pi * alpha1 * alpha1 * diffuse, 1e-6, 100.0));
   }
-  z[15] = logit(0.3);
-  z[16] = z[17] = logit(0.9);
+  z[zi::edge()] = logit(0.3);
   for (int j = 0; j < 2; ++j) {
-    const int b = 3 + 6 * j;
-    z[b + 3] = std::log(4.0);
-    z[b + 4] = logit(((j == 0 ? alpha0 : alpha1) - a::kAlphaMin) / (a::kAlphaMax - a::kAlphaMin));
-    z[b + 5] = logit(((j == 0 ? gamma0 : gamma1) - 1.0 - a::kGammaMinusOneMin) / (a::kGammaMinusOneMax - a::kGammaMinusOneMin));
+    z[zi::cos_power(j)] = logit(0.9);
+    z[zi::lobe_gain(j)] = std::log(4.0);
+    z[zi::lobe_alpha(j)] = logit(((j == 0 ? alpha0 : alpha1) - a::kAlphaMin) / (a::kAlphaMax - a::kAlphaMin));
+    z[zi::lobe_gamma(j)] = logit(((j == 0 ? gamma0 : gamma1) - 1.0 - a::kGammaMinusOneMin) / (a::kGammaMinusOneMax - a::kGammaMinusOneMin));
   }
   for (int k = 0; k < kP; ++k) z[k] = std::clamp(z[k], a::two_lobe_param_range(k).lo, a::two_lobe_param_range(k).hi);
   return z;

@@ -110,7 +110,8 @@ AnalyticMaterial prior_material(int index, Rng& r) {
   const double albedo = largest_albedo(two_lobe_from_params(z));
   if (albedo > kMaxAlbedo) {
     const double ln_scale = std::log(kMaxAlbedo / albedo);
-    for (int c = 0; c < 3; ++c) z[c] += ln_scale, z[3 + c] += ln_scale, z[9 + c] += ln_scale;
+    for (int c = 0; c < 3; ++c)
+      for (int k : {two_lobe_z::diffuse(c), two_lobe_z::lobe_colour(0, c), two_lobe_z::lobe_colour(1, c)}) z[k] += ln_scale;
   }
   return two_lobe_material(name, z);
 }

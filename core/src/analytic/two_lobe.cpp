@@ -8,47 +8,67 @@
 namespace brdf::analytic {
 namespace {
 
+namespace zi = two_lobe_z;
+
 double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourMax)); }
 
-}  // namespace
+// Every index of the layout is used exactly once, so that no parameter is forgotten or shared.
+constexpr bool layout_is_a_bijection() {
+  std::array<int, kTwoLobeParams> uses{};
+  auto use = [&](int k) {
+    if (k < 0 || k >= kTwoLobeParams) return false;
+    ++uses[static_cast<std::size_t>(k)];
+    return true;
+  };
+  bool in_range = use(zi::edge());
+  for (int c = 0; c < 3; ++c) in_range = use(zi::diffuse(c)) && in_range;
+  for (int j = 0; j < 2; ++j) {
+    for (int c = 0; c < 3; ++c) in_range = use(zi::lobe_colour(j, c)) && in_range;
+    in_range = use(zi::lobe_gain(j)) && use(zi::lobe_alpha(j)) && use(zi::lobe_gamma(j)) && use(zi::cos_power(j)) && in_range;
+  }
+  for (int u : uses)
+    if (u != 1) return false;
+  return in_range;
+}
+static_assert(layout_is_a_bijection(), "two_lobe_z must give each of the kTwoLobeParams parameters one index");
 
-static_assert(kTwoLobeParams == 18, "this file (and tools/fit_priors, core/src/analytic/generator.cpp) index the 18-parameter layout by hand");
+}  // namespace
 
 ParamRange two_lobe_param_range(int k) {
   if (k < 0 || k >= kTwoLobeParams) std::abort();
   const ParamRange colour_range{kLnColourMin, kLnColourMax};
-  if (k < 3) return colour_range;
-  if (k < 15) {  // lobe j's block from b = 3 + 6 j: colour b..b+2, gain b+3, alpha and gamma logits
-    const int offset = (k - 3) % 6;
-    if (offset < 3) return colour_range;
-    if (offset == 3) return {std::log(kGainMin), std::log(kGainMax)};
-  }
+  for (int c = 0; c < 3; ++c)
+    if (k == zi::diffuse(c) || k == zi::lobe_colour(0, c) || k == zi::lobe_colour(1, c)) return colour_range;
+  if (k == zi::lobe_gain(0) || k == zi::lobe_gain(1)) return {std::log(kGainMin), std::log(kGainMax)};
   return {-kLogitBound, kLogitBound};
 }
 
 TwoLobe two_lobe_from_params(const TwoLobeParams& z) {
   TwoLobe t;
-  for (int c = 0; c < 3; ++c) t.diffuse[c] = colour(z[c]);
-  t.edge = logistic(z[15]);
+  for (int c = 0; c < 3; ++c) t.diffuse[c] = colour(z[zi::diffuse(c)]);
+  t.edge = logistic(z[zi::edge()]);
   for (int j = 0; j < 2; ++j) {
-    const int b = 3 + 6 * j;
-    const double f0 = 1.0 / std::clamp(std::exp(z[b + 3]), kGainMin, kGainMax);
+    const double f0 = 1.0 / std::clamp(std::exp(z[zi::lobe_gain(j)]), kGainMin, kGainMax);
     GtrLobe& l = t.lobe[j];
     l.fresnel = SchlickFresnel{{f0, f0, f0}};
-    for (int c = 0; c < 3; ++c) l.tint[c] = colour(z[b + c]) / f0;
-    l.cos_power = logistic(z[16 + j]);
-    l.alpha = kAlphaMin + (kAlphaMax - kAlphaMin) * logistic(z[b + 4]);
-    l.gamma = 1.0 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) * logistic(z[b + 5]);
+    for (int c = 0; c < 3; ++c) l.tint[c] = colour(z[zi::lobe_colour(j, c)]) / f0;
+    l.cos_power = logistic(z[zi::cos_power(j)]);
+    l.alpha = kAlphaMin + (kAlphaMax - kAlphaMin) * logistic(z[zi::lobe_alpha(j)]);
+    l.gamma = 1.0 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) * logistic(z[zi::lobe_gamma(j)]);
   }
   return t;
 }
 
 TwoLobeParams sharper_lobe_first(const TwoLobeParams& z) {
   TwoLobeParams out = z;
-  if (z[13] >= z[7]) return out;  // alpha is increasing in its logit
-  for (int k = 0; k < 6; ++k) std::swap(out[3 + k], out[9 + k]);
-  std::swap(out[16], out[17]);
+  if (z[zi::lobe_alpha(1)] >= z[zi::lobe_alpha(0)]) return out;  // alpha is increasing in its logit
+  auto swap_lobes = [&out](auto index) { std::swap(out[index(0)], out[index(1)]); };
+  for (int c = 0; c < 3; ++c) swap_lobes([c](int j) { return zi::lobe_colour(j, c); });
+  swap_lobes(zi::lobe_gain);
+  swap_lobes(zi::lobe_alpha);
+  swap_lobes(zi::lobe_gamma);
+  swap_lobes(zi::cos_power);
   return out;
 }
 

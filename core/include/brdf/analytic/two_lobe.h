@@ -26,6 +26,18 @@ namespace brdf::analytic {
 inline constexpr int kTwoLobeParams = 18;
 using TwoLobeParams = std::array<double, kTwoLobeParams>;
 
+// Where each parameter sits in z (the layout above); code that reads or writes one parameter of
+// TwoLobeParams goes through these, c a colour channel in 0..2, j a lobe in 0..1.
+namespace two_lobe_z {
+constexpr int diffuse(int c) { return c; }
+constexpr int lobe_colour(int j, int c) { return 3 + 6 * j + c; }
+constexpr int lobe_gain(int j) { return 6 + 6 * j; }
+constexpr int lobe_alpha(int j) { return 7 + 6 * j; }
+constexpr int lobe_gamma(int j) { return 8 + 6 * j; }
+constexpr int edge() { return 15; }
+constexpr int cos_power(int j) { return 16 + j; }
+}  // namespace two_lobe_z
+
 inline constexpr double kAlphaMax = 0.95;
 inline constexpr double kAlphaMin = 5e-4;
 inline constexpr double kGammaMinusOneMin = -0.8;

@@ -1,0 +1,62 @@
+// The scan history (gantryd/history.h): what is put comes back, and what the database holds is shown
+// as valid JSON even when the file was edited.
+#include <catch2/catch.hpp>
+
+#include <sqlite3.h>
+
+#include "gantryd/history.h"
+#include "scratch.h"
+
+namespace d = gantry::daemon;
+
+namespace {
+
+d::HistoryRecord record(const std::string& id) {
+  d::HistoryRecord r;
+  r.id = id;
+  r.operator_name = "tech";
+  r.name = "part 7";
+  r.material = "sample:grey-felt";
+  r.n = 20;
+  r.samples_done = 20;
+  r.queued_at = "2026-12-21T10:00:00Z";
+  r.status = "complete";
+  r.mapped_rmse = 0.1;
+  r.qc_verdict = "pass";
+  r.qc_figures = R"({"reference": "sample:grey-felt", "samples_used": 8, "criteria": {"delta_e00": 0.4}})";
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("history: a record put comes back, its QC figures as JSON", "[history]") {
+  const auto dir = test::scratch_folder("history", "roundtrip");
+  d::History h(dir / "history.sqlite");
+  h.put(record("s1"));
+  const auto r = h.get("s1");
+  REQUIRE(r.has_value());
+  const nlohmann::json j = d::to_json(*r);
+  CHECK(j["qc"]["samples_used"] == 8);
+  CHECK(j["mapped_rmse"] == 0.1);
+  CHECK(j["started_at"].is_null());
+  CHECK_FALSE(h.get("s2").has_value());
+}
+
+TEST_CASE("history: QC figures the database holds that are not JSON are reported, not passed on", "[history]") {
+  const auto dir = test::scratch_folder("history", "edited");
+  const auto file = dir / "history.sqlite";
+  {
+    d::History h(file);
+    h.put(record("s1"));
+  }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(file.c_str(), &db) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(db, "UPDATE scans SET qc_figures = '{\"criteria\": ' WHERE id = 's1'", nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  d::History h(file);
+  const auto r = h.get("s1");
+  REQUIRE(r.has_value());
+  const nlohmann::json j = d::to_json(*r);
+  CHECK(j["qc"]["error"].get<std::string>().find("not JSON") != std::string::npos);
+  CHECK(nlohmann::json::parse(j.dump())["qc"] == j["qc"]);  // the whole record serialises as JSON
+}
