@@ -111,12 +111,15 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1]+'/report.json')); m=js
   && echo "ok:   report.json belongs to run.json's run" || { echo "FAIL: report and run marker disagree"; fails=$((fails + 1)); }
 
 # A run.json is an input too: it removes only files a dry run writes, and never an input of this run
-# (refused before anything is removed).
+# (refused before anything is removed); a name that is not a plain file name refuses the whole file.
 mkdir "$tmp/dry2"
 echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary", "../m.model"]}' > "$tmp/dry2/run.json"
 echo '{}' > "$tmp/dry2/plan.json"
 echo keep > "$tmp/dry2/keep.txt"
 cp "$tmp/r.binary" "$tmp/dry2/reconstruction.binary"
+expect 2 "dry2/run.json: /files/3: \"../m.model\" is not a plain file name" -- \
+  "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/dry2"
+echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary"]}' > "$tmp/dry2/run.json"
 expect 2 "reconstruction.binary: file of an earlier run: the same file as an input" -- \
   "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --material "$tmp/dry2/reconstruction.binary" --out "$tmp/dry2"
 [ -f "$tmp/dry2/keep.txt" ] && [ -f "$tmp/dry2/plan.json" ] && cmp -s "$tmp/dry2/reconstruction.binary" "$tmp/r.binary" && [ -f "$tmp/m.model" ] \
