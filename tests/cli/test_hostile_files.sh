@@ -117,7 +117,7 @@ echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary", "
 echo '{}' > "$tmp/dry2/plan.json"
 echo keep > "$tmp/dry2/keep.txt"
 cp "$tmp/r.binary" "$tmp/dry2/reconstruction.binary"
-expect 2 "dry2/run.json: /files/3: \"../m.model\" is not a plain file name" -- \
+expect 2 "dry2/run.json: /files/3 = \"../m.model\": is not a plain file name" -- \
   "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/dry2"
 echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary"]}' > "$tmp/dry2/run.json"
 expect 2 "reconstruction.binary: file of an earlier run: the same file as an input" -- \

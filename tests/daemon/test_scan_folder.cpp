@@ -21,7 +21,7 @@ TEST_CASE("scan folder: a malformed report is refused naming the file and the fi
     CHECK_THROWS_WITH(d::simulated_material_spec(json::parse(text), "ref/report.json"),
                       Contains("ref/report.json") && Contains(field));
   };
-  refused("[1, 2]", "expected a JSON object");
+  refused("[1, 2]", "/ = [1,2]: must be an object");
   refused(R"({"seeds": 7})", "/seeds");
   refused(R"({"seeds": {"simulation": 1}})", "/material");
   refused(R"({"seeds": {"simulation": 1}, "material": "sample:grey-felt"})", "/material");
@@ -36,7 +36,7 @@ TEST_CASE("scan folder: a scan resumes only on the poses it planned", "[scan_fol
   json other = poses;
   other[1]["axes"]["light"] = 21.0;
   CHECK_THROWS_WITH(d::require_same_poses(json{{"poses", other}}, poses, "s/plan.json"), Contains("s/plan.json") && Contains("not resumable"));
-  CHECK_THROWS_WITH(d::require_same_poses(json::array(), poses, "s/plan.json"), Contains("expected a JSON object"));
+  CHECK_THROWS_WITH(d::require_same_poses(json::array(), poses, "s/plan.json"), Contains("must be an object"));
   CHECK_THROWS_WITH(d::require_same_poses(json{{"poses", 3}}, poses, "s/plan.json"), Contains("/poses"));
   CHECK_THROWS_WITH(d::require_same_poses(json::object(), poses, "s/plan.json"), Contains("/poses"));
 }
@@ -51,5 +51,5 @@ TEST_CASE("scan folder: an earlier dry run's file list holds plain file names on
   CHECK_THROWS_WITH(d::earlier_run_files(json::parse(R"({"files": [""]})"), "o/run.json"), Contains("/files/0"));
   CHECK_THROWS_WITH(d::earlier_run_files(json::parse(R"({"files": [3]})"), "o/run.json"), Contains("/files/0"));
   CHECK_THROWS_WITH(d::earlier_run_files(json::parse(R"({"files": "report.json"})"), "o/run.json"), Contains("/files"));
-  CHECK_THROWS_WITH(d::earlier_run_files(json::parse("null"), "o/run.json"), Contains("expected a JSON object"));
+  CHECK_THROWS_WITH(d::earlier_run_files(json::parse("null"), "o/run.json"), Contains("must be an object"));
 }

@@ -16,16 +16,16 @@ double colour(double z) { return std::exp(std::clamp(z, kLnColourMin, kLnColourM
 // Every index of the layout is used exactly once, so that no parameter is forgotten or shared.
 constexpr bool layout_is_a_bijection() {
   std::array<int, kTwoLobeParams> uses{};
+  bool in_range = true;
   auto use = [&](int k) {
-    if (k < 0 || k >= kTwoLobeParams) return false;
-    ++uses[static_cast<std::size_t>(k)];
-    return true;
+    if (k < 0 || k >= kTwoLobeParams) in_range = false;
+    else ++uses[static_cast<std::size_t>(k)];
   };
-  bool in_range = use(zi::edge());
-  for (int c = 0; c < 3; ++c) in_range = use(zi::diffuse(c)) && in_range;
+  use(zi::edge());
+  for (int c = 0; c < 3; ++c) use(zi::diffuse(c));
   for (int j = 0; j < 2; ++j) {
-    for (int c = 0; c < 3; ++c) in_range = use(zi::lobe_colour(j, c)) && in_range;
-    in_range = use(zi::lobe_gain(j)) && use(zi::lobe_alpha(j)) && use(zi::lobe_gamma(j)) && use(zi::cos_power(j)) && in_range;
+    for (int c = 0; c < 3; ++c) use(zi::lobe_colour(j, c));
+    for (int k : {zi::lobe_gain(j), zi::lobe_alpha(j), zi::lobe_gamma(j), zi::cos_power(j)}) use(k);
   }
   for (int u : uses)
     if (u != 1) return false;
