@@ -1,7 +1,7 @@
 # gantryd: composes the core, the backends (sim/, sim/peers/ and drivers/) and the measurement pipeline.
 
-# The daemon's own file formats (scan requests, journal lines, PLAN.json, the scan folder's files read back), on the core alone: the fuzz
-# build links them without the backends.
+# The daemon's own file formats (scan requests, journal lines, PLAN.json, the scan folder's files read
+# back), on the core alone: the fuzz build links them without the backends.
 add_library(gantry_formats STATIC src/scan_request.cpp src/journal.cpp src/plan_json.cpp src/scan_folder.cpp)
 target_include_directories(gantry_formats PUBLIC include)
 target_link_libraries(gantry_formats PUBLIC gantry_core)

@@ -87,8 +87,8 @@ QcReference scan_reference(const std::filesystem::path& folder, const std::strin
   r.name = spec;
   r.samples = brdf::read_samples(file);
   if (r.samples.empty()) throw brdf::InputError(file.string() + ": no samples (the reference scan measured nothing)");
-  if (resolve && std::filesystem::is_regular_file(folder / "report.json")) {
-    const auto report = folder / "report.json";
+  const auto report = folder / "report.json";
+  if (resolve && std::filesystem::is_regular_file(report)) {
     try {
       if (const auto spec = simulated_material_spec(brdf::read_json_input(report, "reference scan report"), report.string()))
         r.truth = resolve(*spec);
