@@ -40,6 +40,7 @@ set(brdf_maths_sources
   src/holdout_sets.cpp
   src/analytic/fresnel.cpp
   src/analytic/microfacet.cpp
+  src/analytic/lobe_shape.cpp
   src/analytic/lobes.cpp
   src/analytic/material.cpp
   src/analytic/two_lobe.cpp

@@ -169,6 +169,58 @@ TEST_CASE("GTR lobes are normalised for every gamma and reduce to GGX at gamma =
   CHECK(gtr_ndf(0.9, kAlphaMin, 1.0 + kGammaMinusOneMax) >= 0.0);
 }
 
+TEST_CASE("A lobe shape is exp of a piecewise-linear a(u) + b(theta_d), zero at the peak and below 30 deg", "[analytic]") {
+  // cos theta_h for u = sqrt(theta_h / 90 deg), cos theta_d for theta_d.
+  auto cos_h = [](double u) { return std::cos(u * u * 0.5 * std::numbers::pi); };
+  const LobeShape flat;
+  for (double u : {0.0, 0.1, 0.5, 1.0})
+    for (double td : {0.0, 0.7, 1.5}) CHECK(lobe_shape_factor(flat, cos_h(u), std::cos(td)) == 1.0);
+  LobeShape s;
+  for (int k = 0; k < kShapeHalfKnots; ++k) s.ln_half[static_cast<std::size_t>(k)] = 0.3 * (k + 1) - 1.0;
+  for (int k = 0; k < kShapeDiffKnots; ++k) s.ln_diff[static_cast<std::size_t>(k)] = -0.5 * (k + 1);
+  const double cos_d0 = std::cos(0.2);  // below the first theta_d knot: b = 0
+  CHECK(lobe_shape_factor(s, 1.0, cos_d0) == Approx(1.0));  // a(0) = 0: the peak keeps the lobe's colour
+  for (int k = 1; k <= kShapeHalfKnots; ++k) {
+    CAPTURE(k);
+    CHECK(lobe_shape_factor(s, cos_h(kShapeHalfU[static_cast<std::size_t>(k)]), cos_d0) ==
+          Approx(std::exp(s.ln_half[static_cast<std::size_t>(k - 1)])).epsilon(1e-9));
+  }
+  // Halfway between two knots of a: the mean of their logs.
+  const double mid = 0.5 * (kShapeHalfU[2] + kShapeHalfU[3]);
+  CHECK(std::log(lobe_shape_factor(s, cos_h(mid), cos_d0)) == Approx(0.5 * (s.ln_half[1] + s.ln_half[2])).epsilon(1e-9));
+  // b at its knots (theta_h = 0, so a = 0), and zero up to the first one.
+  CHECK(lobe_shape_factor(s, 1.0, std::cos(kShapeDiffRad[0] - 1e-6)) == Approx(1.0));
+  for (int k = 1; k <= kShapeDiffKnots; ++k)
+    CHECK(lobe_shape_factor(s, 1.0, std::cos(kShapeDiffRad[static_cast<std::size_t>(k)])) ==
+          Approx(std::exp(s.ln_diff[static_cast<std::size_t>(k - 1)])).epsilon(1e-6));
+  // a and b add in the log.
+  const double both = lobe_shape_factor(s, cos_h(kShapeHalfU[4]), std::cos(kShapeDiffRad[2]));
+  CHECK(std::log(both) == Approx(s.ln_half[3] + s.ln_diff[1]).epsilon(1e-6));
+}
+
+TEST_CASE("The two-lobe family's shape multiplies both lobes and leaves the diffuse base alone", "[analytic]") {
+  namespace zi = two_lobe_z;
+  TwoLobeParams z{};
+  for (int c = 0; c < 3; ++c)
+    z[zi::diffuse(c)] = std::log(0.2), z[zi::lobe_colour(0, c)] = std::log(0.4), z[zi::lobe_colour(1, c)] = std::log(0.04);
+  z[zi::lobe_alpha(0)] = -2.0, z[zi::lobe_alpha(1)] = 0.5;
+  const TwoLobeParams plain = z;
+  z[zi::shape_half(3)] = 1.2;          // at u = kShapeHalfU[4]
+  z[zi::shape_diff(kShapeDiffKnots - 1)] = 9.0;  // beyond the bound: clamped
+  const TwoLobe t = two_lobe_from_params(z), p = two_lobe_from_params(plain);
+  REQUIRE(t.lobe[0].shape.has_value());
+  CHECK(t.lobe[1].shape->ln_half == t.lobe[0].shape->ln_half);
+  CHECK(t.lobe[0].shape->ln_diff[kShapeDiffKnots - 1] == kShapeLnBound);
+  CHECK(two_lobe_param_range(zi::shape_half(0)).hi == kShapeLnBound);
+  // A symmetric pair at theta_h = theta_h of that knot, theta_d small: lobes x e^1.2, diffuse unchanged.
+  const double th = kShapeHalfU[4] * kShapeHalfU[4] * 0.5 * std::numbers::pi;
+  const Vector3d wi = dir(th + 0.05, 0), wo = dir(th - 0.05, 0);  // h at theta_h = th, theta_d = 0.05
+  const brdf::Rgb shaped = eval_two_lobe(t, wi, wo), unshaped = eval_two_lobe(p, wi, wo);
+  const brdf::Rgb diffuse = eval_lobe(EdgeDarkDiffuse{p.diffuse, p.edge}, wi, wo);
+  for (int c = 0; c < 3; ++c)
+    CHECK(shaped[c] - diffuse[c] == Approx(std::exp(1.2) * (unshaped[c] - diffuse[c])).epsilon(1e-6));
+}
+
 TEST_CASE("Two-lobe parameters: colours at normal incidence, smooth bounds, grazing gain", "[analytic]") {
   namespace zi = two_lobe_z;
   TwoLobeParams z{};
@@ -204,6 +256,7 @@ TEST_CASE("Listing a two-lobe material's sharper lobe first changes no value", "
   z[zi::lobe_gain(0)] = 3.0, z[zi::lobe_alpha(0)] = 1.0, z[zi::lobe_gamma(0)] = -2.0, z[zi::cos_power(0)] = 2.0;
   z[zi::lobe_gain(1)] = 0.5, z[zi::lobe_alpha(1)] = -3.5, z[zi::lobe_gamma(1)] = -3.0, z[zi::cos_power(1)] = 0.5;
   z[zi::edge()] = -1.0;
+  z[zi::shape_half(1)] = 0.8, z[zi::shape_diff(2)] = -1.5;  // shared by the lobes: it stays where it is
   const TwoLobeParams s = sharper_lobe_first(z);
   CHECK(two_lobe_from_params(s).lobe[0].alpha < two_lobe_from_params(s).lobe[1].alpha);
   CHECK(sharper_lobe_first(s) == s);

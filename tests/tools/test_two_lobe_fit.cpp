@@ -26,7 +26,8 @@ const fit_priors::FitCells& check_cells() {
 }  // namespace
 
 TEST_CASE("A two-lobe fit recovers a member of its family, inside the parameter box", "[fit_priors]") {
-  // A metal-like member: no diffuse part (its colour on the lower bound), a sharp and a broad lobe.
+  // A metal-like member: no diffuse part (its colour on the lower bound), a sharp and a broad lobe, a
+  // shape that widens the peak's skirt and darkens it towards grazing theta_d (the fit starts flat).
   namespace zi = a::two_lobe_z;
   a::TwoLobeParams z{};
   for (int c = 0; c < 3; ++c) {
@@ -37,6 +38,7 @@ TEST_CASE("A two-lobe fit recovers a member of its family, inside the parameter 
   z[zi::lobe_gain(0)] = 0.0, z[zi::lobe_alpha(0)] = -3.0, z[zi::lobe_gamma(0)] = -3.5, z[zi::cos_power(0)] = 1.0;
   z[zi::lobe_gain(1)] = 2.0, z[zi::lobe_alpha(1)] = -0.5, z[zi::lobe_gamma(1)] = -2.0, z[zi::cos_power(1)] = 2.0;
   z[zi::edge()] = 0.0;
+  z[zi::shape_half(3)] = 0.8, z[zi::shape_half(4)] = 0.5, z[zi::shape_diff(2)] = -0.7, z[zi::shape_diff(3)] = -1.2;
   const a::AnalyticMaterial m = a::two_lobe_material("member", z);
   m.prepare();
   const fit_priors::FitResult f = fit_priors::fit_two_lobe(m, cells(), 1e-3);

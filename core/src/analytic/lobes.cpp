@@ -51,8 +51,10 @@ struct LobeEval {
     const double common = gtr_ndf(h.z(), l.alpha, l.gamma, ln_norm) * smith_g1(Distribution::ggx, ci, l.alpha) *
                           smith_g1(Distribution::ggx, co, l.alpha) /
                           (4.0 * (l.cos_power == 1.0 ? ci * co : std::pow(ci * co, l.cos_power)));
-    const Rgb F = eval_fresnel(l.fresnel, std::clamp(wi.dot(h), 0.0, 1.0));
-    return {l.tint[0] * F[0] * common, l.tint[1] * F[1] * common, l.tint[2] * F[2] * common};
+    const double cos_d = std::clamp(wi.dot(h), 0.0, 1.0);
+    const Rgb F = eval_fresnel(l.fresnel, cos_d);
+    const double shaped = l.shape ? common * lobe_shape_factor(*l.shape, h.z(), cos_d) : common;
+    return {l.tint[0] * F[0] * shaped, l.tint[1] * F[1] * shaped, l.tint[2] * F[2] * shaped};
   }
   Rgb operator()(const Retroreflective& l) const {
     const double g = std::acos(std::clamp(wi.dot(wo), -1.0, 1.0));

@@ -58,7 +58,7 @@ struct Describe {
   }
   std::string operator()(const GtrLobe& l) const {
     char b[64];
-    std::snprintf(b, sizeof b, "gtr(a=%.3f,g=%.2f)", l.alpha, l.gamma);
+    std::snprintf(b, sizeof b, "gtr(a=%.3f,g=%.2f%s)", l.alpha, l.gamma, l.shape ? ",shaped" : "");
     return b;
   }
   std::string operator()(const Retroreflective&) const { return "retro"; }

@@ -27,6 +27,8 @@ constexpr bool layout_is_a_bijection() {
     for (int c = 0; c < 3; ++c) use(zi::lobe_colour(j, c));
     for (int k : {zi::lobe_gain(j), zi::lobe_alpha(j), zi::lobe_gamma(j), zi::cos_power(j)}) use(k);
   }
+  for (int k = 0; k < kShapeHalfKnots; ++k) use(zi::shape_half(k));
+  for (int k = 0; k < kShapeDiffKnots; ++k) use(zi::shape_diff(k));
   for (int u : uses)
     if (u != 1) return false;
   return in_range;
@@ -41,6 +43,7 @@ ParamRange two_lobe_param_range(int k) {
   for (int c = 0; c < 3; ++c)
     if (k == zi::diffuse(c) || k == zi::lobe_colour(0, c) || k == zi::lobe_colour(1, c)) return colour_range;
   if (k == zi::lobe_gain(0) || k == zi::lobe_gain(1)) return {std::log(kGainMin), std::log(kGainMax)};
+  if (k >= zi::shape_half(0)) return {-kShapeLnBound, kShapeLnBound};
   return {-kLogitBound, kLogitBound};
 }
 
@@ -48,12 +51,18 @@ TwoLobe two_lobe_from_params(const TwoLobeParams& z) {
   TwoLobe t;
   for (int c = 0; c < 3; ++c) t.diffuse[c] = colour(z[zi::diffuse(c)]);
   t.edge = logistic(z[zi::edge()]);
+  LobeShape shape;
+  for (int k = 0; k < kShapeHalfKnots; ++k)
+    shape.ln_half[static_cast<std::size_t>(k)] = std::clamp(z[zi::shape_half(k)], -kShapeLnBound, kShapeLnBound);
+  for (int k = 0; k < kShapeDiffKnots; ++k)
+    shape.ln_diff[static_cast<std::size_t>(k)] = std::clamp(z[zi::shape_diff(k)], -kShapeLnBound, kShapeLnBound);
   for (int j = 0; j < 2; ++j) {
     const double f0 = 1.0 / std::clamp(std::exp(z[zi::lobe_gain(j)]), kGainMin, kGainMax);
     GtrLobe& l = t.lobe[j];
     l.fresnel = SchlickFresnel{{f0, f0, f0}};
     for (int c = 0; c < 3; ++c) l.tint[c] = colour(z[zi::lobe_colour(j, c)]) / f0;
     l.cos_power = logistic(z[zi::cos_power(j)]);
+    l.shape = shape;
     l.alpha = kAlphaMin + (kAlphaMax - kAlphaMin) * logistic(z[zi::lobe_alpha(j)]);
     l.gamma = 1.0 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) * logistic(z[zi::lobe_gamma(j)]);
   }

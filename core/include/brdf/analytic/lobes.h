@@ -4,10 +4,12 @@
 #include <array>
 #include <complex>
 #include <limits>
+#include <optional>
 #include <variant>
 
 #include <Eigen/Core>
 
+#include "brdf/analytic/lobe_shape.h"
 #include "brdf/analytic/microfacet.h"
 #include "brdf/material.h"
 
@@ -75,6 +77,7 @@ struct Sheen {
 // show (their peaks fall off near the horizon).
 // gamma = 2 is GGX; gamma < 2 gives the heavier tails of measured materials (gamma -> 1 is the limit
 // (alpha^2 - 1) / (2 pi ln alpha)). alpha in (0, 1), gamma > 0 (normalisable for every gamma).
+// With a shape (lobe_shape.h), f is multiplied by its factor: D is then no longer normalised.
 struct GtrLobe {
   double alpha = 0.1;
   double gamma = 2.0;
@@ -84,6 +87,7 @@ struct GtrLobe {
   // ln of D's normalisation, gtr_ln_norm(alpha, gamma); AnalyticMaterial's constructor fills it, NaN
   // means "compute it at every evaluation".
   double ln_norm = std::numeric_limits<double>::quiet_NaN();
+  std::optional<LobeShape> shape;
 };
 
 using Lobe = std::variant<Lambertian, OrenNayar, MicrofacetLobe, Retroreflective, Sheen, GtrLobe, EdgeDarkDiffuse>;

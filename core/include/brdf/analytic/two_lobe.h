@@ -1,7 +1,9 @@
 #pragma once
 // The two-lobe family the built-in database draws from, and that tools/fit_priors fits to measured
-// materials at development time: a diffuse base darkened at grazing angles plus two GTR lobes,
-//   f = rho_d / pi (1 - e x_i)(1 - e x_o) + sum_j s_j * D_gtr(h; alpha_j, gamma_j) G1(i) G1(o) S_j(i . h) / (4 (cos_i cos_o)^q_j),
+// materials at development time: a diffuse base darkened at grazing angles plus two GTR lobes under
+// one shared shape correction (lobe_shape.h),
+//   f = rho_d / pi (1 - e x_i)(1 - e x_o)
+//       + exp(a(u) + b(theta_d)) sum_j s_j * D_gtr(h; alpha_j, gamma_j) G1(i) G1(o) S_j(i . h) / (4 (cos_i cos_o)^q_j),
 //   S_j(c) = 1 + (g_j - 1)(1 - c)^5,  x = (1 - cos)^5,
 // where s_j is the lobe's colour at normal incidence and g_j its gain at grazing incidence: Schlick's
 // Fresnel with f0 = 1 / g_j, times g_j (lobes.h; g_j < 1, f0 > 1, lets a lobe fall off at grazing
@@ -14,16 +16,19 @@
 //   z[8+6j]        gamma_j = 1 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) logistic(z)
 //   z[15]          e = logistic(z)
 //   z[16+j]        q_j = logistic(z)
+//   z[18..25]      a at the knots kShapeHalfU[1..8], in [-kShapeLnBound, kShapeLnBound]
+//   z[26..30]      b at the knots kShapeDiffRad[1..5], likewise
 // (smooth bounds, so that a fit never sits on a clamp with a zero gradient); colours and gains are
 // clamped to the ranges below.
 #include <array>
 #include <string>
 
+#include "brdf/analytic/lobe_shape.h"
 #include "brdf/analytic/material.h"
 
 namespace brdf::analytic {
 
-inline constexpr int kTwoLobeParams = 18;
+inline constexpr int kTwoLobeParams = 18 + kShapeHalfKnots + kShapeDiffKnots;
 using TwoLobeParams = std::array<double, kTwoLobeParams>;
 
 // Where each parameter sits in z (the layout above); code that reads or writes one parameter of
@@ -36,6 +41,8 @@ constexpr int lobe_alpha(int j) { return 7 + 6 * j; }
 constexpr int lobe_gamma(int j) { return 8 + 6 * j; }
 constexpr int edge() { return 15; }
 constexpr int cos_power(int j) { return 16 + j; }
+constexpr int shape_half(int k) { return 18 + k; }                    // k in 0..kShapeHalfKnots-1
+constexpr int shape_diff(int k) { return 18 + kShapeHalfKnots + k; }  // k in 0..kShapeDiffKnots-1
 }  // namespace two_lobe_z
 
 inline constexpr double kAlphaMax = 0.95;
@@ -50,8 +57,9 @@ inline constexpr double kLnColourMax = 6.0;    // s_j <= 400 (a sharp lobe's pea
 inline constexpr double kLogitBound = 8.0;
 
 // The box of z in which every parameter still changes f: colours and gains within their clamps, logits
-// within +-kLogitBound. Beyond it f is flat in that parameter, so a fit must stay inside (a free fit
-// drifts out to arbitrary values that would enter the families' covariances).
+// within +-kLogitBound, shape knots within +-kShapeLnBound. Beyond it f is flat in that parameter, so a
+// fit must stay inside (a free fit drifts out to arbitrary values that would enter the families'
+// covariances).
 struct ParamRange {
   double lo, hi;
 };
@@ -60,7 +68,7 @@ ParamRange two_lobe_param_range(int k);
 struct TwoLobe {
   Rgb diffuse{};               // rho_d
   double edge = 0.0;           // e
-  std::array<GtrLobe, 2> lobe; // tint = s_j g_j, Schlick f0 = 1 / g_j
+  std::array<GtrLobe, 2> lobe; // tint = s_j g_j, Schlick f0 = 1 / g_j, both with the family's shape
 };
 
 TwoLobe two_lobe_from_params(const TwoLobeParams& z);

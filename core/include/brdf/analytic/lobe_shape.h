@@ -1,0 +1,31 @@
+#pragma once
+// A free correction of a specular lobe's shape, for the peaks and grazing rises of measured materials
+// that no closed-form distribution follows (docs/model.md, "A lobe shape of its own"):
+//   f_shaped = f_lobe * exp(a(u) + b(theta_d)),  u = sqrt(theta_h / 90 deg) (the MERL grid's theta_h axis),
+// a and b piecewise linear between fixed knots, a = 0 at theta_h = 0 and b = 0 for theta_d up to
+// 30 deg, so the lobe's colour keeps its meaning at the peak; both hold their last value beyond the
+// last knot.
+#include <array>
+
+namespace brdf::analytic {
+
+inline constexpr int kShapeHalfKnots = 8;  // free knots of a, after the fixed a(0) = 0
+inline constexpr int kShapeDiffKnots = 5;  // free knots of b, after the fixed b(30 deg) = 0
+// u of every knot of a, the fixed first one included: theta_h 0, 0.58, 1.52, 3.25, 6.6, 11.7, 20.7, 38, 90 deg.
+inline constexpr std::array<double, kShapeHalfKnots + 1> kShapeHalfU = {0.0, 0.08, 0.13, 0.19, 0.27, 0.36, 0.48, 0.65, 1.0};
+// theta_d of every knot of b, the fixed first one included: 30, 45, 60, 70, 80, 90 deg.
+inline constexpr std::array<double, kShapeDiffKnots + 1> kShapeDiffRad = {
+    0.5235987755982988, 0.7853981633974483, 1.0471975511965976, 1.2217304763960306, 1.3962634015954636,
+    1.5707963267948966};
+// Knot values beyond this no longer act as a shape but as switching a lobe off or on.
+inline constexpr double kShapeLnBound = 5.0;
+
+struct LobeShape {
+  std::array<double, kShapeHalfKnots> ln_half{};  // a at kShapeHalfU[1..]
+  std::array<double, kShapeDiffKnots> ln_diff{};  // b at kShapeDiffRad[1..]
+};
+
+// exp(a(u) + b(theta_d)) for cos theta_h and cos theta_d of a light and view pair.
+double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d);
+
+}  // namespace brdf::analytic
