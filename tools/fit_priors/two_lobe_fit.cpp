@@ -48,7 +48,8 @@ double rmse_of(const Eigen::VectorXd& r) {
 }
 
 // Levenberg-Marquardt (Marquardt 1963: damping lambda diag(J^T J)) with a forward-difference Jacobian.
-FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const FitCells& cells, double eps) {
+// Only the first `free` parameters move; the others stay as given.
+FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const FitCells& cells, double eps, int free = kP) {
   Eigen::VectorXd y, yp;
   model_log(z, cells, eps, y);
   Eigen::VectorXd r = y - target;
@@ -57,6 +58,10 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
   Eigen::MatrixXd J(r.size(), kP);
   for (int it = 0; it < kMaxIterations; ++it) {
     for (int k = 0; k < kP; ++k) {
+      if (k >= free) {
+        J.col(k).setZero();
+        continue;
+      }
       Params zp = z;
       const double h = 1e-6 * std::max(1.0, std::abs(z[k]));
       zp[k] += h;
@@ -68,7 +73,7 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
     // Bounds by an active set: a parameter on its bound whose descent leads out of the box is held.
     for (int k = 0; k < kP; ++k) {
       const a::ParamRange b = a::two_lobe_param_range(k);
-      if ((z[k] <= b.lo && g[k] > 0) || (z[k] >= b.hi && g[k] < 0)) {
+      if (k >= free || (z[k] <= b.lo && g[k] > 0) || (z[k] >= b.hi && g[k] < 0)) {
         JtJ.row(k).setZero();
         JtJ.col(k).setZero();
         JtJ(k, k) = 1.0;
@@ -172,12 +177,23 @@ FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, do
   };
   constexpr Start kStarts[] = {{0.003, 0.03, 2.0, 2.0}, {0.01, 0.08, 1.5, 2.0}, {0.03, 0.3, 2.0, 2.0},
                                {0.1, 0.5, 2.0, 4.0},   {0.005, 0.15, 1.2, 3.0}, {0.3, 0.8, 2.0, 2.0}, {0.002, 0.02, 1.1, 1.5}};
-  FitResult best;
-  best.rmse = INFINITY;
+  // Every start twice: with the shape free, and with the shape held flat (the family without it,
+  // whose parameters come first in z); the best flat fit then frees its shape. So no fit is worse than
+  // the flat family's: from flat starts alone the shape's extra freedom led some materials into worse
+  // optima (chrome-steel 0.288 -> 0.322, docs/model.md).
+  constexpr int kFlatParams = a::two_lobe_z::shape_half(0);
+  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots == kP, "the shape's knots must come last in z");
+  FitResult best, flat;
+  best.rmse = flat.rmse = INFINITY;
   for (const Start& s : kStarts) {
-    FitResult r = levenberg_marquardt(start(target, cells, eps, s.a0, s.a1, s.g0, s.g1), target, cells, eps);
+    const Params z0 = start(target, cells, eps, s.a0, s.a1, s.g0, s.g1);
+    FitResult r = levenberg_marquardt(z0, target, cells, eps);
     if (r.rmse < best.rmse) best = r;
+    FitResult f = levenberg_marquardt(z0, target, cells, eps, kFlatParams);
+    if (f.rmse < flat.rmse) flat = f;
   }
+  FitResult freed = levenberg_marquardt(flat.z, target, cells, eps);
+  if (freed.rmse < best.rmse) best = freed;
   best.z = a::sharper_lobe_first(best.z);
   return best;
 }
