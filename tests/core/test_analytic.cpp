@@ -212,7 +212,7 @@ TEST_CASE("The two-lobe family's shape multiplies both lobes and leaves the diff
   CHECK(t.lobe[1].shape->ln_half == t.lobe[0].shape->ln_half);
   CHECK(t.lobe[0].shape->ln_diff[kShapeDiffKnots - 1] == kShapeLnBound);
   CHECK(two_lobe_param_range(zi::shape_half(0)).hi == kShapeLnBound);
-  // A symmetric pair at theta_h = theta_h of that knot, theta_d small: lobes x e^1.2, diffuse unchanged.
+  // Light and view about a half vector at that knot's theta_h, theta_d small: lobes x e^1.2, diffuse unchanged.
   const double th = kShapeHalfU[4] * kShapeHalfU[4] * 0.5 * std::numbers::pi;
   const Vector3d wi = dir(th + 0.05, 0), wo = dir(th - 0.05, 0);  // h at theta_h = th, theta_d = 0.05
   const brdf::Rgb shaped = eval_two_lobe(t, wi, wo), unshaped = eval_two_lobe(p, wi, wo);
