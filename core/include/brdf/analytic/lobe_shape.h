@@ -7,16 +7,17 @@
 // last knot.
 #include <array>
 
+#include "brdf/units.h"
+
 namespace brdf::analytic {
 
 inline constexpr int kShapeHalfKnots = 8;  // free knots of a, after the fixed a(0) = 0
 inline constexpr int kShapeDiffKnots = 5;  // free knots of b, after the fixed b(30 deg) = 0
 // u of every knot of a, the fixed first one included: theta_h 0, 0.58, 1.52, 3.25, 6.6, 11.7, 20.7, 38, 90 deg.
 inline constexpr std::array<double, kShapeHalfKnots + 1> kShapeHalfU = {0.0, 0.08, 0.13, 0.19, 0.27, 0.36, 0.48, 0.65, 1.0};
-// theta_d of every knot of b, the fixed first one included: 30, 45, 60, 70, 80, 90 deg.
+// theta_d of every knot of b, the fixed first one included.
 inline constexpr std::array<double, kShapeDiffKnots + 1> kShapeDiffRad = {
-    0.5235987755982988, 0.7853981633974483, 1.0471975511965976, 1.2217304763960306, 1.3962634015954636,
-    1.5707963267948966};
+    deg_to_rad(30.0), deg_to_rad(45.0), deg_to_rad(60.0), deg_to_rad(70.0), deg_to_rad(80.0), deg_to_rad(90.0)};
 // Knot values beyond this no longer act as a shape but as switching a lobe off or on.
 inline constexpr double kShapeLnBound = 5.0;
 
