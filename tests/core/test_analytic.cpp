@@ -8,6 +8,8 @@
 #include "brdf/analytic/microfacet.h"
 #include "brdf/material_split.h"
 #include "brdf/rng.h"
+#include "brdf/rusinkiewicz.h"
+#include "brdf/units.h"
 
 using namespace brdf::analytic;
 using Eigen::Vector3d;
@@ -198,6 +200,28 @@ TEST_CASE("A lobe shape is exp of a piecewise-linear a(u) + b(theta_d), zero at 
   CHECK(std::log(both) == Approx(s.ln_half[3] + s.ln_diff[1]).epsilon(1e-6));
 }
 
+TEST_CASE("A lobe's width changes with theta_d above 30 deg by exp(w r), r rising to 1 at 90 deg", "[analytic]") {
+  LobeShape s;
+  s.ln_width_grazing = 0.8;
+  CHECK(eval_lobe_shape(s, 0.9, std::cos(kShapeDiffRad[0] - 1e-6)).alpha_scale == 1.0);
+  CHECK(eval_lobe_shape(s, 0.9, std::cos(brdf::deg_to_rad(60.0))).alpha_scale == Approx(std::exp(0.4)).epsilon(1e-9));
+  CHECK(eval_lobe_shape(s, 0.9, 0.0).alpha_scale == Approx(std::exp(0.8)).epsilon(1e-9));
+  CHECK(eval_lobe_shape(s, 0.9, 0.5).factor == lobe_shape_factor(s, 0.9, 0.5));
+  // In a lobe: D is that of the scaled alpha, normalised.
+  GtrLobe plain;
+  plain.alpha = 0.1, plain.gamma = 2.0, plain.fresnel = SchlickFresnel{{1, 1, 1}};
+  plain.shape = LobeShape{};
+  GtrLobe wide = plain;
+  wide.shape->ln_width_grazing = 0.8;
+  const double th = 0.1, td = brdf::deg_to_rad(75.0);
+  const brdf::LightView lv = brdf::to_light_view(brdf::HalfDiff{th, td, 0.5 * std::numbers::pi});
+  const double scale = std::exp(0.8 * 0.75);
+  const double ratio = gtr_ndf(std::cos(th), 0.1 * scale, 2.0) / gtr_ndf(std::cos(th), 0.1, 2.0);
+  CHECK(eval_lobe(wide, lv.light, lv.view)[0] == Approx(ratio * eval_lobe(plain, lv.light, lv.view)[0]).epsilon(1e-9));
+  const brdf::LightView near = brdf::to_light_view(brdf::HalfDiff{th, brdf::deg_to_rad(20.0), 0.5 * std::numbers::pi});
+  CHECK(eval_lobe(wide, near.light, near.view)[0] == eval_lobe(plain, near.light, near.view)[0]);
+}
+
 TEST_CASE("The two-lobe family's shape multiplies both lobes and leaves the diffuse base alone", "[analytic]") {
   namespace zi = two_lobe_z;
   TwoLobeParams z{};
@@ -212,6 +236,8 @@ TEST_CASE("The two-lobe family's shape multiplies both lobes and leaves the diff
   CHECK(t.lobe[1].shape->ln_half == t.lobe[0].shape->ln_half);
   CHECK(t.lobe[0].shape->ln_diff[kShapeDiffKnots - 1] == kShapeLnBound);
   CHECK(two_lobe_param_range(zi::shape_half(0)).hi == kShapeLnBound);
+  CHECK(two_lobe_param_range(zi::width_grazing(1)).hi == kWidthLnBound);
+  CHECK(t.lobe[0].shape->ln_width_grazing == 0.0);
   // Light and view about a half vector at that knot's theta_h, theta_d small: lobes x e^1.2, diffuse unchanged.
   const double th = kShapeHalfU[4] * kShapeHalfU[4] * 0.5 * std::numbers::pi;
   const Vector3d wi = dir(th + 0.05, 0), wo = dir(th - 0.05, 0);  // h at theta_h = th, theta_d = 0.05
@@ -257,6 +283,7 @@ TEST_CASE("Listing a two-lobe material's sharper lobe first changes no value", "
   z[zi::lobe_gain(1)] = 0.5, z[zi::lobe_alpha(1)] = -3.5, z[zi::lobe_gamma(1)] = -3.0, z[zi::cos_power(1)] = 0.5;
   z[zi::edge()] = -1.0;
   z[zi::shape_half(1)] = 0.8, z[zi::shape_diff(2)] = -1.5;  // shared by the lobes: it stays where it is
+  z[zi::width_grazing(0)] = 0.6, z[zi::width_grazing(1)] = -0.4;  // each lobe's width ramp moves with it
   const TwoLobeParams s = sharper_lobe_first(z);
   CHECK(two_lobe_from_params(s).lobe[0].alpha < two_lobe_from_params(s).lobe[1].alpha);
   CHECK(sharper_lobe_first(s) == s);

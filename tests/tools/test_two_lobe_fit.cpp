@@ -39,6 +39,7 @@ TEST_CASE("A two-lobe fit recovers a member of its family, inside the parameter 
   z[zi::lobe_gain(1)] = 2.0, z[zi::lobe_alpha(1)] = -0.5, z[zi::lobe_gamma(1)] = -2.0, z[zi::cos_power(1)] = 2.0;
   z[zi::edge()] = 0.0;
   z[zi::shape_half(3)] = 0.8, z[zi::shape_half(4)] = 0.5, z[zi::shape_diff(2)] = -0.7, z[zi::shape_diff(3)] = -1.2;
+  z[zi::width_grazing(0)] = 0.5;  // the sharp lobe widens towards grazing theta_d
   const a::AnalyticMaterial m = a::two_lobe_material("member", z);
   m.prepare();
   const fit_priors::FitResult f = fit_priors::fit_two_lobe(m, cells(), 1e-3);

@@ -177,12 +177,12 @@ FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, do
   };
   constexpr Start kStarts[] = {{0.003, 0.03, 2.0, 2.0}, {0.01, 0.08, 1.5, 2.0}, {0.03, 0.3, 2.0, 2.0},
                                {0.1, 0.5, 2.0, 4.0},   {0.005, 0.15, 1.2, 3.0}, {0.3, 0.8, 2.0, 2.0}, {0.002, 0.02, 1.1, 1.5}};
-  // Every start twice: with the shape free, and with the shape held flat (the family without it,
-  // whose parameters come first in z); the best flat fit then frees its shape. So no fit is worse than
-  // the flat family's: with the shape free from the start, some materials ended in worse optima
-  // (chrome-steel 0.288 -> 0.322, docs/model.md).
+  // Every start twice: with the shape free, and with the shape held flat and the widths constant (the
+  // family without them, whose parameters come first in z); the best flat fit then frees its shape. So
+  // no fit is worse than the flat family's: with the shape free from the start, some materials ended in
+  // worse optima (chrome-steel 0.288 -> 0.322, docs/model.md).
   constexpr int kFlatParams = a::two_lobe_z::shape_half(0);
-  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots == kP, "the shape's knots must come last in z");
+  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots + 2 == kP, "the shape's parameters must come last in z");
   FitResult best, flat;
   best.rmse = flat.rmse = INFINITY;
   for (const Start& s : kStarts) {

@@ -47,13 +47,18 @@ struct LobeEval {
   Rgb operator()(const GtrLobe& l) const {
     const Eigen::Vector3d h = (wi + wo).normalized();
     const double ci = wi.z(), co = wo.z();
-    const double ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
-    const double common = gtr_ndf(h.z(), l.alpha, l.gamma, ln_norm) * smith_g1(Distribution::ggx, ci, l.alpha) *
-                          smith_g1(Distribution::ggx, co, l.alpha) /
-                          (4.0 * (l.cos_power == 1.0 ? ci * co : std::pow(ci * co, l.cos_power)));
     const double cos_d = std::clamp(wi.dot(h), 0.0, 1.0);
+    const LobeShapeValue s = l.shape ? eval_lobe_shape(*l.shape, h.z(), cos_d) : LobeShapeValue{1.0, 1.0};
+    double alpha = l.alpha, ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
+    if (s.alpha_scale != 1.0) {
+      alpha = std::min(alpha * s.alpha_scale, std::max(alpha, kWidthAlphaMax));
+      ln_norm = gtr_ln_norm(alpha, l.gamma);
+    }
+    const double common = gtr_ndf(h.z(), alpha, l.gamma, ln_norm) *
+                          smith_g1(Distribution::ggx, ci, l.alpha) * smith_g1(Distribution::ggx, co, l.alpha) /
+                          (4.0 * (l.cos_power == 1.0 ? ci * co : std::pow(ci * co, l.cos_power)));
     const Rgb F = eval_fresnel(l.fresnel, cos_d);
-    const double shaped = l.shape ? common * lobe_shape_factor(*l.shape, h.z(), cos_d) : common;
+    const double shaped = common * s.factor;
     return {l.tint[0] * F[0] * shaped, l.tint[1] * F[1] * shaped, l.tint[2] * F[2] * shaped};
   }
   Rgb operator()(const Retroreflective& l) const {

@@ -29,6 +29,7 @@ constexpr bool layout_is_a_bijection() {
   }
   for (int k = 0; k < kShapeHalfKnots; ++k) use(zi::shape_half(k));
   for (int k = 0; k < kShapeDiffKnots; ++k) use(zi::shape_diff(k));
+  for (int j = 0; j < 2; ++j) use(zi::width_grazing(j));
   for (int u : uses)
     if (u != 1) return false;
   return in_range;
@@ -43,6 +44,7 @@ ParamRange two_lobe_param_range(int k) {
   for (int c = 0; c < 3; ++c)
     if (k == zi::diffuse(c) || k == zi::lobe_colour(0, c) || k == zi::lobe_colour(1, c)) return colour_range;
   if (k == zi::lobe_gain(0) || k == zi::lobe_gain(1)) return {std::log(kGainMin), std::log(kGainMax)};
+  if (k == zi::width_grazing(0) || k == zi::width_grazing(1)) return {-kWidthLnBound, kWidthLnBound};
   if (k >= zi::shape_half(0)) return {-kShapeLnBound, kShapeLnBound};
   return {-kLogitBound, kLogitBound};
 }
@@ -63,6 +65,7 @@ TwoLobe two_lobe_from_params(const TwoLobeParams& z) {
     for (int c = 0; c < 3; ++c) l.tint[c] = colour(z[zi::lobe_colour(j, c)]) / f0;
     l.cos_power = logistic(z[zi::cos_power(j)]);
     l.shape = shape;
+    l.shape->ln_width_grazing = std::clamp(z[zi::width_grazing(j)], -kWidthLnBound, kWidthLnBound);
     l.alpha = kAlphaMin + (kAlphaMax - kAlphaMin) * logistic(z[zi::lobe_alpha(j)]);
     l.gamma = 1.0 + kGammaMinusOneMin + (kGammaMinusOneMax - kGammaMinusOneMin) * logistic(z[zi::lobe_gamma(j)]);
   }
@@ -78,6 +81,7 @@ TwoLobeParams sharper_lobe_first(const TwoLobeParams& z) {
   swap_lobes(zi::lobe_alpha);
   swap_lobes(zi::lobe_gamma);
   swap_lobes(zi::cos_power);
+  swap_lobes(zi::width_grazing);
   return out;
 }
 

@@ -21,12 +21,25 @@ inline constexpr std::array<double, kShapeDiffKnots + 1> kShapeDiffRad = {
 // Knot values beyond this no longer act as a shape but as switching a lobe off or on.
 inline constexpr double kShapeLnBound = 5.0;
 
+// The lobe's width may change with theta_d too: its D is that of alpha exp(w r(theta_d)) (normalised,
+// at most kWidthAlphaMax or alpha itself if larger), r = 0 up to 30 deg and rising linearly to 1 at
+// 90 deg. |w| <= kWidthLnBound.
+inline constexpr double kWidthLnBound = 2.0;
+inline constexpr double kWidthAlphaMax = 0.95;
+
 struct LobeShape {
   std::array<double, kShapeHalfKnots> ln_half{};  // a at kShapeHalfU[1..]
   std::array<double, kShapeDiffKnots> ln_diff{};  // b at kShapeDiffRad[1..]
+  double ln_width_grazing = 0.0;                  // w
 };
 
 // exp(a(u) + b(theta_d)) for cos theta_h and cos theta_d of a light and view pair.
 double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d);
+
+struct LobeShapeValue {
+  double factor;       // exp(a(u) + b(theta_d))
+  double alpha_scale;  // exp(w r(theta_d))
+};
+LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d);
 
 }  // namespace brdf::analytic

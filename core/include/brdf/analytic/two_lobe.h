@@ -1,9 +1,10 @@
 #pragma once
 // The two-lobe family the built-in database draws from, and that tools/fit_priors fits to measured
 // materials at development time: a diffuse base darkened at grazing angles plus two GTR lobes under
-// one shared shape correction (lobe_shape.h),
+// one shared shape correction and a width of each that may change with theta_d (lobe_shape.h),
 //   f = rho_d / pi (1 - e x_i)(1 - e x_o)
-//       + exp(a(u) + b(theta_d)) sum_j s_j * D_gtr(h; alpha_j, gamma_j) G1(i) G1(o) S_j(i . h) / (4 (cos_i cos_o)^q_j),
+//       + exp(a(u) + b(theta_d)) sum_j s_j * D_j(h) G1(i) G1(o) S_j(i . h) / (4 (cos_i cos_o)^q_j),
+//   D_j = D_gtr(h; alpha_j exp(w_j r(theta_d)), gamma_j), normalised for that width (lobe_shape.h),
 //   S_j(c) = 1 + (g_j - 1)(1 - c)^5,  x = (1 - cos)^5,
 // where s_j is the lobe's colour at normal incidence and g_j its gain at grazing incidence: Schlick's
 // Fresnel with f0 = 1 / g_j, times g_j (lobes.h; g_j < 1, f0 > 1, lets a lobe fall off at grazing
@@ -18,6 +19,7 @@
 //   z[16+j]        q_j = logistic(z)
 //   z[18..25]      a at the knots kShapeHalfU[1..8], in [-kShapeLnBound, kShapeLnBound]
 //   z[26..30]      b at the knots kShapeDiffRad[1..5], likewise
+//   z[31+j]        w_j, lobe j's width change towards grazing theta_d, in [-kWidthLnBound, kWidthLnBound]
 // (smooth bounds, so that a fit never sits on a clamp with a zero gradient); colours and gains are
 // clamped to the ranges below.
 #include <array>
@@ -28,7 +30,7 @@
 
 namespace brdf::analytic {
 
-inline constexpr int kTwoLobeParams = 18 + kShapeHalfKnots + kShapeDiffKnots;
+inline constexpr int kTwoLobeParams = 18 + kShapeHalfKnots + kShapeDiffKnots + 2;
 using TwoLobeParams = std::array<double, kTwoLobeParams>;
 
 // Where each parameter sits in z (the layout above); code that reads or writes one parameter of
@@ -43,6 +45,7 @@ constexpr int edge() { return 15; }
 constexpr int cos_power(int j) { return 16 + j; }
 constexpr int shape_half(int k) { return 18 + k; }                    // k in 0..kShapeHalfKnots-1
 constexpr int shape_diff(int k) { return 18 + kShapeHalfKnots + k; }  // k in 0..kShapeDiffKnots-1
+constexpr int width_grazing(int j) { return 18 + kShapeHalfKnots + kShapeDiffKnots + j; }
 }  // namespace two_lobe_z
 
 inline constexpr double kAlphaMax = 0.95;
