@@ -49,10 +49,12 @@ struct LobeEval {
     const double ci = wi.z(), co = wo.z();
     const double cos_d = std::clamp(wi.dot(h), 0.0, 1.0);
     const LobeShapeValue s = l.shape ? eval_lobe_shape(*l.shape, h.z(), cos_d) : LobeShapeValue{1.0, 1.0};
-    double alpha = l.alpha, ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
+    double alpha = l.alpha, ln_norm;
     if (s.alpha_scale != 1.0) {
       alpha = std::min(alpha * s.alpha_scale, std::max(alpha, kWidthAlphaMax));
       ln_norm = gtr_ln_norm(alpha, l.gamma);
+    } else {
+      ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
     }
     const double common = gtr_ndf(h.z(), alpha, l.gamma, ln_norm) *
                           smith_g1(Distribution::ggx, ci, l.alpha) * smith_g1(Distribution::ggx, co, l.alpha) /
