@@ -73,6 +73,15 @@ Eigen::Vector3d projection_rmse(const Model& model, const TestMaterial& t) {
   return out;
 }
 
+Reconstruction projection_reconstruction(const Model& model, const TestMaterial& t) {
+  const Eigen::Map<const Eigen::VectorXd> sigma(model.sigma().data(), model.components());
+  const Eigen::MatrixXd coef = t.g.array().colwise() / sigma.array().square();
+  RidgeSettings s;
+  s.components = model.components();
+  s.eta = 0;
+  return reconstruction_from_coefficients(model, s, coef);
+}
+
 Eigen::MatrixXd material_targets(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows) {
   Eigen::MatrixXd y = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), 3);
   for (std::size_t i = 0; i < rows.size(); ++i)

@@ -74,10 +74,10 @@ Action add_dry_run(CLI::App& app) {
     const auto& t = r.report["times"];
     const auto& img = r.report["truth"]["image"];
     std::printf("%s on %s: %zu samples, mapped RMSE %.4f (noise-free samples %.4f), rendering off by %.2f levels "
-                "on average, %d at most; scan %.1f s (moves %.1f s, exposures %.1f s) -> %s\n",
+                "on average, %d at most (%d for the truth's projection onto the model); scan %.1f s (moves %.1f s, exposures %.1f s) -> %s\n",
                 r.report["material"]["name"].get<std::string>().c_str(), r.report["config"]["name"].get<std::string>().c_str(),
                 r.report["samples"].size(), r.mapped_rmse, r.mapped_rmse_noise_free, img["mean_levels"].get<double>(),
-                img["max_levels"].get<int>(), t["total_s"].get<double>(), t["move_s"].get<double>(),
+                img["max_levels"].get<int>(), img["floor"]["max_levels"].get<int>(), t["total_s"].get<double>(), t["move_s"].get<double>(),
                 t["exposure_s"].get<double>(), o.out.c_str());
     for (const auto& x : r.report["outliers"]["rejected"])
       std::printf("  sample %d left out of the reconstruction: it disagrees with the others (robust |z| %.1f)\n",

@@ -413,15 +413,16 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   brdf::write_merl_binary(o.folder / "reconstruction.binary", rec.to_merl_table());
   rep["reconstruction"] = {{"file", "reconstruction.binary"}, {"components", rec.settings().components},
                            {"eta", rec.settings().eta}, {"kernel_width", rec.settings().kernel_width}};
+  std::optional<brdf::TestMaterial> test;
   if (truth) {
     // Against the ground truth: this scan, and noise-free samples of the truth at the same directions.
     const brdf::Material* tm = truth.get();
-    const auto test = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&tm, 1)).front();
+    test = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&tm, 1)).front();
     std::vector<brdf::Sample> ideal;
     for (const auto& s : final_samples) ideal.push_back({s.measured, truth->eval(s.measured), std::nullopt});
     const brdf::Reconstruction rec_ideal = brdf::reconstruct(model, ideal, ro);
-    const Eigen::Vector3d e = brdf::mapped_rmse(model, test, rec.coefficients());
-    const Eigen::Vector3d e0 = brdf::mapped_rmse(model, test, rec_ideal.coefficients());
+    const Eigen::Vector3d e = brdf::mapped_rmse(model, *test, rec.coefficients());
+    const Eigen::Vector3d e0 = brdf::mapped_rmse(model, *test, rec_ideal.coefficients());
     out.mapped_rmse = e.mean();
     out.mapped_rmse_noise_free = e0.mean();
     rep["truth"] = {{"mapped_rmse", e.mean()},
@@ -438,8 +439,15 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     truth_image = brdf::render_sphere(*truth, ropt);
     const brdf::ImageDifference d = brdf::image_difference(*rec_image, *truth_image);
     out.image_max_levels = d.max_levels;
+    // The floor: the truth's projection onto all the model's components rendered the same way, the best
+    // any reconstruction with this model can look (the model's span and the MERL grid near the horizon).
+    const brdf::Reconstruction projected = brdf::projection_reconstruction(model, *test);
+    const brdf::ImageDifference f =
+        brdf::image_difference(brdf::render_sphere(brdf::ReconstructedMaterial("projection", projected), ropt), *truth_image);
     rep["truth"]["image"] = {{"size_px", ropt.size_px}, {"mean_levels", d.mean_levels}, {"max_levels", d.max_levels},
-                             {"fraction_over_4", d.fraction_over_4}};
+                             {"fraction_over_4", d.fraction_over_4},
+                             {"floor", {{"mean_levels", f.mean_levels}, {"max_levels", f.max_levels},
+                                        {"fraction_over_4", f.fraction_over_4}}}};
   }
   if (request.render) {
     const auto b = rec_image ? *rec_image : brdf::render_sphere(rm, ropt);

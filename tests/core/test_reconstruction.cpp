@@ -11,6 +11,7 @@
 #include "brdf/directions.h"
 #include "brdf/error.h"
 #include "brdf/evaluation.h"
+#include "brdf/image_difference.h"
 #include "brdf/model_file.h"
 #include "brdf/reconstruction.h"
 #include "brdf/training.h"
@@ -83,6 +84,31 @@ TEST_CASE("A training material sampled densely is recovered, lazy and full evalu
     }
   const auto got = r.albedo(0.0);
   for (int c = 0; c < 3; ++c) CHECK(got[c] == Approx(want[c]).epsilon(0.05));
+}
+
+TEST_CASE("The projection onto all components is the reconstruction projection_rmse measures", "[reconstruction]") {
+  const auto& m = small().model;
+  const auto outside = brdf::analytic::generate_materials(12, 77);
+  const brdf::Material* mats[] = {&small().mats[3], &outside[11]};  // in the training set, and not
+  const auto t = brdf::prepare_test_materials(m, mats);
+  for (int i = 0; i < 2; ++i) {
+    CAPTURE(i);
+    const auto r = brdf::projection_reconstruction(m, t[i]);
+    CHECK(r.settings().components == m.components());
+    const Eigen::Vector3d got = brdf::mapped_rmse_explicit(m, t[i], r), want = brdf::projection_rmse(m, t[i]);
+    for (int c = 0; c < 3; ++c) CHECK(got[c] == Approx(want[c]).epsilon(1e-3).margin(1e-4));  // Q is float32
+    // No estimate in the model comes closer, whatever its samples: the first 5 components' best is worse.
+    Eigen::MatrixXd five = r.coefficients();
+    five.bottomRows(m.components() - 5).setZero();
+    CHECK(brdf::mapped_rmse(m, t[i], five).sum() > got.sum());
+  }
+  CHECK(brdf::projection_rmse(m, t[0]).maxCoeff() < 1e-3);  // a training material lies in the span
+  CHECK(brdf::projection_rmse(m, t[1]).maxCoeff() > 0.01);
+  // Its rendering matches the training material's up to the grid's interpolation.
+  const auto projected = brdf::projection_reconstruction(m, t[0]);
+  const auto d = brdf::sphere_image_difference(brdf::ReconstructedMaterial("p", projected), small().mats[3],
+                                               brdf::RenderOptions{48, 2.0});
+  CHECK(d.mean_levels < 1.0);
 }
 
 TEST_CASE("Bad samples are rejected with the sample named", "[reconstruction]") {

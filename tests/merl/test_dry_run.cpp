@@ -105,6 +105,11 @@ TEST_CASE("dry run: 20 samples of a MERL material are as good as noise-free samp
   CHECK(rep["status"] == "complete");
   CHECK(rep["samples"].size() == 20);
   CHECK(rep["truth"]["mapped_rmse"].get<double>() == r.mapped_rmse);
+  // The rendering's floor, the truth's projection onto all components, is closer than 20 samples get.
+  const auto& img = rep["truth"]["image"];
+  INFO("image " << img.dump());
+  CHECK(img["floor"]["mean_levels"].get<double>() < img["mean_levels"].get<double>());
+  CHECK(img["floor"]["max_levels"].get<int>() >= 0);
   CHECK(rep["config"]["hash"].get<std::string>().size() == 16);
   CHECK(rep["model"]["checksum"].get<std::string>().size() == 16);
   CHECK(rep["seeds"]["simulation"] == 11);

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "brdf/evaluation.h"
+#include "brdf/image_difference.h"
 #include "brdf/material_source.h"
 #include "brdf/model_file.h"
 #include "commands.h"
@@ -18,6 +19,7 @@ namespace {
 struct InfoArgs {
   std::string model;
   std::vector<std::string> test;
+  int image_size = 0;
 };
 
 // Projection RMSE (mapped, mean over channels) of a prepared material onto the first k components:
@@ -32,8 +34,10 @@ double projection_at(const Model& m, const TestMaterial& t, int k) {
   return sum / 3.0;
 }
 
-// How well the model spans materials outside its training: projection errors at k = 0, 1, 5, 10, 20, all.
-void print_test_projection(const Model& m, const std::vector<std::string>& test) {
+// How well the model spans materials outside its training: projection errors at k = 0, 1, 5, 10, 20, all,
+// and with image_size > 0 the rendered-image error of the projection onto all components (the floor of
+// any reconstruction's rendering with this model: the model's span and the MERL grid near the horizon).
+void print_test_projection(const Model& m, const std::vector<std::string>& test, int image_size) {
   const auto owned = open_test_materials(test);
   std::vector<const Material*> mats;
   for (const auto& x : owned) mats.push_back(x.get());
@@ -43,14 +47,22 @@ void print_test_projection(const Model& m, const std::vector<std::string>& test)
     if (k <= m.components() && std::find(ks.begin(), ks.end(), k) == ks.end()) ks.push_back(k);
   std::printf("test         %zu materials, projection RMSE (mapped) at k =", tests.size());
   for (int k : ks) std::printf(" %d", k);
+  if (image_size > 0) std::printf("; image of the projection onto all %d, %d px, mean/max/>4", m.components(), image_size);
   std::printf(":\n");
   std::vector<double> mean(ks.size(), 0.0);
-  for (const auto& t : tests) {
+  const RenderOptions ro{image_size, RenderOptions{}.exposure};
+  for (std::size_t ti = 0; ti < tests.size(); ++ti) {
+    const TestMaterial& t = tests[ti];
     std::printf("  %-32s", t.name.c_str());
     for (std::size_t i = 0; i < ks.size(); ++i) {
       const double e = projection_at(m, t, ks[i]);
       mean[i] += e / static_cast<double>(tests.size());
       std::printf(" %.4f", e);
+    }
+    if (image_size > 0) {
+      const Reconstruction r = projection_reconstruction(m, t);
+      const ImageDifference d = sphere_image_difference(ReconstructedMaterial(t.name, r), *mats[ti], ro);
+      std::printf("  %.2f/%d/%.4f", d.mean_levels, d.max_levels, d.fraction_over_4);
     }
     std::printf("\n");
   }
@@ -111,7 +123,7 @@ int run_info(const InfoArgs& a) {
       std::printf("\n");
     }
   }
-  if (!a.test.empty()) print_test_projection(m, a.test);
+  if (!a.test.empty()) print_test_projection(m, a.test, a.image_size);
   return 0;
 }
 
@@ -120,8 +132,14 @@ int run_info(const InfoArgs& a) {
 Action add_info(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   app.add_option("MODEL", a->model, "The model file")->required();
-  app.add_option("--test", a->test,
+  CLI::Option* test = app.add_option("--test", a->test,
                  "Materials (MERL .binary, nbrdf-mlp-1 .json, folders, or sample:NAME) to project onto the model: how well it spans them");
+  app.add_option("--image-size", a->image_size,
+                 "With --test: sphere size [px] of the rendered-image error of each projection onto all components "
+                 "(paper Fig. 2 lights, 8-bit sRGB), the floor of any reconstruction's rendering; 0 skips it")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 2048))
+      ->needs(test);
   return [a] { return run_info(*a); };
 }
 

@@ -30,6 +30,9 @@ Eigen::Vector3d mapped_rmse(const Model& model, const TestMaterial& t, const Eig
 Eigen::Vector3d mapped_rmse_explicit(const Model& model, const TestMaterial& t, const Reconstruction& r);
 // Projection onto all components: the lower bound of any reconstruction in the model.
 Eigen::Vector3d projection_rmse(const Model& model, const TestMaterial& t);
+// That projection as a reconstruction, c = S^-2 Q^T (x - mu) (Q = V S, model_file.h), on all components:
+// what the best estimate the model can hold looks like, e.g. rendered (brdf info --image-size).
+Reconstruction projection_reconstruction(const Model& model, const TestMaterial& t);
 
 // The material's own mapped values at `rows`, minus mu (the samples a perfect instrument would give).
 Eigen::MatrixXd material_targets(const Model& model, const TestMaterial& t, std::span<const RowBlend> rows);
