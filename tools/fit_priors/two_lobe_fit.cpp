@@ -182,7 +182,7 @@ FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, do
   // no fit is worse than the flat family's: with the shape free from the start, some materials ended in
   // worse optima (chrome-steel 0.288 -> 0.322, docs/model.md).
   constexpr int kFlatParams = a::two_lobe_z::shape_half(0);
-  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots + 2 == kP, "the shape's parameters must come last in z");
+  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots + a::kWidthParams == kP, "the shape's parameters must come last in z");
   FitResult best, flat;
   best.rmse = flat.rmse = INFINITY;
   for (const Start& s : kStarts) {

@@ -30,7 +30,8 @@
 
 namespace brdf::analytic {
 
-inline constexpr int kTwoLobeParams = 18 + kShapeHalfKnots + kShapeDiffKnots + 2;
+inline constexpr int kWidthParams = 2;  // one w_j per lobe
+inline constexpr int kTwoLobeParams = 18 + kShapeHalfKnots + kShapeDiffKnots + kWidthParams;
 using TwoLobeParams = std::array<double, kTwoLobeParams>;
 
 // Where each parameter sits in z (the layout above); code that reads or writes one parameter of
