@@ -97,7 +97,7 @@ TEST_CASE("The projection onto all components is the reconstruction projection_r
     CHECK(r.settings().components == m.components());
     const Eigen::Vector3d got = brdf::mapped_rmse_explicit(m, t[i], r), want = brdf::projection_rmse(m, t[i]);
     for (int c = 0; c < 3; ++c) CHECK(got[c] == Approx(want[c]).epsilon(1e-3).margin(1e-4));  // Q is float32
-    // No estimate in the model comes closer, whatever its samples: the first 5 components' best is worse.
+    // Fewer components come no closer: the projection cut to its first 5 is worse.
     Eigen::MatrixXd five = r.coefficients();
     five.bottomRows(m.components() - 5).setZero();
     CHECK(brdf::mapped_rmse(m, t[i], five).sum() > got.sum());
