@@ -222,6 +222,36 @@ TEST_CASE("A lobe's width changes with theta_d above 30 deg by exp(w r), r risin
   CHECK(eval_lobe(wide, near.light, near.view)[0] == eval_lobe(plain, near.light, near.view)[0]);
 }
 
+TEST_CASE("Lobes evaluated together share their geometry and equal eval_lobe's values to the bit", "[analytic]") {
+  GtrLobe a;
+  a.alpha = 0.05, a.gamma = 1.5, a.cos_power = 0.7;
+  a.shape = LobeShape{};
+  for (int k = 0; k < kShapeHalfKnots; ++k) a.shape->ln_half[static_cast<std::size_t>(k)] = 0.3 * k - 1.0;
+  for (int k = 0; k < kShapeDiffKnots; ++k) a.shape->ln_diff[static_cast<std::size_t>(k)] = 0.5 - 0.2 * k;
+  a.shape->ln_width_grazing = 0.6;
+  GtrLobe same = a;  // the same knots, another width and roughness: the factor is shared
+  same.alpha = 0.3, same.shape->ln_width_grazing = -1.0;
+  GtrLobe other = a;  // other knots: its factor must not be taken from the lobe before
+  for (double& v : other.shape->ln_half) v += 0.5;
+  const std::vector<Lobe> lobes = {EdgeDarkDiffuse{{0.3, 0.2, 0.1}, 0.4}, a, same, other, Sheen{{0.1, 0.1, 0.1}, 0.4},
+                                   MicrofacetLobe{}, other, a};
+  brdf::Rng rng(5);
+  int valid = 0, differs = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const brdf::LightView lv = brdf::to_light_view({rng.uniform(0, 1.5), rng.uniform(0, 1.5), rng.uniform(0, 6.28)});
+    if (lv.light.z() <= 0.01 || lv.view.z() <= 0.01) continue;
+    ++valid;
+    LobeEvaluator together(lv.light, lv.view);
+    for (const Lobe& l : lobes) {
+      const brdf::Rgb got = together(l), want = eval_lobe(l, lv.light, lv.view);
+      for (int c = 0; c < 3; ++c) REQUIRE(got[c] == want[c]);
+    }
+    differs += eval_lobe(other, lv.light, lv.view)[0] != eval_lobe(a, lv.light, lv.view)[0];
+  }
+  CHECK(valid > 500);
+  CHECK(differs == valid);  // the other knots give another factor everywhere
+}
+
 TEST_CASE("The two-lobe family's shape multiplies both lobes and leaves the diffuse base alone", "[analytic]") {
   namespace zi = two_lobe_z;
   TwoLobeParams z{};

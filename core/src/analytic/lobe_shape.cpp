@@ -22,14 +22,24 @@ double knots_value(const std::array<double, N + 1>& x, const std::array<double, 
 
 }  // namespace
 
-LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
+LobeShapeAngles lobe_shape_angles(double cos_theta_h, double cos_theta_d) {
   const double theta_h = std::acos(std::clamp(cos_theta_h, -1.0, 1.0));
-  const double theta_d = std::acos(std::clamp(cos_theta_d, -1.0, 1.0));
-  const double u = std::sqrt(theta_h / (0.5 * std::numbers::pi));
-  const double factor = std::exp(knots_value(kShapeHalfU, s.ln_half, u) + knots_value(kShapeDiffRad, s.ln_diff, theta_d));
-  if (s.ln_width_grazing == 0.0 || theta_d <= kShapeDiffRad[0]) return {factor, 1.0};
-  const double ramp = (theta_d - kShapeDiffRad[0]) / (kShapeDiffRad.back() - kShapeDiffRad[0]);
-  return {factor, std::exp(s.ln_width_grazing * std::min(ramp, 1.0))};
+  return {std::sqrt(theta_h / (0.5 * std::numbers::pi)), std::acos(std::clamp(cos_theta_d, -1.0, 1.0))};
+}
+
+double shape_factor(const LobeShape& s, const LobeShapeAngles& a) {
+  return std::exp(knots_value(kShapeHalfU, s.ln_half, a.u) + knots_value(kShapeDiffRad, s.ln_diff, a.theta_d_rad));
+}
+
+double shape_alpha_scale(const LobeShape& s, const LobeShapeAngles& a) {
+  if (s.ln_width_grazing == 0.0 || a.theta_d_rad <= kShapeDiffRad[0]) return 1.0;
+  const double ramp = (a.theta_d_rad - kShapeDiffRad[0]) / (kShapeDiffRad.back() - kShapeDiffRad[0]);
+  return std::exp(s.ln_width_grazing * std::min(ramp, 1.0));
+}
+
+LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
+  const LobeShapeAngles a = lobe_shape_angles(cos_theta_h, cos_theta_d);
+  return {shape_factor(s, a), shape_alpha_scale(s, a)};
 }
 
 double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d) {

@@ -13,7 +13,11 @@ constexpr double kInvPi = 1.0 / std::numbers::pi;
 
 Rgb scale(const Rgb& c, double s) { return {c[0] * s, c[1] * s, c[2] * s}; }
 
-struct LobeEval {
+}  // namespace
+
+struct LobeEvaluator::Visitor {
+  explicit Visitor(LobeEvaluator& ev) : e(ev), wi(ev.wi_), wo(ev.wo_) {}
+  LobeEvaluator& e;
   const Eigen::Vector3d& wi;
   const Eigen::Vector3d& wo;
 
@@ -36,7 +40,7 @@ struct LobeEval {
   }
 
   Rgb operator()(const MicrofacetLobe& l) const {
-    const Eigen::Vector3d h = (wi + wo).normalized();
+    const Eigen::Vector3d& h = e.half();
     const double ci = wi.z(), co = wo.z();
     const double common = ndf(l.distribution, h.z(), l.alpha) * smith_g1(l.distribution, ci, l.alpha) *
                           smith_g1(l.distribution, co, l.alpha) / (4.0 * ci * co);
@@ -45,10 +49,11 @@ struct LobeEval {
   }
 
   Rgb operator()(const GtrLobe& l) const {
-    const Eigen::Vector3d h = (wi + wo).normalized();
+    const Eigen::Vector3d& h = e.half();
     const double ci = wi.z(), co = wo.z();
     const double cos_d = std::clamp(wi.dot(h), 0.0, 1.0);
-    const LobeShapeValue s = l.shape ? eval_lobe_shape(*l.shape, h.z(), cos_d) : LobeShapeValue{1.0, 1.0};
+    const LobeShapeValue s = l.shape ? LobeShapeValue{e.shape_factor_of(*l.shape), shape_alpha_scale(*l.shape, e.shape_angles())}
+                                     : LobeShapeValue{1.0, 1.0};
     double alpha = l.alpha, ln_norm;
     if (s.alpha_scale != 1.0) {
       alpha = std::min(alpha * s.alpha_scale, std::max(alpha, kWidthAlphaMax));
@@ -69,7 +74,7 @@ struct LobeEval {
   }
 
   Rgb operator()(const Sheen& l) const {
-    const Eigen::Vector3d h = (wi + wo).normalized();
+    const Eigen::Vector3d& h = e.half();
     const double sin_h = std::sqrt(std::max(0.0, 1.0 - h.z() * h.z()));
     const double inv_r = 1.0 / l.roughness;
     const double D = (2.0 + inv_r) * std::pow(sin_h, inv_r) / (2.0 * std::numbers::pi);
@@ -77,6 +82,8 @@ struct LobeEval {
     return scale(l.color, D / (4.0 * (ci + co - ci * co)));
   }
 };
+
+namespace {
 
 struct FresnelEval {
   double cos_i;
@@ -118,8 +125,30 @@ double gtr_ndf(double cos_theta_h, double alpha, double gamma) {
 
 Rgb eval_fresnel(const Fresnel& f, double cos_i) { return std::visit(FresnelEval{cos_i}, f); }
 
+const Eigen::Vector3d& LobeEvaluator::half() {
+  if (!half_) half_ = (wi_ + wo_).normalized();
+  return *half_;
+}
+
+const LobeShapeAngles& LobeEvaluator::shape_angles() {
+  if (!angles_) angles_ = lobe_shape_angles(half().z(), std::clamp(wi_.dot(half()), 0.0, 1.0));
+  return *angles_;
+}
+
+double LobeEvaluator::shape_factor_of(const LobeShape& shape) {
+  if (!factor_knots_ || factor_knots_->ln_half != shape.ln_half || factor_knots_->ln_diff != shape.ln_diff) {
+    factor_ = shape_factor(shape, shape_angles());
+    factor_knots_ = shape;
+  }
+  return factor_;
+}
+
+Rgb LobeEvaluator::operator()(const Lobe& lobe) { return std::visit(Visitor{*this}, lobe); }
+Rgb LobeEvaluator::operator()(const GtrLobe& lobe) { return Visitor{*this}(lobe); }
+Rgb LobeEvaluator::operator()(const EdgeDarkDiffuse& lobe) { return Visitor{*this}(lobe); }
+
 Rgb eval_lobe(const Lobe& lobe, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
-  return std::visit(LobeEval{wi, wo}, lobe);
+  return LobeEvaluator(wi, wo)(lobe);
 }
 
 }  // namespace brdf::analytic

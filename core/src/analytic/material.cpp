@@ -26,8 +26,9 @@ void AnalyticMaterial::decode(std::span<const std::uint32_t> cells, float* out) 
 Rgb AnalyticMaterial::eval_vectors(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const {
   if (wi.z() <= 0.0 || wo.z() <= 0.0) return {0, 0, 0};
   Rgb base{0, 0, 0};
+  LobeEvaluator lobes(wi, wo);
   for (const Lobe& l : base_) {
-    const Rgb v = eval_lobe(l, wi, wo);
+    const Rgb v = lobes(l);
     for (int c = 0; c < 3; ++c) base[c] += v[c];
   }
   if (!coating_) return base;

@@ -86,8 +86,9 @@ TwoLobeParams sharper_lobe_first(const TwoLobeParams& z) {
 }
 
 Rgb eval_two_lobe(const TwoLobe& t, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
-  const Rgb d = eval_lobe(EdgeDarkDiffuse{t.diffuse, t.edge}, wi, wo);
-  const Rgb l0 = eval_lobe(t.lobe[0], wi, wo), l1 = eval_lobe(t.lobe[1], wi, wo);
+  LobeEvaluator lobes(wi, wo);
+  const Rgb d = lobes(EdgeDarkDiffuse{t.diffuse, t.edge});
+  const Rgb l0 = lobes(t.lobe[0]), l1 = lobes(t.lobe[1]);
   return {d[0] + l0[0] + l1[0], d[1] + l0[1] + l1[1], d[2] + l0[2] + l1[2]};
 }
 

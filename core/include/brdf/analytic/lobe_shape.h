@@ -42,4 +42,15 @@ struct LobeShapeValue {
 };
 LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d);
 
+// The same in two steps, so that lobes at one light and view pair share the angles (and, with the same
+// knots, the factor): eval_lobe_shape(s, ch, cd) = {shape_factor(s, a), shape_alpha_scale(s, a)} with
+// a = lobe_shape_angles(ch, cd), to the bit.
+struct LobeShapeAngles {
+  double u;            // sqrt(theta_h / 90 deg)
+  double theta_d_rad;
+};
+LobeShapeAngles lobe_shape_angles(double cos_theta_h, double cos_theta_d);
+double shape_factor(const LobeShape& s, const LobeShapeAngles& a);
+double shape_alpha_scale(const LobeShape& s, const LobeShapeAngles& a);
+
 }  // namespace brdf::analytic

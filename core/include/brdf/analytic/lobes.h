@@ -93,6 +93,30 @@ struct GtrLobe {
 using Lobe = std::variant<Lambertian, OrenNayar, MicrofacetLobe, Retroreflective, Sheen, GtrLobe, EdgeDarkDiffuse>;
 
 Rgb eval_lobe(const Lobe& lobe, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo);
+
+// Lobes at one light and view pair: each value is eval_lobe's to the bit, but the half vector, the lobe
+// shape's angles and (for consecutive shaped lobes with the same knots, as the two-lobe family's) its
+// factor are computed once for all of them.
+class LobeEvaluator {
+ public:
+  LobeEvaluator(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) : wi_(wi), wo_(wo) {}
+  Rgb operator()(const Lobe& lobe);
+  Rgb operator()(const GtrLobe& lobe);
+  Rgb operator()(const EdgeDarkDiffuse& lobe);
+
+ private:
+  struct Visitor;  // the per-lobe formulas (lobes.cpp)
+  const Eigen::Vector3d& half();
+  const LobeShapeAngles& shape_angles();  // of half() and clamp(wi . half(), 0, 1)
+  double shape_factor_of(const LobeShape& shape);  // cached for the last knots seen
+
+  const Eigen::Vector3d& wi_;
+  const Eigen::Vector3d& wo_;
+  std::optional<Eigen::Vector3d> half_;
+  std::optional<LobeShapeAngles> angles_;
+  std::optional<LobeShape> factor_knots_;  // the knots factor_ is of (its width not used)
+  double factor_ = 0;
+};
 Rgb eval_fresnel(const Fresnel& f, double cos_i);
 double gtr_ndf(double cos_theta_h, double alpha, double gamma);
 double gtr_ln_norm(double alpha, double gamma);
