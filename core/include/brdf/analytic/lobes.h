@@ -95,8 +95,8 @@ using Lobe = std::variant<Lambertian, OrenNayar, MicrofacetLobe, Retroreflective
 Rgb eval_lobe(const Lobe& lobe, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo);
 
 // Lobes at one light and view pair: each value is eval_lobe's to the bit, but the half vector, the lobe
-// shape's angles and (for consecutive shaped lobes with the same knots, as the two-lobe family's) its
-// factor are computed once for all of them.
+// shape's angles and (for a shaped lobe with the same knots as the shaped one before, as in the two-lobe
+// family) its factor are computed once for all of them. wi and wo are held by reference.
 class LobeEvaluator {
  public:
   LobeEvaluator(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) : wi_(wi), wo_(wo) {}
