@@ -14,6 +14,7 @@ set(brdf_format_sources
   src/model_file.cpp
   src/dirs_file.cpp
   src/model_lookup.cpp
+  src/grid_material.cpp
   src/direction_sets.cpp
   src/directions.cpp
   src/replay_objective.cpp

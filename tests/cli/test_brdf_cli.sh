@@ -57,7 +57,7 @@ expect 2 "/samples/0/theta_h_deg = 100" -- "$bin" reconstruct --model "$tmp/b7.m
 expect 0 "files: .*r.binary plus builtin analytic database, 4 materials" -- "$bin" train --materials "$tmp/r.binary" --builtin 4 --out "$tmp/mix.model"
 expect 0 "training +5 materials" -- "$bin" info "$tmp/mix.model"
 expect 0 "r +[0-9.]+ [0-9.]+" -- "$bin" info "$tmp/b7.model" --test "$tmp/r.binary"
-expect 0 "r +[0-9.]+ .* [0-9.]+/[0-9]+/[0-9.]+$" -- "$bin" info "$tmp/b7.model" --test "$tmp/r.binary" --image-size 24
+expect 0 "r +[0-9.]+ .* [0-9.]+/[0-9]+/[0-9.]+  [0-9.]+/[0-9]+/[0-9.]+$" -- "$bin" info "$tmp/b7.model" --test "$tmp/r.binary" --image-size 24
 expect 2 "image-size requires --test" -- "$bin" info "$tmp/b7.model" --image-size 24
 expect 2 "image-size.*not in range|image-size.*5000" -- "$bin" info "$tmp/b7.model" --test "$tmp/r.binary" --image-size 5000
 expect 2 "given twice" -- "$bin" train --materials "$tmp/r.binary" "$tmp/r.binary" --out "$tmp/x.model"

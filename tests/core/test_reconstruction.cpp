@@ -11,6 +11,7 @@
 #include "brdf/directions.h"
 #include "brdf/error.h"
 #include "brdf/evaluation.h"
+#include "brdf/grid_material.h"
 #include "brdf/image_difference.h"
 #include "brdf/model_file.h"
 #include "brdf/reconstruction.h"
@@ -109,6 +110,30 @@ TEST_CASE("The projection onto all components is the reconstruction projection_r
   const auto d = brdf::sphere_image_difference(brdf::ReconstructedMaterial("p", projected), small().mats[3],
                                                brdf::RenderOptions{48, 2.0});
   CHECK(d.mean_levels < 1.0);
+}
+
+TEST_CASE("A material on the grid is its values at the bin starts, blended, and loses the fall at the rim", "[reconstruction]") {
+  const auto& m = small().model;
+  const auto lacquer = *brdf::analytic::reference_sample("orange-lacquer");
+  const brdf::GridBlendedMaterial grid(m, lacquer);
+  CHECK(grid.name() == "sample-orange-lacquer (grid)");
+  // At a bin start, the material's own value there.
+  const merl::Cell cell{40, 30, 70};
+  const auto at = grid.eval(merl::cell_angles(cell)), want = lacquer.eval(merl::cell_angles(cell));
+  for (int c = 0; c < 3; ++c) CHECK(at[c] == Approx(want[c]).epsilon(1e-12));
+  // Between bin starts, within the corners' range.
+  const auto mid = grid.eval(deg(20.0, 30.5, 70.5));
+  const auto lo = lacquer.eval(merl::cell_angles({merl::lookup(deg(20.0, 30.5, 70.5)).theta_h, 30, 70}));
+  CHECK(mid[0] > 0);
+  CHECK(mid[0] == Approx(lo[0]).epsilon(0.2));
+  // A Lambertian material renders the same; the lacquer, whose f falls faster near the horizon than
+  // the grid resolves, does not at the rim.
+  const brdf::analytic::AnalyticMaterial matte("matte", {brdf::analytic::Lambertian{{0.5, 0.4, 0.3}}});
+  const brdf::RenderOptions ro{256, 2.0};
+  CHECK(brdf::sphere_image_difference(brdf::GridBlendedMaterial(m, matte), matte, ro).max_levels <= 1);
+  const auto d = brdf::sphere_image_difference(grid, lacquer, ro);
+  CHECK(d.max_levels > 8);
+  CHECK(d.mean_levels < 0.5);
 }
 
 TEST_CASE("Bad samples are rejected with the sample named", "[reconstruction]") {

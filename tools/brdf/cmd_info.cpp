@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "brdf/evaluation.h"
+#include "brdf/grid_material.h"
 #include "brdf/image_difference.h"
 #include "brdf/material_source.h"
 #include "brdf/model_file.h"
@@ -35,8 +36,9 @@ double projection_at(const Model& m, const TestMaterial& t, int k) {
 }
 
 // How well the model spans materials outside its training: projection errors at k = 0, 1, 5, 10, 20, all,
-// and with image_size > 0 the rendered-image error of the projection onto all components (the floor of
-// any reconstruction's rendering with this model: the model's span and the MERL grid near the horizon).
+// and with image_size > 0 two rendered-image errors against the material: of the material on the grid
+// (grid_material.h: what the MERL grid alone loses) and of its projection onto all components (the floor
+// of any reconstruction's rendering with this model: its span and the grid).
 void print_test_projection(const Model& m, const std::vector<std::string>& test, int image_size) {
   const auto owned = open_test_materials(test);
   std::vector<const Material*> mats;
@@ -47,7 +49,9 @@ void print_test_projection(const Model& m, const std::vector<std::string>& test,
     if (k <= m.components() && std::find(ks.begin(), ks.end(), k) == ks.end()) ks.push_back(k);
   std::printf("test         %zu materials, projection RMSE (mapped) at k =", tests.size());
   for (int k : ks) std::printf(" %d", k);
-  if (image_size > 0) std::printf("; image of the projection onto all %d, %d px, mean/max/>4", m.components(), image_size);
+  if (image_size > 0)
+    std::printf("; %d px images, mean/max/>4, of the material on the grid and of its projection onto all %d", image_size,
+                m.components());
   std::printf(":\n");
   std::vector<double> mean(ks.size(), 0.0);
   const RenderOptions ro{image_size, RenderOptions{}.exposure};
@@ -60,9 +64,11 @@ void print_test_projection(const Model& m, const std::vector<std::string>& test,
       std::printf(" %.4f", e);
     }
     if (image_size > 0) {
+      const Image reference = render_sphere(*mats[ti], ro);
       const Reconstruction r = projection_reconstruction(m, t);
-      const ImageDifference d = sphere_image_difference(ReconstructedMaterial(t.name, r), *mats[ti], ro);
-      std::printf("  %.2f/%d/%.4f", d.mean_levels, d.max_levels, d.fraction_over_4);
+      for (const ImageDifference& d : {image_difference(render_sphere(GridBlendedMaterial(m, *mats[ti]), ro), reference),
+                                       image_difference(render_sphere(ReconstructedMaterial(t.name, r), ro), reference)})
+        std::printf("  %.2f/%d/%.4f", d.mean_levels, d.max_levels, d.fraction_over_4);
     }
     std::printf("\n");
   }
