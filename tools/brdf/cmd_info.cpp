@@ -141,8 +141,9 @@ Action add_info(CLI::App& app) {
   CLI::Option* test = app.add_option("--test", a->test,
                  "Materials (MERL .binary, nbrdf-mlp-1 .json, folders, or sample:NAME) to project onto the model: how well it spans them");
   app.add_option("--image-size", a->image_size,
-                 "With --test: sphere size [px] of the rendered-image error of each projection onto all components "
-                 "(paper Fig. 2 lights, 8-bit sRGB), the floor of any reconstruction's rendering; 0 skips it")
+                 "With --test: sphere size [px] of two rendered-image errors against each material (paper Fig. 2 "
+                 "lights, 8-bit sRGB): the material on the MERL grid, and its projection onto all components (the "
+                 "floor of any reconstruction's rendering); 0 skips them")
       ->capture_default_str()
       ->check(CLI::Range(0, 2048))
       ->needs(test);
