@@ -171,6 +171,16 @@ TEST_CASE("GTR lobes are normalised for every gamma and reduce to GGX at gamma =
   CHECK(gtr_ndf(0.9, kAlphaMin, 1.0 + kGammaMinusOneMax) >= 0.0);
 }
 
+namespace {
+// The shape's factor and alpha scale for cos theta_h and cos theta_d.
+double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
+  return shape_factor(s, lobe_shape_angles(cos_theta_h, cos_theta_d));
+}
+double lobe_alpha_scale(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
+  return shape_alpha_scale(s, lobe_shape_angles(cos_theta_h, cos_theta_d));
+}
+}  // namespace
+
 TEST_CASE("A lobe shape is exp of a piecewise-linear a(u) + b(theta_d), zero at the peak and below 30 deg", "[analytic]") {
   // cos theta_h for u = sqrt(theta_h / 90 deg), cos theta_d for theta_d.
   auto cos_h = [](double u) { return std::cos(u * u * 0.5 * std::numbers::pi); };
@@ -203,10 +213,10 @@ TEST_CASE("A lobe shape is exp of a piecewise-linear a(u) + b(theta_d), zero at 
 TEST_CASE("A lobe's width changes with theta_d above 30 deg by exp(w r), r rising to 1 at 90 deg", "[analytic]") {
   LobeShape s;
   s.ln_width_grazing = 0.8;
-  CHECK(eval_lobe_shape(s, 0.9, std::cos(kShapeDiffRad[0] - 1e-6)).alpha_scale == 1.0);
-  CHECK(eval_lobe_shape(s, 0.9, std::cos(brdf::deg_to_rad(60.0))).alpha_scale == Approx(std::exp(0.4)).epsilon(1e-9));
-  CHECK(eval_lobe_shape(s, 0.9, 0.0).alpha_scale == Approx(std::exp(0.8)).epsilon(1e-9));
-  CHECK(eval_lobe_shape(s, 0.9, 0.5).factor == lobe_shape_factor(s, 0.9, 0.5));
+  CHECK(lobe_alpha_scale(s, 0.9, std::cos(kShapeDiffRad[0] - 1e-6)) == 1.0);
+  CHECK(lobe_alpha_scale(s, 0.9, std::cos(brdf::deg_to_rad(60.0))) == Approx(std::exp(0.4)).epsilon(1e-9));
+  CHECK(lobe_alpha_scale(s, 0.9, 0.0) == Approx(std::exp(0.8)).epsilon(1e-9));
+  CHECK(lobe_shape_factor(s, 0.9, 0.5) == 1.0);  // flat knots: the width does not enter the factor
   // In a lobe: D is that of the scaled alpha, normalised.
   GtrLobe plain;
   plain.alpha = 0.1, plain.gamma = 2.0, plain.fresnel = SchlickFresnel{{1, 1, 1}};

@@ -37,13 +37,4 @@ double shape_alpha_scale(const LobeShape& s, const LobeShapeAngles& a) {
   return std::exp(s.ln_width_grazing * std::min(ramp, 1.0));
 }
 
-LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
-  const LobeShapeAngles a = lobe_shape_angles(cos_theta_h, cos_theta_d);
-  return {shape_factor(s, a), shape_alpha_scale(s, a)};
-}
-
-double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d) {
-  return eval_lobe_shape(s, cos_theta_h, cos_theta_d).factor;
-}
-
 }  // namespace brdf::analytic

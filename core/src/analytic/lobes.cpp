@@ -52,11 +52,11 @@ struct LobeEvaluator::Visitor {
     const Eigen::Vector3d& h = e.half();
     const double ci = wi.z(), co = wo.z();
     const double cos_d = std::clamp(wi.dot(h), 0.0, 1.0);
-    const LobeShapeValue s = l.shape ? LobeShapeValue{e.shape_factor_of(*l.shape), shape_alpha_scale(*l.shape, e.shape_angles())}
-                                     : LobeShapeValue{1.0, 1.0};
+    double factor = 1.0, alpha_scale = 1.0;
+    if (l.shape) factor = e.shape_factor_of(*l.shape), alpha_scale = shape_alpha_scale(*l.shape, e.shape_angles());
     double alpha = l.alpha, ln_norm;
-    if (s.alpha_scale != 1.0) {
-      alpha = std::min(alpha * s.alpha_scale, std::max(alpha, kWidthAlphaMax));
+    if (alpha_scale != 1.0) {
+      alpha = std::min(alpha * alpha_scale, std::max(alpha, kWidthAlphaMax));
       ln_norm = gtr_ln_norm(alpha, l.gamma);
     } else {
       ln_norm = std::isnan(l.ln_norm) ? gtr_ln_norm(l.alpha, l.gamma) : l.ln_norm;
@@ -65,7 +65,7 @@ struct LobeEvaluator::Visitor {
                           smith_g1(Distribution::ggx, ci, l.alpha) * smith_g1(Distribution::ggx, co, l.alpha) /
                           (4.0 * (l.cos_power == 1.0 ? ci * co : std::pow(ci * co, l.cos_power)));
     const Rgb F = eval_fresnel(l.fresnel, cos_d);
-    const double shaped = common * s.factor;
+    const double shaped = common * factor;
     return {l.tint[0] * F[0] * shaped, l.tint[1] * F[1] * shaped, l.tint[2] * F[2] * shaped};
   }
   Rgb operator()(const Retroreflective& l) const {

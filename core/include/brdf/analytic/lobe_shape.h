@@ -33,24 +33,16 @@ struct LobeShape {
   double ln_width_grazing = 0.0;                  // w
 };
 
-// exp(a(u) + b(theta_d)) for cos theta_h and cos theta_d of a light and view pair.
-double lobe_shape_factor(const LobeShape& s, double cos_theta_h, double cos_theta_d);
-
-struct LobeShapeValue {
-  double factor;       // exp(a(u) + b(theta_d))
-  double alpha_scale;  // exp(w r(theta_d))
-};
-LobeShapeValue eval_lobe_shape(const LobeShape& s, double cos_theta_h, double cos_theta_d);
-
-// The same in two steps, so that lobes at one light and view pair share the angles (and, with the same
-// knots, the factor): eval_lobe_shape(s, ch, cd) = {shape_factor(s, a), shape_alpha_scale(s, a)} with
-// a = lobe_shape_angles(ch, cd), to the bit.
+// The angles the shape is a function of, for cos theta_h and cos theta_d of a light and view pair:
+// computed once per pair, so that its lobes share them (lobes.h, LobeEvaluator).
 struct LobeShapeAngles {
   double u;            // sqrt(theta_h / 90 deg)
   double theta_d_rad;
 };
 LobeShapeAngles lobe_shape_angles(double cos_theta_h, double cos_theta_d);
+// exp(a(u) + b(theta_d)); the width does not enter it.
 double shape_factor(const LobeShape& s, const LobeShapeAngles& a);
+// exp(w r(theta_d)), the scale of the lobe's alpha.
 double shape_alpha_scale(const LobeShape& s, const LobeShapeAngles& a);
 
 }  // namespace brdf::analytic
