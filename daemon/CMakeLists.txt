@@ -2,7 +2,7 @@
 
 # The daemon's own file formats (scan requests, journal lines, PLAN.json, the scan folder's files read
 # back), on the core alone: the fuzz build links them without the backends.
-add_library(gantry_formats STATIC src/scan_request.cpp src/journal.cpp src/plan_json.cpp src/scan_folder.cpp)
+add_library(gantry_formats STATIC src/scan_request.cpp src/journal.cpp src/plan_json.cpp src/scan_folder.cpp src/token_file.cpp)
 target_include_directories(gantry_formats PUBLIC include)
 target_link_libraries(gantry_formats PUBLIC gantry_core)
 if(GANTRY_FUZZ)
@@ -26,7 +26,9 @@ add_library(gantry_daemon STATIC
   src/dry_run.cpp
   src/event_bus.cpp
   src/history.cpp
+  src/owner_lock.cpp
   src/service.cpp
+  src/http_server.cpp
   src/http_api.cpp
   src/plot.cpp
   src/scan_budget.cpp
@@ -36,9 +38,10 @@ target_include_directories(gantry_daemon PUBLIC include)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 target_link_libraries(gantry_daemon PUBLIC gantry_formats gantry_core gantry_sim gantry_sim_peers gantry_driver_config spdlog::spdlog
-                      PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
+                      PRIVATE PkgConfig::SQLITE3 PkgConfig::MHD)
 target_compile_definitions(gantry_daemon PRIVATE GANTRY_DEFAULT_MODEL="${GANTRY_DEFAULT_MODEL}")
 
 add_executable(gantryd src/main.cpp src/cmd_plan.cpp src/cmd_reachable.cpp src/cmd_dry_run.cpp src/cmd_check.cpp src/cmd_serve.cpp

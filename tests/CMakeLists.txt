@@ -64,9 +64,15 @@ add_test(NAME service COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/servi
                               ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
                               ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
 set_tests_properties(service PROPERTIES LABELS loopback TIMEOUT 900)
+# The service attacked over raw sockets: bytes that are not UTF-8, many streams and slow or idle
+# connections against the e-stop, two daemons on one gantry or port, chunked and pipelined requests.
+add_test(NAME service_attack COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_attack.py
+                                     ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
+                                     ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
+set_tests_properties(service_attack PROPERTIES LABELS loopback TIMEOUT 900)
 # Under the sanitizers everything runs about ten times slower: the tests that wait on real time scale
 # their waits by GANTRY_TEST_TIME_SCALE.
 if(GANTRY_SANITIZE)
-  set_tests_properties(service PROPERTIES TIMEOUT 9000 ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
+  set_tests_properties(service service_attack PROPERTIES TIMEOUT 9000 ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
   set_tests_properties(dry_run_protocols PROPERTIES ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
 endif()

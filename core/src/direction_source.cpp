@@ -80,6 +80,7 @@ std::vector<DirectionDraw> resolve_directions(const Model& model, const Directio
     o.mask = req.mask;
     o.objective = req.objective;
     o.ridge = req.ridge;
+    o.cancelled = req.cancelled;
     const DirectionSet s = optimize_directions(model, o);
     return {from_rows(model, s.rows, s.condition_number)};
   }

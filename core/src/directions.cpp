@@ -1,6 +1,7 @@
 #include "brdf/directions.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -140,13 +141,19 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
 
   std::vector<std::pair<std::vector<std::int32_t>, double>> results(static_cast<std::size_t>(o.restarts));
   std::vector<long> evals(static_cast<std::size_t>(o.restarts), 0);
+  std::atomic<bool> stop{false};
 #pragma omp parallel for schedule(dynamic, 1)
   for (int r = 0; r < o.restarts; ++r) {
+    if (stop || (o.cancelled && o.cancelled())) {
+      stop = true;
+      continue;
+    }
     Search local = s;
     results[static_cast<std::size_t>(r)] = local.run(r);
     evals[static_cast<std::size_t>(r)] = local.evaluations;
   }
 
+  if (stop) throw Cancelled("optimising the directions: cancelled");
   DirectionSet out;
   out.components_used = s.cols(static_cast<std::size_t>(o.n));
   out.objective = std::numeric_limits<double>::infinity();

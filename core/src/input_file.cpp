@@ -98,6 +98,10 @@ std::string read_input_prefix(const std::filesystem::path& path, std::size_t byt
 }
 
 nlohmann::json parse_json_input(const std::string& text, const std::string& where, int max_depth) {
+  // JSON has no raw NUL (RFC 8259: control characters are escaped), and nlohmann's lexer would take one
+  // as the end of the text and ignore what follows.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(where + ": not valid JSON (a NUL byte at byte " + std::to_string(nul + 1) + ")");
   try {
     return nlohmann::json::parse(text, [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
       if (depth > max_depth) {

@@ -44,6 +44,20 @@ void check_output_target(const std::filesystem::path& target, const std::string&
   }
 }
 
+bool is_temporary_output(const std::string& n) {
+  static constexpr std::string_view kMark = ".tmp.";
+  return n.size() > 1 + kMark.size() + 6 && n[0] == '.' && n.compare(n.size() - 6 - kMark.size(), kMark.size(), kMark) == 0;
+}
+
+int remove_temporary_outputs(const std::filesystem::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (is_temporary_output(e.path().filename().string()) && std::filesystem::is_regular_file(e.symlink_status()))
+      removed += std::filesystem::remove(e.path(), ec) ? 1 : 0;
+  return removed;
+}
+
 OutputFile::OutputFile(const std::filesystem::path& target, const std::string& what) : target_(target), what_(what) {
   check_output_target(target, what);
   const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");

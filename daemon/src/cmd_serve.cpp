@@ -17,7 +17,7 @@ namespace gantry::daemon::cli {
 
 Action add_serve(CLI::App& app) {
   struct Args {
-    std::string config, model, data = "gantry-data", listen = "127.0.0.1:8750", token_file, materials;
+    std::string config, model, data = "gantry-data", listen = "127.0.0.1:8750", token_file, materials, lock_dir = "/run/lock";
     bool home = false;
   };
   auto a = std::make_shared<Args>();
@@ -27,6 +27,7 @@ Action add_serve(CLI::App& app) {
   app.add_option("--model", a->model, "Model (default: the built-in model)");
   app.add_option("--token-file", a->token_file, "File with the API's bearer token (mode 600)");
   app.add_option("--materials", a->materials, "Folder of materials a simulated scan may name (MERL .binary, NBRDF .json)");
+  app.add_option("--lock-dir", a->lock_dir, "Folder of the gantry's lock (gantryd-NAME.lock): one daemon per gantry")->capture_default_str();
   app.add_flag("--home", a->home, "Home the axes at start");
   return [a]() -> int {
     if (a->config.empty()) throw brdf::InputError("--config FILE is required (or a subcommand; --help lists them)");
@@ -44,6 +45,8 @@ Action add_serve(CLI::App& app) {
     so.data = a->data;
     if (!a->materials.empty()) so.materials = a->materials;
     so.home_on_start = a->home;
+    so.lock_dir = a->lock_dir;
+    std::filesystem::create_directories(*so.lock_dir);
     ApiOptions ao;
     std::tie(ao.host, ao.port) = parse_listen(a->listen);
     if (!a->token_file.empty()) ao.token_file = a->token_file;
@@ -51,9 +54,10 @@ Action add_serve(CLI::App& app) {
       throw brdf::InputError("--listen " + a->listen + ": an address outside loopback needs --token-file");
     if (ao.token_file) read_token_file(*ao.token_file);  // refused before the gantry is touched
 
+    // The port first: a second daemon is refused before it touches the gantry.
+    ApiServer api(ao);
     Service service(so);
-    ApiServer api(service, ao);
-    api.start();
+    api.attach(service);
     spdlog::info("gantryd: serving {} on http://{}:{} (data {})", a->config, ao.host, api.port(), a->data);
     std::printf("gantryd: listening on %s:%d\n", ao.host.c_str(), api.port());
     std::fflush(stdout);

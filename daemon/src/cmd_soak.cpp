@@ -92,9 +92,8 @@ Action add_soak(CLI::App& app) {
     ApiOptions ao;
     ao.host = "127.0.0.1";
     ao.port = 0;
-    ao.threads = a->clients + 8;
-    ApiServer api(*service, ao);
-    api.start();
+    ApiServer api(ao);
+    api.attach(*service);
     const int port = api.port();
 
     std::atomic<bool> done{false};

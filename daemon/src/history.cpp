@@ -241,8 +241,15 @@ std::string utc_now_iso() {
 }
 
 bool valid_iso_time(const std::string& s) {
-  static const std::regex re(R"(\d{4}-\d{2}-\d{2}(T\d{2}:\d{2}:\d{2}Z)?)");
-  return s.size() <= 20 && std::regex_match(s, re);
+  static const std::regex re(R"((\d{4})-(\d{2})-(\d{2})(T(\d{2}):(\d{2}):(\d{2})Z)?)");
+  std::smatch m;
+  if (s.size() > 20 || !std::regex_match(s, m, re)) return false;
+  auto num = [&](int i) { return std::stoi(m[i].str()); };
+  const int y = num(1), mo = num(2), d = num(3);
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (mo < 1 || mo > 12 || d < 1 || d > kDays[mo - 1] + (mo == 2 && leap ? 1 : 0)) return false;
+  return !m[4].matched || (num(5) < 24 && num(6) < 60 && num(7) < 60);
 }
 
 }  // namespace gantry::daemon

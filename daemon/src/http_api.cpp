@@ -1,11 +1,10 @@
 #include "gantryd/http_api.h"
 
 #include <arpa/inet.h>
-#include <sys/stat.h>
 
-#include <thread>
+#include <regex>
+#include <set>
 
-#include <httplib.h>
 #include <spdlog/spdlog.h>
 
 #include "brdf/error.h"
@@ -19,15 +18,20 @@ namespace fs = std::filesystem;
 
 constexpr int kMaxJsonDepthBody = 16;
 
-void reply(httplib::Response& res, int status, const nlohmann::json& j) {
-  res.status = status;
-  res.set_content(j.dump(), "application/json");
+// Any bytes a client sent may end up in a message: invalid UTF-8 is replaced, never thrown on.
+std::string dump_safe(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+HttpResponse reply(int status, const nlohmann::json& j) {
+  HttpResponse r;
+  r.status = status;
+  r.body = dump_safe(j);
+  return r;
 }
 
-void error(httplib::Response& res, int status, const std::string& message, const std::string& field = {}) {
+HttpResponse error(int status, const std::string& message, const std::string& field = {}) {
   nlohmann::json j = {{"error", message}};
   if (!field.empty()) j["field"] = field;
-  reply(res, status, j);
+  return reply(status, j);
 }
 
 bool equal_time_constant(const std::string& a, const std::string& b) {
@@ -37,7 +41,7 @@ bool equal_time_constant(const std::string& a, const std::string& b) {
 }
 
 // A POST without a body of its own: nothing, or an empty JSON object.
-void expect_empty_body(const httplib::Request& req) {
+void expect_empty_body(const HttpRequest& req) {
   if (req.body.empty()) return;
   const nlohmann::json j = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
   if (!j.is_object()) throw ServiceError(400, "request body: not a JSON object", "(body)");
@@ -53,30 +57,30 @@ std::string content_type(const fs::path& p) {
   return "application/octet-stream";
 }
 
-HistoryQuery history_query(const httplib::Request& req) {
+HistoryQuery history_query(const HttpRequest& req) {
   static const std::set<std::string> known = {"name", "status", "since", "until", "limit", "qc_verdict"};
-  for (const auto& [k, v] : req.params)
+  for (const auto& [k, v] : req.query)
     if (!known.count(k)) throw ServiceError(400, k + ": unknown query parameter (name, status, since, until, limit, qc_verdict)", k);
   HistoryQuery q;
-  if (req.has_param("name")) q.name = req.get_param_value("name");
-  if (req.has_param("status")) {
+  if (req.param("name")) q.name = *req.param("name");
+  if (req.param("status")) {
     static const std::set<std::string> st = {"queued", "running", "complete", "failed", "aborted", "stopped", "interrupted", "cancelled"};
-    q.status = req.get_param_value("status");
+    q.status = *req.param("status");
     if (!st.count(*q.status)) throw ServiceError(400, "status: \"" + q.status->substr(0, 32) + "\" is no scan status", "status");
   }
-  if (req.has_param("qc_verdict")) {
-    q.qc_verdict = req.get_param_value("qc_verdict");
+  if (req.param("qc_verdict")) {
+    q.qc_verdict = *req.param("qc_verdict");
     if (*q.qc_verdict != "pass" && *q.qc_verdict != "fail" && *q.qc_verdict != "undecided")
       throw ServiceError(400, "qc_verdict: \"" + q.qc_verdict->substr(0, 32) + "\" is not pass, fail or undecided", "qc_verdict");
   }
   for (const char* k : {"since", "until"})
-    if (req.has_param(k)) {
-      const std::string v = req.get_param_value(k);
+    if (const std::string* p = req.param(k)) {
+      const std::string& v = *p;
       if (!valid_iso_time(v)) throw ServiceError(400, std::string(k) + ": \"" + v.substr(0, 32) + "\" is not YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ", k);
       (std::string(k) == "since" ? q.since : q.until) = v;
     }
-  if (req.has_param("limit")) {
-    const std::string v = req.get_param_value("limit");
+  if (const std::string* p = req.param("limit")) {
+    const std::string& v = *p;
     char* end = nullptr;
     const long n = std::strtol(v.c_str(), &end, 10);
     if (v.empty() || *end || n < 1 || n > 10000) throw ServiceError(400, "limit: \"" + v.substr(0, 16) + "\" outside [1, 10000]", "limit");
@@ -95,24 +99,6 @@ bool is_loopback_host(const std::string& host) {
   return host == "localhost";
 }
 
-std::string read_token_file(const fs::path& file) {
-  struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) throw brdf::InputError("token file " + file.string() + ": cannot be read (" + std::strerror(errno) + ")");
-  if (!S_ISREG(st.st_mode)) throw brdf::InputError("token file " + file.string() + ": not a regular file");
-  if (st.st_mode & 077)
-    throw brdf::InputError("token file " + file.string() + ": readable or writable by others (mode " + [&] {
-      char m[8];
-      std::snprintf(m, sizeof m, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-      return std::string(m);
-    }() + "); chmod 600 it");
-  std::string t = brdf::read_file_unnoted(file, 8192, "token file");
-  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
-  if (t.size() < 16 || t.size() > 4096) throw brdf::InputError("token file " + file.string() + ": the token must have 16 to 4096 characters");
-  for (const unsigned char c : t)
-    if (c <= 0x20 || c >= 0x7f) throw brdf::InputError("token file " + file.string() + ": the token must be one line of visible ASCII characters");
-  return t;
-}
-
 std::pair<std::string, int> parse_listen(const std::string& s) {
   const auto colon = s.rfind(':');
   if (colon == std::string::npos || colon == 0) throw brdf::InputError("listen \"" + s + "\": expected HOST:PORT, e.g. 127.0.0.1:8750");
@@ -126,103 +112,109 @@ std::pair<std::string, int> parse_listen(const std::string& s) {
 }
 
 struct ApiServer::Impl {
-  Service& service;
+  std::atomic<Service*> attached{nullptr};
   ApiOptions o;
   std::optional<std::string> token;
-  httplib::Server svr;
-  std::thread thread;
-  int port = 0;
+  std::unique_ptr<HttpServer> server;
   std::atomic<bool> stopping{false};
 
-  Impl(Service& s, ApiOptions opts) : service(s), o(std::move(opts)) {}
+  struct Route {
+    const char* method;
+    std::regex pattern;
+    std::function<HttpResponse(const HttpRequest&, const std::smatch&)> run;
+  };
+  std::vector<Route> table;
+
+  explicit Impl(ApiOptions opts) : o(std::move(opts)) {}
+
+  // The service once attached; until then every call but a refusal waits for the gantry to connect.
+  Service& service() const {
+    Service* s = attached.load();
+    if (!s) throw ServiceError(503, "gantryd is starting (connecting the devices, homing when asked); try again in a moment");
+    return *s;
+  }
 
   // Runs a handler, mapping refusals to their status.
   template <class F>
-  void guard(httplib::Response& res, F&& f) {
+  HttpResponse guard(F&& f) {
     try {
-      f();
+      return f();
     } catch (const ServiceError& e) {
-      if (e.http_status() == 202) return reply(res, 202, {{"state", "computing"}, {"note", e.what()}});
-      error(res, e.http_status(), e.what(), e.field());
+      if (e.http_status() == 202) return reply(202, {{"state", "computing"}, {"note", e.what()}});
+      return error(e.http_status(), e.what(), e.field());
     } catch (const RequestError& e) {
-      error(res, 400, e.what(), e.field());
+      return error(400, e.what(), e.field());
     } catch (const brdf::InputError& e) {
-      error(res, 400, e.what());
+      return error(400, e.what());
     } catch (const std::exception& e) {
       spdlog::error("API: {}", e.what());
-      error(res, 500, e.what());
+      return error(500, e.what());
     }
   }
 
-  void routes() {
-    svr.set_payload_max_length(o.max_body_bytes);
-    svr.set_read_timeout(10, 0);
-    svr.set_write_timeout(10, 0);
-    svr.set_keep_alive_timeout(5);
-    const int threads = o.threads;
-    svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
-    svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (!token) return httplib::Server::HandlerResponse::Unhandled;
-      const std::string h = req.get_header_value("Authorization");
-      if (h.rfind("Bearer ", 0) == 0 && equal_time_constant(h.substr(7), *token)) return httplib::Server::HandlerResponse::Unhandled;
-      res.set_header("WWW-Authenticate", "Bearer");
-      error(res, 401, h.empty() ? "a bearer token is required (Authorization: Bearer TOKEN)" : "wrong bearer token");
-      return httplib::Server::HandlerResponse::Handled;
-    });
-    svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-      if (!res.body.empty()) return;
-      if (res.status == 413) return error(res, 413, "request body larger than the limit");
-      if (res.status == 404) return error(res, 404, "no such endpoint: " + req.method + " " + req.path.substr(0, 128));
-      error(res, res.status, "request refused");
-    });
-    svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-      error(res, 500, "internal error");
-    });
+  // Exactly one Authorization header whose value is exactly "Bearer TOKEN".
+  std::optional<HttpResponse> refuse_unauthorised(const HttpRequest& req) const {
+    if (!token) return std::nullopt;
+    const auto h = req.header_values("Authorization");
+    if (h.size() == 1 && !req.has_nul && h[0].rfind("Bearer ", 0) == 0 && equal_time_constant(h[0].substr(7), *token)) return std::nullopt;
+    HttpResponse r = error(401, h.empty()       ? "a bearer token is required (Authorization: Bearer TOKEN)"
+                                : h.size() > 1 ? "more than one Authorization header"
+                                               : "wrong bearer token");
+    r.headers.push_back({"WWW-Authenticate", "Bearer"});
+    return r;
+  }
 
+  HttpResponse handle(const HttpRequest& req) {
+    if (auto r = refuse_unauthorised(req)) return *r;
+    bool path_known = false;
+    for (const auto& route : table) {
+      std::smatch m;
+      if (!std::regex_match(req.path, m, route.pattern)) continue;
+      path_known = true;
+      if (req.method != route.method) continue;
+      return guard([&] { return route.run(req, m); });
+    }
+    if (path_known) return error(405, "method " + req.method.substr(0, 16) + " not allowed on " + req.path.substr(0, 128));
+    return error(404, "no such endpoint: " + req.method.substr(0, 16) + " " + req.path.substr(0, 128));
+  }
+
+  void add(const char* method, const std::string& pattern, std::function<HttpResponse(const HttpRequest&, const std::smatch&)> f) {
+    table.push_back({method, std::regex(pattern), std::move(f)});
+  }
+
+  void routes() {
     const std::string api = "/api/v1";
-    svr.Get(api + "/status", [this](const httplib::Request&, httplib::Response& res) {
-      guard(res, [&] { reply(res, 200, service.status()); });
+    add("GET", api + "/status", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().status()); });
+    add("POST", api + "/scans", [this](const HttpRequest& req, const std::smatch&) {
+      if (req.body.empty()) throw ServiceError(400, "request body: a JSON object with at least \"name\" is required", "(body)");
+      nlohmann::json body;
+      try {
+        body = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
+      } catch (const brdf::InputError& e) {
+        throw ServiceError(400, e.what(), "(body)");
+      }
+      return reply(202, service().submit(body));
     });
-    svr.Post(api + "/scans", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] {
-        if (req.body.empty()) throw ServiceError(400, "request body: a JSON object with at least \"name\" is required", "(body)");
-        nlohmann::json body;
-        try {
-          body = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
-        } catch (const brdf::InputError& e) {
-          throw ServiceError(400, e.what(), "(body)");
-        }
-        reply(res, 202, service.submit(body));
-      });
+    auto history = [this](const HttpRequest& req, const std::smatch&) { return reply(200, service().history(history_query(req))); };
+    add("GET", api + "/scans", history);
+    add("GET", api + "/history", history);
+    add("GET", api + R"(/scans/([^/]+))", [this](const HttpRequest&, const std::smatch& m) { return reply(200, service().scan(m[1])); });
+    add("POST", api + R"(/scans/([^/]+)/cancel)", [this](const HttpRequest& req, const std::smatch& m) {
+      expect_empty_body(req);
+      return reply(200, service().cancel(m[1]));
     });
-    auto history = [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] { reply(res, 200, service.history(history_query(req))); });
-    };
-    svr.Get(api + "/scans", history);
-    svr.Get(api + "/history", history);
-    svr.Get(api + R"(/scans/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] { reply(res, 200, service.scan(req.matches[1])); });
+    add("POST", api + R"(/scans/([^/]+)/resume)", [this](const HttpRequest& req, const std::smatch& m) {
+      expect_empty_body(req);
+      return reply(202, service().resume_scan(m[1]));
     });
-    svr.Post(api + R"(/scans/([^/]+)/cancel)", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] {
-        expect_empty_body(req);
-        reply(res, 200, service.cancel(req.matches[1]));
-      });
+    add("GET", api + R"(/scans/([^/]+)/files)", [this](const HttpRequest&, const std::smatch& m) {
+      return reply(200, {{"scan", m[1]}, {"files", service().files(m[1])}});
     });
-    svr.Post(api + R"(/scans/([^/]+)/resume)", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] {
-        expect_empty_body(req);
-        reply(res, 202, service.resume_scan(req.matches[1]));
-      });
-    });
-    svr.Get(api + R"(/scans/([^/]+)/files)", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] { reply(res, 200, {{"scan", req.matches[1]}, {"files", service.files(req.matches[1])}}); });
-    });
-    svr.Get(api + R"(/scans/([^/]+)/files/(.+))", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] {
-        const fs::path p = service.file(req.matches[1], req.matches[2]);
-        res.set_content(brdf::read_file_unnoted(p, 4ull << 30, "scan file"), content_type(p).c_str());
-      });
+    add("GET", api + R"(/scans/([^/]+)/files/(.+))", [this](const HttpRequest&, const std::smatch& m) {
+      HttpResponse r;
+      r.file = service().file(m[1], m[2]);
+      r.content_type = content_type(*r.file);
+      return r;
     });
     struct Control {
       const char* path;
@@ -230,90 +222,81 @@ struct ApiServer::Impl {
     };
     for (const Control c : {Control{"/pause", &Service::pause}, Control{"/resume", &Service::resume}, Control{"/abort", &Service::abort},
                             Control{"/estop", &Service::estop}, Control{"/reset", &Service::reset}, Control{"/home", &Service::home}}) {
-      svr.Post(api + c.path, [this, c](const httplib::Request& req, httplib::Response& res) {
-        guard(res, [&] {
-          if (std::string(c.path) != "/estop") expect_empty_body(req);  // an e-stop is never refused
-          reply(res, 200, (service.*c.call)());
-        });
+      add("POST", api + c.path, [this, c](const HttpRequest& req, const std::smatch&) {
+        if (std::string(c.path) != "/estop") expect_empty_body(req);  // an e-stop is never refused
+        return reply(200, (service().*c.call)());
       });
     }
-    svr.Get(api + "/budget", [this](const httplib::Request&, httplib::Response& res) {
-      guard(res, [&] { reply(res, 200, service.budget()); });
+    add("GET", api + "/budget", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().budget()); });
+    add("GET", api + "/budget.png", [this](const HttpRequest&, const std::smatch&) {
+      HttpResponse r;
+      r.file = service().budget_png();
+      r.content_type = "image/png";
+      return r;
     });
-    svr.Get(api + "/budget.png", [this](const httplib::Request&, httplib::Response& res) {
-      guard(res, [&] { res.set_content(brdf::read_file_unnoted(service.budget_png(), 64 << 20, "budget plot"), "image/png"); });
-    });
-    svr.Get(api + "/events", [this](const httplib::Request& req, httplib::Response& res) {
-      guard(res, [&] { events(req, res); });
-    });
+    add("GET", api + "/events", [this](const HttpRequest& req, const std::smatch&) { return events(req); });
   }
 
   // Server-sent events: "id: SEQ", "event: TYPE", "data: JSON"; a comment line every second keeps the
   // stream alive and notices a client that left. ?scan=ID keeps one scan's events; ?after=SEQ replays.
-  void events(const httplib::Request& req, httplib::Response& res) {
+  HttpResponse events(const HttpRequest& req) {
+    for (const auto& [k, v] : req.query)
+      if (k != "scan" && k != "after") throw ServiceError(400, k + ": unknown query parameter (scan, after)", k);
     std::optional<std::string> scan;
-    if (req.has_param("scan")) {
-      scan = req.get_param_value("scan");
+    if (const std::string* s = req.param("scan")) {
+      scan = *s;
       if (!Service::valid_id(*scan)) throw ServiceError(404, "unknown scan id", "scan");
     }
-    std::uint64_t after = service.events().last_seq();
-    if (req.has_param("after")) {
-      const std::string v = req.get_param_value("after");
+    std::uint64_t after = service().events().last_seq();
+    if (const std::string* v = req.param("after")) {
       char* end = nullptr;
-      const unsigned long long a = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end) throw ServiceError(400, "after: \"" + v.substr(0, 20) + "\" is not an event number", "after");
+      const unsigned long long a = std::strtoull(v->c_str(), &end, 10);
+      if (v->empty() || *end || !std::isdigit(static_cast<unsigned char>((*v)[0])) || v->size() > 20)
+        throw ServiceError(400, "after: \"" + v->substr(0, 20) + "\" is not an event number", "after");
       after = a;
     }
-    res.set_header("Cache-Control", "no-cache");
-    res.set_chunked_content_provider("text/event-stream", [this, scan, after](std::size_t, httplib::DataSink& sink) mutable {
-      if (stopping || service.events().closed()) {
-        sink.done();
-        return true;
-      }
+    HttpResponse res;
+    res.content_type = "text/event-stream";
+    res.headers.push_back({"Cache-Control", "no-cache"});
+    res.stream = [this, scan, after]() mutable -> std::optional<std::string> {
+      if (stopping || service().events().closed()) return std::nullopt;
       std::uint64_t missed = 0;
-      const auto evs = service.events().wait_after(after, 1.0, &missed);
+      const auto evs = service().events().wait_after(after, 1.0, &missed);
       std::string out;
       if (missed) out += ": " + std::to_string(missed) + " events missed\n\n";
       for (const auto& e : evs) {
         after = e.seq;
         if (scan && e.data.value("scan", nlohmann::json()) != *scan) continue;
-        out += "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data.dump() + "\n\n";
+        out += "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + dump_safe(e.data) + "\n\n";
       }
       if (out.empty()) out = ": keep-alive\n\n";
-      return sink.write(out.data(), out.size());
-    });
+      return out;
+    };
+    return res;
   }
 };
 
-ApiServer::ApiServer(Service& service, ApiOptions o) : impl_(std::make_unique<Impl>(service, std::move(o))) {
+ApiServer::ApiServer(ApiOptions o) : impl_(std::make_unique<Impl>(std::move(o))) {
   Impl& m = *impl_;
   if (m.o.token_file) m.token = read_token_file(*m.o.token_file);
   if (!is_loopback_host(m.o.host) && !m.token)
     throw brdf::InputError("listen " + m.o.host + ": an address outside loopback needs --token-file (a bearer token only the service user can read)");
   m.routes();
-  if (m.o.port == 0) {
-    m.port = m.svr.bind_to_any_port(m.o.host);
-    if (m.port < 0) throw std::runtime_error("cannot listen on " + m.o.host + " (any port)");
-  } else {
-    if (!m.svr.bind_to_port(m.o.host, m.o.port))
-      throw std::runtime_error("cannot listen on " + m.o.host + ":" + std::to_string(m.o.port) + " (in use, or not an address of this machine)");
-    m.port = m.o.port;
-  }
+  HttpLimits limits = m.o.limits;
+  limits.max_body_bytes = m.o.max_body_bytes;
+  m.server = std::make_unique<HttpServer>(m.o.host, m.o.port, limits, [&m](const HttpRequest& req) { return m.handle(req); });
 }
 
 ApiServer::~ApiServer() { stop(); }
 
-int ApiServer::port() const { return impl_->port; }
+void ApiServer::attach(Service& service) { impl_->attached = &service; }
 
-void ApiServer::start() {
-  impl_->thread = std::thread([m = impl_.get()] { m->svr.listen_after_bind(); });
-}
+int ApiServer::port() const { return impl_->server ? impl_->server->port() : 0; }
 
 void ApiServer::stop() {
   if (!impl_) return;
   impl_->stopping = true;
-  impl_->svr.stop();
-  if (impl_->thread.joinable()) impl_->thread.join();
+  if (impl_->server) impl_->server->stop();
 }
 
 }  // namespace gantry::daemon

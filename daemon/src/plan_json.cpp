@@ -78,7 +78,7 @@ nlohmann::json plan_json(const GantryConfig& g, const Plan& plan, const brdf::Mo
 ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n) {
   ScanPlan s;
   if (req.set == "optimized") {
-    s.mask = reachable_mask(*g.planner);
+    s.mask = reachable_mask(*g.planner, req.cancelled);
     req.mask = &s.mask;
   }
   s.draw = brdf::resolve_directions(model, req, n).front();

@@ -17,8 +17,9 @@ extern char** environ;
 
 namespace gantry::daemon {
 
+namespace fs = std::filesystem;
+
 bool run_gnuplot(const PlotFiles& files, const std::filesystem::path& png, std::string* why) {
-  namespace fs = std::filesystem;
   const fs::path dir = png.has_parent_path() ? png.parent_path() : fs::path(".");
   std::string tmpl = (dir / ".plot-XXXXXX").string();
   if (!::mkdtemp(tmpl.data())) {
@@ -77,6 +78,16 @@ bool run_gnuplot(const PlotFiles& files, const std::filesystem::path& png, std::
     return false;
   }
   return true;
+}
+
+int remove_plot_scratch(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() == 12 && n.rfind(".plot-", 0) == 0 && fs::is_directory(e.symlink_status())) removed += fs::remove_all(e.path(), ec) > 0;
+  }
+  return removed;
 }
 
 }  // namespace gantry::daemon

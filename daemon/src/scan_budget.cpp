@@ -7,6 +7,7 @@
 
 #include "brdf/analytic/generator.h"
 #include "brdf/direction_source.h"
+#include "brdf/error.h"
 #include "brdf/evaluation.h"
 #include "brdf/merl_grid.h"
 #include "brdf/reconstruction.h"
@@ -21,7 +22,7 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
   b.model_checksum = model.checksum_hex();
   b.config_hash = g.config.hash;
   b.fixed_time_s = g.config.light.warmup_s;
-  const std::vector<std::uint8_t> mask = reachable_mask(*g.planner);
+  const std::vector<std::uint8_t> mask = reachable_mask(*g.planner, o.cancelled);
   std::vector<std::unique_ptr<brdf::analytic::AnalyticMaterial>> mats;
   std::vector<const brdf::Material*> ptrs;
   for (int i = 0; i < o.materials; ++i) {
@@ -30,12 +31,13 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
   }
   const auto tests = brdf::prepare_test_materials(model, ptrs);
   for (int n = 1; n <= o.n_max; ++n) {
-    if (o.cancelled && o.cancelled()) throw std::runtime_error("budget computation cancelled");
+    brdf::throw_if_cancelled(o.cancelled, "the budget");
     brdf::DirectionRequest req;
     req.set = "optimized";
     req.seed = o.seed;
     req.restarts = o.restarts;
     req.mask = &mask;
+    req.cancelled = o.cancelled;
     const brdf::DirectionDraw draw = brdf::resolve_directions(model, req, n).front();
     std::vector<brdf::HalfDiff> dirs;
     for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));

@@ -115,6 +115,15 @@ bool inplane_plot(const brdf::Material& rec, const brdf::Material* truth, const 
 
 }  // namespace
 
+const char* stopped_status(StopKind k) {
+  return k == StopKind::estop ? "stopped" : k == StopKind::shutdown ? "interrupted" : "aborted";
+}
+
+void remove_leftovers(const std::filesystem::path& folder) {
+  const int files = brdf::remove_temporary_outputs(folder), plots = remove_plot_scratch(folder);
+  if (files + plots) spdlog::info("{}: removed {} temporary file(s) and {} plot folder(s) of a write that was killed", folder.string(), files, plots);
+}
+
 nlohmann::json to_json(const ScanProgress& p) {
   nlohmann::json j = {{"scan", p.scan},       {"stage", p.stage},         {"samples_done", p.done},
                       {"samples_total", p.total}, {"pose", p.pose},       {"elapsed_s", p.elapsed_s},
@@ -134,7 +143,7 @@ ScanSession::ScanSession(const std::filesystem::path& config_file, const std::fi
 
 ScanSession::~ScanSession() = default;
 
-const ScanPlan& ScanSession::plan(const ScanRequest& r) {
+const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled) {
   std::lock_guard lock(plans_mutex_);
   const std::string key = cacheable(r) ? plan_key(r) : std::string();
   if (!key.empty())
@@ -143,6 +152,7 @@ const ScanPlan& ScanSession::plan(const ScanRequest& r) {
   req.set = r.directions;
   req.seed = r.seed;
   req.restarts = r.restarts;
+  req.cancelled = std::move(cancelled);
   auto p = std::make_unique<ScanPlan>(plan_scan(*gantry_, model_, req, r.samples));
   const std::string k = key.empty() ? "file|" + plan_key(r) : key;
   auto& slot = plans_[k];
@@ -214,13 +224,32 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   ScanReport out;
   out.scan = o.scan_id;
   out.material_name = truth ? truth->name() : request.name;
+  // A stop where nothing moves (planning, reconstructing, writing): the scan ends as the stop asks,
+  // with a report saying so; what was journaled stays for a resume.
+  auto end_stopped = [&](nlohmann::json rep, const std::string& stage) {
+    out.status = stopped_status(control.stop_kind());
+    out.error = std::string(stop_kind_name(control.stop_kind())) + " while " + stage;
+    rep["scan"] = o.scan_id;
+    rep["status"] = out.status;
+    rep["error"] = *out.error;
+    if (std::filesystem::is_directory(o.folder)) brdf::write_json(o.folder / "report.json", rep);
+    emit(out.status);
+    return out;
+  };
   emit("planning");
   const bool plan_from_cache = session.plan_cached(request);
-  const ScanPlan& sp = session.plan(request);
+  const ScanPlan* planned = nullptr;
+  try {
+    planned = &session.plan(request, [&] { return control.stop_requested(); });
+  } catch (const brdf::Cancelled&) {
+    return end_stopped({{"name", request.name}, {"request", to_json(request)}}, "planning");
+  }
+  const ScanPlan& sp = *planned;
   const Plan& plan = sp.plan;
   out.samples_total = static_cast<int>(plan.poses.size());
   progress.total = out.samples_total;
 
+  remove_leftovers(o.folder);
   const fs::path journal_path = o.folder / "journal.jsonl";
   std::vector<ScanSample> resumed, remeasured;
   std::set<int> done;
@@ -381,8 +410,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   brdf::write_json(o.folder / "samples.json", samples_file(final_samples));
 
   if (scan.error || (!scan.ended_early && measured.size() < plan.poses.size())) {
-    const StopKind k = control.stop_kind();
-    out.status = !scan.stopped ? "failed" : k == StopKind::estop ? "stopped" : k == StopKind::shutdown ? "interrupted" : "aborted";
+    out.status = scan.stopped ? stopped_status(control.stop_kind()) : "failed";
     out.error = scan.error.value_or("not every pose measured");
     rep["status"] = out.status;
     rep["error"] = *out.error;
@@ -392,6 +420,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     return out;
   }
 
+  if (control.stop_requested()) return end_stopped(rep, "reconstructing");
   emit("reconstructing");
   const std::vector<brdf::Sample> meas = brdf_samples(final_samples);
   const brdf::Reconstruction rec = brdf::reconstruct(model, meas, ro);
@@ -409,6 +438,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
       rep["samples"][i]["outlier_score"] = rec.outlier_scores()[i];
     rep["outliers"] = {{"threshold", ro.outliers.threshold}, {"remeasured", again}, {"rejected", left_out}};
   }
+  if (control.stop_requested()) return end_stopped(rep, "reconstructing");
   emit("writing");
   brdf::write_merl_binary(o.folder / "reconstruction.binary", rec.to_merl_table());
   rep["reconstruction"] = {{"file", "reconstruction.binary"}, {"components", rec.settings().components},
@@ -449,6 +479,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
                              {"floor", {{"mean_levels", f.mean_levels}, {"max_levels", f.max_levels},
                                         {"fraction_over_4", f.fraction_over_4}}}};
   }
+  if (control.stop_requested()) return end_stopped(rep, "writing");
   if (request.render) {
     const auto b = rec_image ? *rec_image : brdf::render_sphere(rm, ropt);
     brdf::write_png(o.folder / "reconstruction.png", b);
@@ -465,6 +496,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     else rep["renderings_skipped"] = "inplane.png: " + why;
     rep["renderings"] = files;
   }
+  if (control.stop_requested()) return end_stopped(rep, "writing");
   if (qc) {
     qc->update(meas, true);
     out.qc_verdict = brdf::qc::to_string(qc->verdict());

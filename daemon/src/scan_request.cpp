@@ -1,5 +1,7 @@
 #include "gantryd/scan_request.h"
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -13,7 +15,9 @@ namespace {
 
 void check_text(const std::string& field, const std::string& v, std::size_t max_chars, bool allow_empty) {
   if (v.empty() && !allow_empty) throw RequestError(field, "must not be empty");
-  if (v.size() > max_chars) throw RequestError(field, "longer than " + std::to_string(max_chars) + " characters");
+  // Characters, not bytes: the text is UTF-8 (JSON), each character one byte that is not 10xxxxxx.
+  const auto chars = std::count_if(v.begin(), v.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
+  if (static_cast<std::size_t>(chars) > max_chars) throw RequestError(field, "longer than " + std::to_string(max_chars) + " characters");
   for (const unsigned char c : v)
     if (c < 0x20 || c == 0x7f) throw RequestError(field, "contains a control character");
 }

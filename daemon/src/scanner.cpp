@@ -139,18 +139,13 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   return {};
 }
 
-hw::Result<ScanSample> Scanner::measure_pose(const PlannedPose& p, const Plan* via, ScanResult& r) {
+hw::Result<ScanSample> Scanner::measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r) {
   hw::Clock& clock = *d_.clock;
   if (auto st = light_state(); !st) return st.fault();
   const double t0 = clock.now_s();
-  hw::Status moved;
-  if (via) {
-    std::vector<AxisValues> waypoints = motion_.trail();
-    for (const PlannedPose& q : via->poses) waypoints.push_back(q.pose.axes);
-    moved = motion_.move_via(p.pose.axes, waypoints, &r.motion);
-  } else {
-    moved = motion_.move_to(p.pose.axes, &r.motion);
-  }
+  std::vector<AxisValues> waypoints = motion_.trail();
+  for (const PlannedPose& q : plan.poses) waypoints.push_back(q.pose.axes);
+  const hw::Status moved = motion_.move_via(p.pose.axes, waypoints, &r.motion);
   if (!moved) return moved.fault();
   ScanSample smp;
   smp.move_time_s = clock.now_s() - t0;
@@ -213,13 +208,15 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
                   "scan");
     if (auto s = ensure_calibration(r); !s) return fail(s, "white-tile calibration");
     stage("measuring");
-    auto smp = measure_pose(p, nullptr, r);
+    // Through the plan's poses when the direct move is refused: after a resume the gantry starts from
+    // home or the white tile, not from the tour's previous pose.
+    auto smp = measure_pose(p, plan, r);
     // A sample the measurement cannot use (too few unsaturated region-of-interest pixels even at the
     // shortest exposure: stray light, a glint) is measured once more before the scan gives up on it.
     if (!smp && smp.status().fault().device == "measurement" && smp.status().fault().kind == hw::FaultKind::failed) {
       spdlog::warn("sample {}: {}; measuring it once more", p.index, smp.status().fault().describe());
       ++r.measurements_retried;
-      smp = measure_pose(p, nullptr, r);
+      smp = measure_pose(p, plan, r);
     }
     if (!smp) return fail(smp.status(), "sample " + std::to_string(r.samples.size()));
     r.samples.push_back(smp.value());
@@ -237,7 +234,7 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
                     "scan");
       if (auto s = ensure_calibration(r); !s) return fail(s, "white-tile calibration");
       stage("measuring");
-      auto smp = measure_pose(p, &plan, r);
+      auto smp = measure_pose(p, plan, r);
       if (!smp) return fail(smp.status(), "measuring sample " + std::to_string(p.index) + " once more");
       ScanSample second = std::move(smp).value();
       second.attempt = 2;

@@ -1,7 +1,5 @@
 #include "gantryd/service.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,6 +13,7 @@
 #include "brdf/error.h"
 #include "brdf/dirs_file.h"
 #include "brdf/input_file.h"
+#include "gantry/config.h"
 #include "gantryd/scan_budget.h"
 #include "gantryd/truth_material.h"
 #include "sim/world.h"
@@ -56,20 +55,14 @@ Service::Service(ServiceOptions o) : o_(std::move(o)) {
   if (o_.data.empty()) throw brdf::InputError("data: no data folder given");
   if (fs::exists(o_.data) && !fs::is_directory(o_.data)) throw brdf::InputError("data " + o_.data.string() + ": not a folder");
   fs::create_directories(o_.data / "scans");
-  lock_fd_ = ::open((o_.data / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (lock_fd_ < 0) throw std::runtime_error((o_.data / "lock").string() + ": " + std::strerror(errno));
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw brdf::InputError("data " + o_.data.string() + ": another gantryd uses this folder (DATA/lock is held)");
+  const std::string holder = "pid " + std::to_string(::getpid()) + ", data " + fs::absolute(o_.data).string() + ", config " +
+                             o_.config.string() + ", since " + utc_now_iso();
+  data_lock_ = std::make_unique<OwnerLock>(o_.data / "lock", "data " + o_.data.string(), holder);
+  if (o_.lock_dir) {
+    const std::string name = load_gantry_config(o_.config.string()).name;
+    gantry_lock_ = std::make_unique<OwnerLock>(*o_.lock_dir / lock_file_name("gantryd-", name), "gantry \"" + name + "\"", holder);
   }
-  try {
-    open_gantry();
-  } catch (...) {
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw;
-  }
+  open_gantry();
   last_beat_s_ = wall_s();
   worker_ = std::thread([this] { worker(); });
 }
@@ -84,10 +77,13 @@ void Service::open_gantry() {
   // Scans the last service left running or queued.
   for (auto r : history_->with_status({"running", "queued"})) {
     r.status = "interrupted";
-    if (valid_id(r.id)) r.samples_done = journaled(folder(r.id) / "journal.jsonl");
+    if (valid_id(r.id)) {
+      remove_leftovers(folder(r.id));
+      r.samples_done = journaled(folder(r.id) / "journal.jsonl");
+    }
     r.error = "the service ended while the scan was " + std::string(r.started_at.empty() ? "queued" : "running");
     if (r.ended_at.empty()) r.ended_at = utc_now_iso();
-    history_->put(r);
+    put_history(r);
     spdlog::warn("scan {} ({}) was interrupted: {} of {} samples journaled; `gantryctl resume {}` continues it", r.id, r.name,
                  r.samples_done, r.n, r.id);
   }
@@ -98,10 +94,7 @@ void Service::open_gantry() {
   }
 }
 
-Service::~Service() {
-  shutdown();
-  if (lock_fd_ >= 0) ::close(lock_fd_);
-}
+Service::~Service() { shutdown(); }
 
 void Service::shutdown() {
   {
@@ -114,7 +107,7 @@ void Service::shutdown() {
       j.state = j.record.status = "interrupted";
       j.record.error = "the service ended while the scan was queued";
       j.record.ended_at = utc_now_iso();
-      history_->put(j.record);
+      put_history(j.record);
     }
     queue_.clear();
   }
@@ -124,6 +117,16 @@ void Service::shutdown() {
   if (budget_thread_.joinable()) budget_thread_.join();
   if (session_) session_->stop_all_axes().ok();
   events_.close();
+}
+
+void Service::put_history(const HistoryRecord& r) noexcept {
+  try {
+    history_->put(r);
+    history_error_.clear();
+  } catch (const std::exception& e) {
+    history_error_ = std::string("scan ") + r.id + " (" + r.status + "): " + e.what();
+    spdlog::error("history: {}; the service goes on, the scan's folder and journal keep what was measured", history_error_);
+  }
 }
 
 bool Service::healthy(double max_silence_s) const { return wall_s() - last_beat_s_.load() <= max_silence_s; }
@@ -229,6 +232,7 @@ nlohmann::json Service::status() {
     std::lock_guard lock(m_);
     s["state"] = state_locked();
     s["estop"] = estop_;
+    if (!history_error_.empty()) s["history_error"] = history_error_;
     nlohmann::json q = nlohmann::json::array();
     for (const auto& id : queue_) q.push_back(id);
     s["queue"] = q;
@@ -287,8 +291,6 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
   if (queue_.size() >= o_.max_queue) throw ServiceError(429, "the queue is full (" + std::to_string(o_.max_queue) + " scans)");
   const std::uint64_t seq = events_.last_seq();
   const std::string id = new_id();
-  fs::create_directory(folder(id));
-  brdf::write_json(folder(id) / "request.json", to_json(r));  // a scan interrupted while queued resumes from it
   Job j;
   j.id = id;
   j.request = r;
@@ -303,7 +305,15 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
   j.record.status = "queued";
   j.record.model_checksum = session_->model().checksum_hex();
   j.record.config_hash = session_->gantry().config.hash;
-  history_->put(j.record);
+  try {
+    fs::create_directory(folder(id));
+    brdf::write_json(folder(id) / "request.json", to_json(r));  // a scan interrupted while queued resumes from it
+    history_->put(j.record);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(folder(id), ec);
+    throw ServiceError(507, std::string("the scan cannot be recorded, nothing was queued: ") + e.what());
+  }
   jobs_.emplace(id, std::move(j));
   queue_.push_back(id);
   const std::size_t pos = queue_.size();
@@ -349,7 +359,7 @@ nlohmann::json Service::cancel(const std::string& id) {
   Job& j = jobs_.at(id);
   j.state = j.record.status = "cancelled";
   j.record.ended_at = utc_now_iso();
-  history_->put(j.record);
+  put_history(j.record);
   jobs_.erase(id);
   events_.publish("scan", {{"scan", id}, {"status", "cancelled"}});
   publish_state_locked();
@@ -380,7 +390,11 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   j.record.status = "queued";
   j.record.error.clear();
   j.record.ended_at.clear();
-  history_->put(j.record);
+  try {
+    history_->put(j.record);
+  } catch (const std::exception& e) {
+    throw ServiceError(507, std::string("the resume cannot be recorded, nothing was queued: ") + e.what());
+  }
   jobs_.emplace(id, std::move(j));
   queue_.push_back(id);
   publish_state_locked();
@@ -516,6 +530,7 @@ std::vector<std::string> Service::files(const std::string& id) {
   const fs::path f = folder(id);
   if (!fs::is_directory(fs::symlink_status(f))) throw ServiceError(404, "scan " + id + " has no folder any more (removed from " + (o_.data / "scans").string() + ")");
   for (const auto& e : fs::directory_iterator(f)) {
+    if (e.path().filename().string().front() == '.') continue;  // temporaries of a write in progress or killed
     const auto st = fs::symlink_status(e.path());
     if (fs::is_regular_file(st)) out.push_back(e.path().filename().string());
     if (fs::is_directory(st) && e.path().filename() == "frames")
@@ -549,7 +564,7 @@ void Service::worker() {
       Job& j = jobs_.at(id);
       j.state = j.record.status = "running";
       j.record.started_at = utc_now_iso();
-      history_->put(j.record);
+      put_history(j.record);
       publish_state_locked();
     }
     last_beat_s_ = wall_s();
@@ -613,7 +628,7 @@ void Service::run(const std::string& id) {
       j.record.qc_figures = nlohmann::json{{"reference", q["reference"]["spec"]}, {"samples_used", q["samples_used"]}, {"criteria", c}}.dump();
     }
   }
-  history_->put(j.record);
+  put_history(j.record);
   nlohmann::json ev = to_json(j.record);
   jobs_.erase(id);
   current_.reset();

@@ -49,6 +49,8 @@ class Daemon:
         args = [GANTRYD, "--config", config or fast_config(), "--model", MODEL, "--data", data, "--materials", MATERIALS]
         if "--listen" not in extra:
             args += ["--listen", "127.0.0.1:0"]
+        if "--lock-dir" not in extra:
+            args += ["--lock-dir", os.path.join(data, "..", "locks-" + os.path.basename(data.rstrip("/")))]
         args += list(extra)
         self.log_path = os.path.join(TMP, "gantryd-%d.log" % time.time_ns())
         self.log = open(self.log_path, "w")
@@ -218,7 +220,7 @@ def test_scan_and_bad_requests():
         # Two services on one data folder.
         other = Daemon(d.data, expect_start=False)
         other.p.wait(60 * SCALE)
-        check(other.p.returncode == 2 and "another gantryd uses this folder" in other.logs(), "a second service on the same data folder is refused")
+        check(other.p.returncode == 2 and "is in use by another gantryd (pid " in other.logs(), "a second service on the same data folder is refused")
     finally:
         d.stop()
 

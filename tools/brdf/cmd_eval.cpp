@@ -58,7 +58,12 @@ int run_eval(const EvalArgs& a) {
     ns = {1, 2, 5, 10, 20};
 
   std::vector<std::uint8_t> mask;
-  DirectionRequest req{a.directions, a.restarts, a.candidates, a.seed, a.random_draws, nullptr};
+  DirectionRequest req;
+  req.set = a.directions;
+  req.restarts = a.restarts;
+  req.candidates = a.candidates;
+  req.seed = a.seed;
+  req.random_draws = a.random_draws;
   if (a.objective != "replay" && a.objective != "condition")
     throw InputError("--objective \"" + a.objective + "\": expected replay or condition");
   req.objective = a.objective == "replay" ? Objective::replay : Objective::condition_number;

@@ -12,6 +12,7 @@
 #include "brdf/error.h"
 #include "brdf/input_file.h"
 #include "brdf/output_file.h"
+#include "gantryd/token_file.h"
 #include "follow.h"
 
 namespace {
@@ -155,9 +156,7 @@ int main(int argc, char** argv) {
     if (token_file.empty())
       if (const char* t = std::getenv("GANTRY_TOKEN_FILE"); t && *t) token_file = t;
     if (!token_file.empty()) {
-      std::string t = brdf::read_input_file(token_file, 8192, "token file");
-      while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
-      ep.token = t;
+      ep.token = gantry::daemon::read_token_file(token_file);  // refused when others can read it, as the service does
     }
     ApiClient api(ep);
     const std::string v1 = "/api/v1";

@@ -1,6 +1,7 @@
 #pragma once
 // Resolves a `--directions SET` value to model rows for a given n: table1, industry, random, optimized,
 // or a DIRS.json file. Directions are snapped to their MERL cell (as the paper's evaluation does).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct DirectionRequest {
   const std::vector<std::uint8_t>* mask = nullptr;
   Objective objective = Objective::replay;  // optimized: replay (the project's) or condition_number (the paper's)
   RidgeSettings ridge{0, 40.0};             // optimized with replay: the reconstruction designed for
+  std::function<bool()> cancelled;          // optimized: OptimizerOptions::cancelled
 };
 
 // One or more draws (random gives random_draws) of n directions. Throws InputError when the set has no

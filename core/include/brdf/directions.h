@@ -7,6 +7,8 @@
 
 #include "brdf/merl_grid.h"
 #include "brdf/model_file.h"
+#include <functional>
+
 #include "brdf/reconstruction.h"
 
 namespace brdf {
@@ -32,6 +34,8 @@ struct OptimizerOptions {
   std::uint64_t seed = 1;
   const std::vector<std::uint8_t>* mask = nullptr;  // 1,458,000 bytes, 1 = reachable; null = all model cells
   double min_relative_gain = 1e-5;          // 0.001 % (reference code), three times in a row to stop
+  // Asked before each restart (from any thread); true ends the optimisation with brdf::Cancelled.
+  std::function<bool()> cancelled;
 };
 
 struct DirectionSet {

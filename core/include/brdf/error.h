@@ -15,4 +15,17 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A long computation given a cancel callback stopped because it returned true (an abort, an e-stop,
+// a shutdown): nothing is wrong with the input, and nothing of the computation is kept.
+class Cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws Cancelled naming `what` when `cancelled` is set and returns true.
+template <class F>
+void throw_if_cancelled(const F& cancelled, const char* what) {
+  if (cancelled && cancelled()) throw Cancelled(std::string(what) + ": cancelled");
+}
+
 }  // namespace brdf

@@ -41,6 +41,11 @@ void check_output_target(const std::filesystem::path& target, const std::string&
 // The whole file at once.
 void write_output_file(const std::filesystem::path& target, std::string_view bytes, const std::string& what);
 
+// The temporary files OutputFile leaves when its process is killed mid-write (".NAME.tmp.XXXXXX"):
+// whether a name is one, and removing those directly in `dir` (the number removed). Never results.
+bool is_temporary_output(const std::string& file_name);
+int remove_temporary_outputs(const std::filesystem::path& dir);
+
 // Remembers a file this process read, so that no output replaces it (called by the input layer and
 // by the model loader). `path` must exist.
 void note_input(const std::filesystem::path& path);

@@ -1,21 +1,29 @@
 #include "gantry/reachability.h"
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
+#include "brdf/error.h"
 #include "brdf/merl_grid.h"
 #include "brdf/units.h"
 
 namespace gantry {
 
-std::vector<std::uint8_t> reachable_mask(const PosePlanner& planner) {
+std::vector<std::uint8_t> reachable_mask(const PosePlanner& planner, const std::function<bool()>& cancelled) {
   std::vector<std::uint8_t> mask(brdf::merl::kCells, 0);
+  std::atomic<bool> stop{false};
 #pragma omp parallel for schedule(dynamic, 4096)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(brdf::merl::kCells); ++i) {
+    if (stop || (i % 4096 == 0 && cancelled && cancelled())) {
+      stop = true;
+      continue;
+    }
     const auto cell = brdf::merl::cell_of(static_cast<std::uint32_t>(i));
     if (!brdf::merl::horizon_valid(cell)) continue;
     mask[i] = planner.measurable(brdf::merl::cell_angles(cell)) ? 1 : 0;
   }
+  if (stop) throw brdf::Cancelled("the reachable cells: cancelled");
   return mask;
 }
 

@@ -58,7 +58,7 @@ class History {
 
 // The current time as the history writes it.
 std::string utc_now_iso();
-// Whether `s` is YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ (a date a query may take).
+// Whether `s` is YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ and a real date and time (a date a query may take).
 bool valid_iso_time(const std::string& s);
 
 }  // namespace gantry::daemon

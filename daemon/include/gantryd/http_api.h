@@ -1,5 +1,6 @@
 #pragma once
-// The service's HTTP/JSON API (docs/api.md), on cpp-httplib. Bound to 127.0.0.1 by default; any
+// The service's HTTP/JSON API (docs/api.md), on HttpServer (http_server.h: an e-stop or a status always
+// gets through, whatever streams and slow or idle clients hold; the port is exclusive). Bound to 127.0.0.1 by default; any
 // address outside 127.0.0.0/8 and ::1 needs a bearer token (read from a file only its owner can read),
 // and every request without it gets 401. With a token file on loopback, the token is required too.
 // Bodies are JSON objects of at most max_body_bytes (413 beyond); errors are
@@ -11,7 +12,9 @@
 #include <optional>
 #include <string>
 
+#include "gantryd/http_server.h"
 #include "gantryd/service.h"
+#include "gantryd/token_file.h"
 
 namespace gantry::daemon {
 
@@ -20,17 +23,18 @@ struct ApiOptions {
   int port = 8750;                                 // 0: any free port (port() tells which)
   std::optional<std::filesystem::path> token_file;
   std::size_t max_body_bytes = 64 * 1024;
-  int threads = 16;                                // concurrent connections (event streams hold one each)
+  HttpLimits limits;                               // connections, streams, timeouts (max_body_bytes wins)
 };
 
 class ApiServer {
  public:
   // Checks the options (InputError: a non-loopback host without a token, a token file others can
-  // read) and binds (runtime_error naming the address when it cannot); serves from start().
-  ApiServer(Service& service, ApiOptions o);
+  // read, an address it cannot bind, naming the holder) and serves at once: 503 until attach(), so
+  // that a second daemon is refused before it touches the gantry.
+  explicit ApiServer(ApiOptions o);
+  void attach(Service& service);  // the service outlives the server, or stop() comes first
   ~ApiServer();
   int port() const;
-  void start();  // serves on a thread of its own
   void stop();   // ends every connection, event streams included, and joins
 
  private:
@@ -39,9 +43,6 @@ class ApiServer {
 };
 
 bool is_loopback_host(const std::string& host);
-// A token file: a regular file, not readable or writable by group or others, 16 to 4096 visible
-// characters (one line). InputError naming the file and the problem.
-std::string read_token_file(const std::filesystem::path& file);
 // "HOST:PORT" (HOST an IPv4 address or name, or [v6]); InputError naming the value.
 std::pair<std::string, int> parse_listen(const std::string& s);
 

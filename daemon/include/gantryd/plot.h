@@ -18,4 +18,7 @@ struct PlotFiles {
 // False, with the reason in *why, when the plot could not be made.
 bool run_gnuplot(const PlotFiles& files, const std::filesystem::path& png, std::string* why);
 
+// Removes the temporary folders a killed run_gnuplot left in `dir` (".plot-XXXXXX"); the number removed.
+int remove_plot_scratch(const std::filesystem::path& dir);
+
 }  // namespace gantry::daemon

@@ -23,7 +23,7 @@ struct BudgetOptions {
   int materials = 12;    // [1, 200]
   int restarts = 10;     // optimiser restarts per n
   std::uint64_t seed = 1;
-  std::function<bool()> cancelled;  // asked before each n; true ends the computation (runtime_error)
+  std::function<bool()> cancelled;  // asked before each n and inside its planning; true ends the computation (brdf::Cancelled)
 };
 
 struct BudgetRow {

@@ -48,6 +48,11 @@ struct ScanProgress {
   double left_s = 0;       // planned time of the poses left (moves, settle, exposures)
 };
 nlohmann::json to_json(const ScanProgress& p);
+// Removes what a killed write left in a scan folder (temporary files, plot scratch folders): at a
+// service's start and before a scan writes into its folder.
+void remove_leftovers(const std::filesystem::path& folder);
+// The status a scan ends with when stopped: "stopped" (e-stop), "interrupted" (shutdown), "aborted".
+const char* stopped_status(StopKind k);
 
 // The gantry as jobs see it, kept between jobs: devices (homing, dark frames and the white-tile
 // calibration stay valid from one scan to the next), the model, and plans cached by request.
@@ -67,7 +72,8 @@ class ScanSession {
   bool simulated() const { return devices_.sim_world != nullptr; }
 
   // The plan of a request: named sets are computed once per (set, n, seed, restarts) and cached.
-  const ScanPlan& plan(const ScanRequest& r);
+  // `cancelled` is asked while the mask and the directions are computed (brdf::Cancelled).
+  const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {});
   // Whether plan(r) would come from the cache.
   bool plan_cached(const ScanRequest& r) const;
   // Stops every axis at once (the emergency stop; safe from any thread).

@@ -90,9 +90,9 @@ class Scanner {
   hw::Status park_along(const Plan& plan);
   hw::Status prepare(ScanResult& r);
   hw::Status ensure_calibration(ScanResult& r);
-  // One pose: light check, move (through the trail and the plan's poses when `via`), read back,
-  // measure, convert.
-  hw::Result<ScanSample> measure_pose(const PlannedPose& p, const Plan* via, ScanResult& r);
+  // One pose: light check, move (directly, or through the trail and the plan's poses when the direct
+  // move is refused), read back, measure, convert.
+  hw::Result<ScanSample> measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r);
   hw::Result<hw::LightState> light_state();
   const PosePlanner& planner_;
   const Kinematics& k_;

@@ -7,6 +7,7 @@
 //   DATA/scans/ID/        one folder per scan (scan_job.h)
 //   DATA/history.sqlite   the history (history.h)
 //   DATA/lock             held while a service uses the folder (a second one is refused)
+//   LOCK_DIR/gantryd-NAME.lock  held while a service owns the gantry NAME (its config's /name)
 //
 // States: idle | running | paused (the running scan holds after its current sample) | estop (latched
 // until reset; the queue does not start scans) | stopping.
@@ -28,6 +29,7 @@
 #include "gantryd/event_bus.h"
 #include "gantryd/history.h"
 #include "gantryd/job_control.h"
+#include "gantryd/owner_lock.h"
 #include "gantryd/scan_job.h"
 
 namespace gantry::daemon {
@@ -50,6 +52,9 @@ struct ServiceOptions {
   std::optional<std::filesystem::path> materials;  // folder of materials a simulated scan may name
   bool home_on_start = false;
   std::size_t max_queue = 64;
+  // Where the gantry's own lock lives (one daemon per gantry, whatever its data folder); none: not
+  // taken (a service inside another command that owns its simulated gantry).
+  std::optional<std::filesystem::path> lock_dir;
 };
 
 class Service {
@@ -114,11 +119,14 @@ class Service {
   // A QC reference: a complete scan of this service by id, else a material as `material`.
   QcReference reference(const std::string& spec) const;
   std::string state_locked() const;
+  // A history write whose failure (a full disk) cannot end the caller: logged and shown by status();
+  // under m_.
+  void put_history(const HistoryRecord& r) noexcept;
   void publish_state_locked();
   nlohmann::json gantry_state();
 
   ServiceOptions o_;
-  int lock_fd_ = -1;
+  std::unique_ptr<OwnerLock> data_lock_, gantry_lock_;
   std::unique_ptr<ScanSession> session_;
   std::unique_ptr<History> history_;
   EventBus events_;
@@ -128,6 +136,7 @@ class Service {
   std::deque<std::string> queue_;
   std::optional<std::string> current_;
   bool estop_ = false, stopping_ = false, homing_ = false;
+  std::string history_error_;  // the last history write that failed, until one succeeds
   std::atomic<bool> estop_requested_{false};  // for a homing run outside a scan
   int id_counter_ = 0;
   std::atomic<double> last_beat_s_{0};

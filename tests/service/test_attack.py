@@ -1,0 +1,268 @@
+#!/usr/bin/python3
+"""gantryd attacked as a stranger would, over raw sockets on 127.0.0.1: bytes that are not UTF-8, slow and
+idle connections and many streams against the e-stop, two daemons on one gantry or port, chunked and
+pipelined requests, token and date edge cases, a full disk during a scan.
+
+usage: test_attack.py BIN_DIR SOURCE_DIR MODEL MATERIALS_DIR
+
+This client writes its own HTTP/1.1 bytes (RFC 9112) and reads the answers itself: it shares no code
+with the server. Every socket it opens is closed when its test ends; every daemon is killed.
+"""
+import json
+import os
+import re
+import socket
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import test_service as rig  # noqa: E402  (the daemon rig: Daemon, call, check; the same argv)
+
+check, Daemon, call, TMP, SCALE = rig.check, rig.Daemon, rig.call, rig.TMP, rig.SCALE
+
+
+def port_of(d):
+    return int(d.url.rsplit(":", 1)[1])
+
+
+def raw(d, data, timeout=5.0, read_all=True):
+    """Sends bytes on a new connection; returns what came back until the server closed or `timeout`."""
+    s = socket.create_connection(("127.0.0.1", port_of(d)), timeout=timeout)
+    try:
+        s.sendall(data)
+        out = b""
+        deadline = time.time() + timeout * SCALE
+        while time.time() < deadline:
+            try:
+                chunk = s.recv(65536)
+            except socket.timeout:
+                break
+            if not chunk:
+                break
+            out += chunk
+            if not read_all and b"\r\n\r\n" in out:
+                break
+        return out
+    finally:
+        s.close()
+
+
+def status_code(answer):
+    m = re.match(rb"HTTP/1\.[01] (\d{3}) ", answer)
+    return int(m.group(1)) if m else None
+
+
+def request(method, path, body=b"", headers=()):
+    h = "%s %s HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n" % (method, path)
+    for k, v in headers:
+        h += "%s: %s\r\n" % (k, v)
+    if body:
+        h += "Content-Length: %d\r\n" % len(body)
+    return h.encode("latin-1") + b"\r\n" + body
+
+
+def timed_estop(d):
+    t = time.time()
+    a = raw(d, request("POST", "/api/v1/estop"), timeout=10, read_all=False)
+    return status_code(a), (time.time() - t) * 1000
+
+
+def test_bytes_never_end_the_service():
+    d = Daemon(os.path.join(TMP, "bytes"))
+    try:
+        cut = "/api/v1/" + "a" * 119 + "%E2%82"  # a multi-byte character cut at byte 128
+        corpus = [
+            ("GET", "/api/v1/%ff", 404), ("GET", "/api/v1/%c3%28", 404), ("GET", cut, 404), ("GET", "/%00", 404),
+            ("GET", "/api/v1/scans/%ff%fe", 404), ("GET", "/api/v1/scans/%ff/files", 404), ("POST", "/api/v1/scans/%ff/cancel", 404),
+            ("GET", "/api/v1/scans/x/files/%ff", 404), ("GET", "/api/v1/history?name=%ff", 200), ("GET", "/api/v1/history?status=%ff", 400),
+            ("GET", "/api/v1/history?%ff=1", 400), ("GET", "/api/v1/history?since=%ff", 400), ("GET", "/api/v1/events?scan=%ff", 404),
+            ("GET", "/api/v1/events?after=%ff", 400), ("GET", "/api/v1/events?after=-1", 400), ("GET", "/api/v1/events?x=1", 400),
+            ("GET", "/api/v1/history?since=2026-13-45", 400), ("GET", "/api/v1/history?since=2023-02-29", 400),
+            ("GET", "/api/v1/history?until=2026-12-22T24:00:00Z", 400), ("GET", "/api/v1/history?since=2024-02-29", 200),
+            ("DELETE", "/api/v1/status", 405), ("POST", "/api/v1/status", 405), ("GET", "/api/v1/estop", 405),
+        ]
+        for method, path, want in corpus:
+            a = raw(d, request(method, path))
+            check(status_code(a) == want, "%s %s -> %s (want %d)" % (method, path[:40], status_code(a), want))
+        bodies = [b'{"name": "\xff"}', b'{"name": "a\xc3"}', b'{"name": "x", "\xff": 1}', b'{"name": "\\ud800"}', b"\xef\xbb\xbf{}",
+                  b'{"name": "x"}\x00garbage', b"[" * 5000, b'{"name": "' + "\u00e9".encode() * 129 + b'"}', b"\x00" * 100]
+        for b in bodies:
+            a = raw(d, request("POST", "/api/v1/scans", b, [("Content-Type", "application/json")]))
+            check(status_code(a) == 400, "POST /scans %r... -> %s (want 400)" % (b[:24], status_code(a)))
+        a = raw(d, request("POST", "/api/v1/scans", b'{"name": "' + "\u00e9".encode() * 128 + b'", "samples": 0}'))
+        check(b'"field":"samples"' in a, "a name of 128 two-byte characters is within the limit (characters, not bytes)")
+        garbage = [b"\xff\xfe\r\n\r\n", b"GET\r\n\r\n", b"GET / HTTP/9.9\r\n\r\n", b"GET /api/v1/status HTTP/1.1\r\nHost: x\r\nBad Header\r\n\r\n",
+                   b"GET /api/v1/status HTTP/1.1\r\nHost: x\r\nX: " + b"a" * 70000 + b"\r\n\r\n", b"G" * 100000,
+                   b"POST /api/v1/pause HTTP/1.1\r\nHost: x\r\nContent-Length: -5\r\n\r\n",
+                   b"POST /api/v1/pause HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n",
+                   b"GET /api/v1/status HTTP/1.1\r\nHost: x\r\nX: a\x00b\r\n\r\n"]
+        for g in garbage:
+            a = raw(d, g, timeout=3)
+            check(status_code(a) != 500 and d.p.poll() is None, "garbage %r... -> %s, service alive" % (g[:20], status_code(a)))
+        code, st = call(d, "GET", "/api/v1/status")
+        check(code == 200 and d.p.poll() is None, "the service still answers after %d hostile requests" % (len(corpus) + len(bodies) + len(garbage)))
+        check("internal error" not in d.logs() and "500" not in d.logs(), "no internal error was logged")
+    finally:
+        d.stop()
+
+
+def test_estop_cannot_be_starved():
+    d = Daemon(os.path.join(TMP, "starve"), config=rig.fast_config(1.0))
+    socks = []
+    try:
+        port = port_of(d)
+        streams_ok = streams_refused = 0
+        for _ in range(64):  # more than the 16 streams one client may hold (32 in all)
+            s = socket.create_connection(("127.0.0.1", port), timeout=10)
+            s.sendall(b"GET /api/v1/events HTTP/1.1\r\nHost: x\r\n\r\n")
+            head = s.recv(4096)
+            code = status_code(head)
+            streams_ok += code == 200
+            streams_refused += code == 503
+            socks.append(s)
+        check(streams_ok == 16 and streams_refused == 48, "64 streams from one client: 16 open, 48 refused with 503 (%d, %d)" % (streams_ok, streams_refused))
+        for _ in range(200):  # idle connections that never send a byte
+            socks.append(socket.create_connection(("127.0.0.1", port), timeout=10))
+        slow = []
+        for _ in range(20):  # slow headers
+            s = socket.create_connection(("127.0.0.1", port), timeout=10)
+            s.sendall(b"GET /api/v1/status HTTP/1.1\r\n")
+            slow.append(s)
+        socks += slow
+        lat = []
+        for i in range(20):
+            for s in slow:
+                try:
+                    s.sendall(b"X")
+                except OSError:
+                    pass
+            code, ms = timed_estop(d)
+            check(code == 200, "e-stop %d under load answered 200 (%s)" % (i, code))
+            lat.append(ms)
+            code, st = call(d, "GET", "/api/v1/status", timeout=5)
+            if i == 0:
+                check(code == 200 and st["estop"], "status answers under load and shows the e-stop")
+            time.sleep(0.25)
+        lat.sort()
+        print("e-stop latency under 64 streams, 200 idle and 20 slow connections: median %.1f ms, max %.1f ms" % (statistics.median(lat), lat[-1]))
+        check(statistics.median(lat) < 100 * SCALE and lat[-1] < 1000 * SCALE, "the e-stop gets through within 100 ms (median %.1f ms, max %.1f ms)" % (statistics.median(lat), lat[-1]))
+        # The slow ones are cut after the header timeout (5 s) even though they keep sending.
+        closed = 0
+        for s in slow:
+            s.settimeout(0.2)
+            try:
+                closed += s.recv(10) == b""
+            except socket.timeout:
+                pass
+            except OSError:
+                closed += 1
+        check(closed == len(slow), "connections sending a header at 4 bytes/s are closed after the header timeout (%d of %d)" % (closed, len(slow)))
+    finally:
+        for s in socks:
+            s.close()
+        d.stop()
+
+
+def test_two_daemons():
+    locks = os.path.join(TMP, "locks-shared")
+    a = Daemon(os.path.join(TMP, "two-a"), extra=["--lock-dir", locks])
+    try:
+        # The same gantry (lock folder), another data folder and port.
+        b = Daemon(os.path.join(TMP, "two-b"), extra=["--lock-dir", locks], expect_start=False)
+        b.p.wait(60 * SCALE)
+        check(b.p.returncode == 2 and ('gantry "sim-two-arm" is in use by another gantryd (pid %d' % a.p.pid) in b.logs(),
+              "a second daemon on the same gantry exits 2 naming the first (%s): %s" % (b.p.returncode, b.logs()[-300:]))
+        # The same port, another gantry lock.
+        c = Daemon(os.path.join(TMP, "two-c"), extra=["--listen", "127.0.0.1:%d" % port_of(a), "--lock-dir", locks + "-c"], expect_start=False)
+        c.p.wait(60 * SCALE)
+        check(c.p.returncode == 2 and ("in use by pid %d" % a.p.pid) in c.logs(),
+              "a second daemon on the same port exits 2 naming the first (%s): %s" % (c.p.returncode, c.logs()[-300:]))
+        out = subprocess.run(["ss", "-Hltn", "sport = :%d" % port_of(a)], capture_output=True, text=True).stdout
+        check(len(out.strip().splitlines()) == 1, "one listener on the port (%r)" % out)
+        codes = [call(a, "GET", "/api/v1/status")[0] for _ in range(40)]
+        check(codes == [200] * 40, "the first daemon answers every request")
+    finally:
+        a.stop()
+
+
+def test_bodies_and_pipelining():
+    d = Daemon(os.path.join(TMP, "bodies"))
+    try:
+        port = port_of(d)
+        body = b'{"name": "' + b"a" * 70000 + b'"}'
+        chunked = b"POST /api/v1/scans HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\nConnection: close\r\n\r\n"
+        for i in range(0, len(body), 8192):
+            part = body[i:i + 8192]
+            chunked += b"%x\r\n%s\r\n" % (len(part), part)
+        chunked += b"0\r\n\r\n"
+        check(status_code(raw(d, chunked)) == 413, "a 70 KB chunked POST /scans gets 413")
+        rss0 = int(open("/proc/%d/status" % d.p.pid).read().split("VmRSS:")[1].split()[0])
+        s = socket.create_connection(("127.0.0.1", port), timeout=30)
+        s.sendall(b"POST /api/v1/pause HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n")
+        block = b"10000\r\n" + b"a" * 0x10000 + b"\r\n"
+        for _ in range(1024):  # 64 MiB
+            s.sendall(block)
+        s.sendall(b"0\r\n\r\n")
+        a = s.recv(4096)
+        s.close()
+        rss1 = int(open("/proc/%d/status" % d.p.pid).read().split("VmRSS:")[1].split()[0])
+        check(status_code(a) == 413 and rss1 - rss0 < 16 * 1024, "a 64 MiB chunked POST /pause gets 413 and is not kept (RSS +%d KiB)" % (rss1 - rss0))
+        three = b"".join(b"GET %s HTTP/1.1\r\nHost: x\r\n\r\n" % p for p in (b"/api/v1/status", b"/api/v1/history", b"/api/v1/nothing"))
+        t = time.time()
+        s = socket.create_connection(("127.0.0.1", port), timeout=10)
+        s.sendall(three + b"GET /api/v1/status HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+        out = b""
+        while True:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            out += chunk
+        s.close()
+        codes = [int(c) for c in re.findall(rb"HTTP/1\.1 (\d{3}) ", out)]
+        check(codes == [200, 200, 404, 200] and time.time() - t < 2 * SCALE, "four pipelined requests answered in order (%s) at once" % codes)
+    finally:
+        d.stop()
+
+
+def test_token_is_exact():
+    token = os.path.join(TMP, "attack-token")
+    with open(token, "w") as f:
+        f.write("s3cret-token-0123456789\n")
+    os.chmod(token, 0o600)
+    d = Daemon(os.path.join(TMP, "tok"), extra=["--token-file", token])
+    try:
+        t = "s3cret-token-0123456789"
+        cases = [([("Authorization", "Bearer " + t)], 200), ([], 401), ([("Authorization", "Bearer " + t + "x")], 401),
+                 ([("Authorization", "bearer " + t)], 401), ([("Authorization", "Bearer  " + t)], 401),
+                 ([("Authorization", "Bearer " + t), ("Authorization", "Bearer " + t)], 401),
+                 ([("Authorization", "Bearer wrong"), ("Authorization", "Bearer " + t)], 401)]
+        for headers, want in cases:
+            a = raw(d, request("GET", "/api/v1/status", headers=headers))
+            check(status_code(a) == want, "token %r -> %s (want %d)" % ([v[-6:] for _, v in headers], status_code(a), want))
+        # libmicrohttpd ends a header value at a NUL byte: a NUL can only cut the value, and a cut token
+        # is a wrong token (the comparison is of the whole value, length included).
+        nul = b"GET /api/v1/status HTTP/1.1\r\nHost: x\r\nConnection: close\r\nAuthorization: Bearer " + t[:10].encode() + b"\x00" + t[10:].encode() + b"\r\n\r\n"
+        a = raw(d, nul)
+        check(status_code(a) == 401, "a token cut by a NUL byte is refused (%r)" % a[:40])
+        os.chmod(token, 0o644)
+        env = dict(os.environ, GANTRY_URL=d.url, GANTRY_TOKEN_FILE=token)
+        r = subprocess.run([rig.GANTRYCTL, "status"], env=env, capture_output=True, text=True, timeout=60)
+        check(r.returncode == 2 and "chmod 600" in r.stderr, "gantryctl refuses a token file others can read (%d: %s)" % (r.returncode, r.stderr.strip()[:160]))
+    finally:
+        d.stop()
+
+
+if __name__ == "__main__":
+    for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact):
+        only = os.environ.get("GANTRY_SERVICE_TESTS")
+        if only and t.__name__ not in only.split(","):
+            continue
+        print("== " + t.__name__, flush=True)
+        try:
+            t()
+        except Exception as e:  # a test that throws is a failure, not a crash of the suite
+            check(False, "%s raised %r" % (t.__name__, e))
+    print("%d failure(s)" % len(rig.failures))
+    sys.exit(1 if rig.failures else 0)
