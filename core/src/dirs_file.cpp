@@ -20,7 +20,6 @@ Json parse_object(const std::string& text, const std::filesystem::path& path) {
   return j;
 }
 
-constexpr double kMaxBrdf = 1e7;
 
 // A value as it stands in the file, cut short.
 std::string show(const Json& v) { return json_excerpt(v); }
@@ -124,7 +123,6 @@ std::vector<Sample> parse_samples(const std::string& text, const std::filesystem
       if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
         throw InputError(path.string() + ": " + ptr + "/" + key + ": expected 3 numbers, got " + show(v));
       const Rgb rgb{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-      // Physical bounds [1/sr]: no measured BRDF comes near 1e7 (the brightest MERL peaks are about 1e4).
       for (int c = 0; c < 3; ++c)
         if (!std::isfinite(rgb[c]) || std::abs(rgb[c]) > kMaxBrdf)
           throw InputError(path.string() + ": " + ptr + "/" + key + "/" + std::to_string(c) + " = " + show(v[c]) +

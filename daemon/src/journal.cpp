@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "brdf/dirs_file.h"
 #include "brdf/error.h"
 #include "brdf/input_file.h"
 #include "brdf/units.h"
@@ -45,10 +46,10 @@ long long whole(const nlohmann::json& v, const std::string& where, const std::st
   return x;
 }
 
-std::array<double, 3> triple(const nlohmann::json& v, const std::string& where, const std::string& field, double lo) {
+std::array<double, 3> triple(const nlohmann::json& v, const std::string& where, const std::string& field, double lo, double hi) {
   if (!v.is_array() || v.size() != 3) bad(where, field, brdf::json_excerpt(v) + " is not an array of 3 numbers");
   std::array<double, 3> r{};
-  for (int c = 0; c < 3; ++c) r[c] = finite(v[c], where, field + "/" + std::to_string(c), lo, 1e300);
+  for (int c = 0; c < 3; ++c) r[c] = finite(v[c], where, field + "/" + std::to_string(c), lo, hi);
   return r;
 }
 
@@ -102,8 +103,9 @@ ScanSample sample_from_json(const GantryConfig& g, const nlohmann::json& j, int 
   const auto& sw = member(j, "swapped", where);
   if (!sw.is_boolean()) bad(where, "swapped", brdf::json_excerpt(sw) + " is not true or false");
   s.swapped = sw.get<bool>();
-  s.value.f = triple(member(j, "rgb", where), where, "rgb", -1e300);
-  s.value.sigma = triple(member(j, "sigma", where), where, "sigma", 0);
+  // As the measurement makes them (measurement.cpp: f clamped at 0), within the samples file's bound.
+  s.value.f = triple(member(j, "rgb", where), where, "rgb", 0, brdf::kMaxBrdf);
+  s.value.sigma = triple(member(j, "sigma", where), where, "sigma", 0, brdf::kMaxBrdf);
   const auto& px = member(j, "roi_pixels", where);
   if (!px.is_array() || px.size() != 3) bad(where, "roi_pixels", brdf::json_excerpt(px) + " is not an array of 3 integers");
   for (int c = 0; c < 3; ++c) s.signal.pixels[c] = static_cast<int>(whole(px[c], where, "roi_pixels/" + std::to_string(c), 0, 1 << 30));

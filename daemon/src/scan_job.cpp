@@ -254,8 +254,15 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   std::vector<ScanSample> resumed, remeasured;
   std::set<int> done;
   if (o.resume) {
+    // The plan is deterministic (model, gantry, set, n, seed, restarts): a saved one must be the same,
+    // a missing one is written again.
     const fs::path saved = o.folder / "plan.json";
-    require_same_poses(brdf::read_json_input(saved, "plan of the scan"), sp.json["poses"], saved.string());
+    if (fs::exists(fs::symlink_status(saved))) {
+      require_same_poses(brdf::read_json_input(saved, "plan of the scan"), sp.json["poses"], saved.string());
+    } else {
+      spdlog::warn("scan {}: {} is missing; planned again from the request (the same plan)", o.scan_id, saved.string());
+      brdf::write_json(saved, sp.json);
+    }
     if (fs::exists(journal_path)) {
       JournalContents j = read_journal(journal_path, cfg, static_cast<int>(sp.directions.size()));
       if (j.torn) {
@@ -264,9 +271,15 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
       }
       resumed = std::move(j.samples);
     }
+    // Every journaled sample as strictly as a fresh one: a pose of this plan, measured where it was planned.
     for (const auto& s : resumed) {
-      if (std::none_of(plan.poses.begin(), plan.poses.end(), [&](const PlannedPose& p) { return p.index == s.index; }))
+      const auto p = std::find_if(plan.poses.begin(), plan.poses.end(), [&](const PlannedPose& q) { return q.index == s.index; });
+      if (p == plan.poses.end())
         throw brdf::InputError(journal_path.string() + ": sample index " + std::to_string(s.index) + " is no pose of the plan");
+      for (std::size_t a = 0; a < cfg.axes.size(); ++a)
+        if (std::abs(s.planned_axes[a] - p->pose.axes[a]) > 1e-5)
+          throw brdf::InputError(journal_path.string() + ": sample " + std::to_string(s.index) + ": axes/" + cfg.axes[a].name + " = " +
+                                 std::to_string(s.planned_axes[a]) + ", the plan's pose has " + std::to_string(p->pose.axes[a]));
       done.insert(s.index);
     }
     // Second measurements (attempt 2) are kept apart: they replace their first one only at the end.

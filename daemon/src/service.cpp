@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstring>
 #include <regex>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -31,12 +32,41 @@ bool resumable(const std::string& status) {
   return status == "interrupted" || status == "aborted" || status == "stopped" || status == "failed";
 }
 
-// Samples a scan's journal holds (whole lines).
+// Samples a scan's journal holds: the distinct indices of its whole lines (a sample measured once
+// more is one sample; a torn last line is none). The resume reads it strictly (read_journal).
 int journaled(const fs::path& journal) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(journal, ec))) return 0;
   const std::string text = brdf::read_file_unnoted(journal, 64ull << 20, "journal");
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  std::set<long long> indices;
+  for (std::size_t at = 0, nl; (nl = text.find('\n', at)) != std::string::npos; at = nl + 1) {
+    const auto line = nlohmann::json::parse(text.begin() + static_cast<long>(at), text.begin() + static_cast<long>(nl), nullptr, false);
+    if (line.is_object() && line.contains("index") && line["index"].is_number_integer()) indices.insert(line["index"].get<long long>());
+  }
+  return static_cast<int>(indices.size());
+}
+
+// A scan's history figures from its report.json: at the end of the scan, and at a start after a kill
+// that came between the report and the history, so that the two never disagree.
+void record_report(HistoryRecord& r, const nlohmann::json& rep) {
+  auto number = [&](const nlohmann::json::json_pointer& p) -> std::optional<double> {
+    if (rep.contains(p) && rep[p].is_number()) return rep[p].get<double>();
+    return std::nullopt;
+  };
+  r.status = rep.value("status", r.status);
+  r.error = rep.value("error", std::string());
+  if (rep.contains("samples") && rep["samples"].is_array()) r.samples_done = static_cast<int>(rep["samples"].size());
+  r.mapped_rmse = number("/truth/mapped_rmse"_json_pointer);
+  r.mapped_rmse_noise_free = number("/truth/mapped_rmse_noise_free"_json_pointer);
+  r.scan_time_s = number("/times/total_s"_json_pointer);
+  if (rep.contains("qc") && rep["qc"].is_object()) {
+    const nlohmann::json& q = rep["qc"];
+    if (r.status == "complete") r.qc_verdict = q.value("verdict", std::string());
+    nlohmann::json c = nlohmann::json::object();
+    for (const auto& x : q.value("criteria", nlohmann::json::array())) c[x.value("name", std::string("?"))] = x.value("value", nlohmann::json());
+    r.qc_figures = nlohmann::json{{"reference", q.value("/reference/spec"_json_pointer, nlohmann::json())},
+                                  {"samples_used", q.value("samples_used", nlohmann::json())}, {"criteria", c}}.dump();
+  }
 }
 
 bool safe_name(const std::string& s) {
@@ -83,6 +113,16 @@ void Service::open_gantry() {
     }
     r.error = "the service ended while the scan was " + std::string(r.started_at.empty() ? "queued" : "running");
     if (r.ended_at.empty()) r.ended_at = utc_now_iso();
+    // Ended after its report and before its history: the report is what happened.
+    const fs::path rep = folder(r.id) / "report.json";
+    if (valid_id(r.id) && fs::is_regular_file(fs::symlink_status(rep))) {
+      try {
+        const nlohmann::json j = brdf::read_json_for_display(rep, "report of scan " + r.id);
+        if (j.value("status", std::string()) == "complete") record_report(r, j);
+      } catch (const brdf::InputError& e) {
+        spdlog::warn("{}", e.what());
+      }
+    }
     put_history(r);
     spdlog::warn("scan {} ({}) was interrupted: {} of {} samples journaled; `gantryctl resume {}` continues it", r.id, r.name,
                  r.samples_done, r.n, r.id);
@@ -123,7 +163,9 @@ void Service::put_history(const HistoryRecord& r) noexcept {
   try {
     history_->put(r);
     history_error_.clear();
+    unsaved_.erase(r.id);
   } catch (const std::exception& e) {
+    unsaved_[r.id] = r;
     history_error_ = std::string("scan ") + r.id + " (" + r.status + "): " + e.what();
     spdlog::error("history: {}; the service goes on, the scan's folder and journal keep what was measured", history_error_);
   }
@@ -188,6 +230,10 @@ Service::Job& Service::job_locked(const std::string& id) {
 
 HistoryRecord Service::record_of(const std::string& id) {
   if (!valid_id(id)) throw ServiceError(404, "unknown scan id \"" + id.substr(0, 64) + "\"");
+  {
+    std::lock_guard lock(m_);
+    if (auto it = unsaved_.find(id); it != unsaved_.end()) return it->second;
+  }
   auto r = history_->get(id);
   if (!r) throw ServiceError(404, "unknown scan id \"" + id + "\"");
   return *r;
@@ -383,7 +429,7 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   j.id = id;
   j.request = req;
   j.state = "queued";
-  j.resume = fs::exists(folder(id) / "plan.json");
+  j.resume = fs::exists(folder(id) / "plan.json") || fs::exists(folder(id) / "journal.jsonl");
   j.control = std::make_shared<JobControl>();
   r.samples_done = journaled(folder(id) / "journal.jsonl");
   j.record = r;
@@ -476,7 +522,8 @@ nlohmann::json Service::home() {
 
 nlohmann::json Service::history(const HistoryQuery& q) {
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& r : history_->query(q)) a.push_back(to_json(r));
+  std::lock_guard lock(m_);
+  for (const auto& r : history_->query(q)) a.push_back(to_json(unsaved_.count(r.id) ? unsaved_.at(r.id) : r));
   return {{"scans", a}};
 }
 
@@ -615,19 +662,7 @@ void Service::run(const std::string& id) {
   j.state = j.record.status = status;
   j.record.error = error;
   j.record.ended_at = utc_now_iso();
-  if (rep) {
-    j.record.samples_done = rep->samples_done;
-    j.record.mapped_rmse = rep->mapped_rmse;
-    j.record.mapped_rmse_noise_free = rep->mapped_rmse_noise_free;
-    j.record.scan_time_s = rep->scan_time_s;
-    j.record.qc_verdict = rep->qc_verdict.value_or("");
-    if (rep->json.contains("qc")) {
-      const nlohmann::json& q = rep->json["qc"];
-      nlohmann::json c = nlohmann::json::object();
-      for (const auto& x : q["criteria"]) c[x["name"].get<std::string>()] = x["value"];
-      j.record.qc_figures = nlohmann::json{{"reference", q["reference"]["spec"]}, {"samples_used", q["samples_used"]}, {"criteria", c}}.dump();
-    }
-  }
+  if (rep) record_report(j.record, rep->json);
   put_history(j.record);
   nlohmann::json ev = to_json(j.record);
   jobs_.erase(id);

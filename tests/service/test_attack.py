@@ -254,8 +254,107 @@ def test_token_is_exact():
         d.stop()
 
 
+def journal_indices(data, sid):
+    """The (index, attempt) of every whole journal line."""
+    p = os.path.join(data, "scans", sid, "journal.jsonl")
+    if not os.path.exists(p):
+        return []
+    out = []
+    for line in open(p).read().split("\n")[:-1]:
+        j = json.loads(line)
+        out.append((j["index"], j.get("attempt", 1)))
+    return out
+
+
+def test_kill_at_every_stage():
+    data = os.path.join(TMP, "kills")
+    cfg = rig.fast_config()
+    d = Daemon(data, config=cfg)
+    try:
+        ref = rig.submit(d, material="blue-acrylic", name="uninterrupted")
+        rig.wait_for(lambda: rig.scan_state(d, ref) == "complete")
+        want = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
+        hit = []
+        for stage in ("queued", "planning", "preparing", "measuring", "parking", "reconstructing", "writing", "complete"):
+            sid = rig.submit(d, material="blue-acrylic", name="kill-" + stage)
+            seen = stage == "queued" or rig.wait_for(
+                lambda: call(d, "GET", "/api/v1/status")[1].get("stage") == stage or rig.scan_state(d, sid) == "complete" and stage == "complete",
+                timeout=120, every=0.002)
+            d.p.kill()
+            d.p.wait(10 * SCALE)
+            if seen:
+                hit.append(stage)
+            before = journal_indices(data, sid)
+            d = Daemon(data, config=cfg)
+            st = rig.scan_state(d, sid)
+            files = call(d, "GET", "/api/v1/scans/%s/files" % sid)[1].get("files", [])
+            check(not any(f.startswith(".") or ".tmp." in f for f in files), "killed at %s: no temporary file listed (%s)" % (stage, files))
+            left = [f for f in os.listdir(os.path.join(data, "scans", sid)) if f.startswith(".")]
+            check(not left, "killed at %s: the restart removed the leftovers (%s)" % (stage, left))
+            rec = call(d, "GET", "/api/v1/scans/" + sid)[1]
+            check(rec.get("samples_done") == len({i for i, _ in before}),
+                  "killed at %s: history counts %s samples, the journal holds %d" % (stage, rec.get("samples_done"), len({i for i, _ in before})))
+            if st != "complete":
+                check(st == "interrupted", "killed at %s: the scan is interrupted (%s)" % (stage, st))
+                rc, out, err = rig.ctl(d, "resume", sid, "--wait")
+                check(rc == 0, "killed at %s: resume completes it (%d: %s)" % (stage, rc, (out + err)[-300:]))
+            after = journal_indices(data, sid)
+            firsts = [i for i, a in after if a == 1]
+            check(after[:len(before)] == before and len(firsts) == len(set(firsts)) == 10,
+                  "killed at %s: no journaled sample lost (%d kept) or measured twice (%d first measurements of 10)" % (stage, len(before), len(firsts)))
+            rep = json.load(open(os.path.join(data, "scans", sid, "report.json")))
+            rec = call(d, "GET", "/api/v1/scans/" + sid)[1]
+            check(rep["status"] == rec["state"] == "complete" and rec["samples_done"] == 10, "killed at %s: report and history agree (%s, %s)" % (stage, rep["status"], rec["state"]))
+            got = rep["truth"]["mapped_rmse"]
+            check(abs(got - want) < 0.02 + 0.1 * want, "killed at %s: RMSE %.4f within noise of the uninterrupted %.4f" % (stage, got, want))
+        print("stages killed in: %s" % hit)
+        check({"planning", "measuring", "writing"} <= set(hit), "the kills hit planning, measuring and writing at least (%s)" % hit)
+    finally:
+        d.stop()
+
+
+def test_full_disk():
+    data = os.path.join(TMP, "full")
+    os.makedirs(data, exist_ok=True)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", data], capture_output=True).returncode != 0:
+        print("skip: cannot mount a tmpfs here (not root)")
+        return
+    d = None
+    try:
+        d = Daemon(data)
+        sid = rig.submit(d, material="blue-acrylic", samples=12)
+        rig.wait_for(lambda: rig.journal_lines(d, sid) >= 2, every=0.01)
+        with open(os.path.join(data, "filler"), "wb") as f:
+            try:
+                while True:
+                    f.write(b"\0" * 65536)
+                    f.flush()
+            except OSError:
+                pass
+        rig.wait_for(lambda: rig.scan_state(d, sid) not in ("running", "queued"), timeout=120)
+        code, st = call(d, "GET", "/api/v1/status")
+        check(d.p.poll() is None and code == 200, "the service lives on a full disk")
+        rec = call(d, "GET", "/api/v1/scans/" + sid)[1]
+        check(rec.get("state") == "failed" and "No space left" in (rec.get("error") or ""), "the scan fails naming the disk (%s: %s)" % (rec.get("state"), rec.get("error")))
+        check("history_error" in st or "history" in d.logs(), "the failed history write is reported, not fatal")
+        code, r = call(d, "POST", "/api/v1/scans", {"name": "more", "samples": 5})
+        check(code == 507, "a scan submitted on a full disk is refused with 507 (%d: %s)" % (code, r))
+        kept = rig.journal_lines(d, sid)
+        d.stop()
+        os.remove(os.path.join(data, "filler"))
+        d = Daemon(data)
+        check(rig.journal_lines(d, sid) == kept and kept >= 2, "after the restart the journal holds the %d samples measured" % kept)
+        rc, out, err = rig.ctl(d, "resume", sid, "--wait")
+        check(rc == 0 and rig.scan_state(d, sid) == "complete", "and the scan resumes to the end (%d: %s)" % (rc, (out + err)[-200:]))
+    finally:
+        if d:
+            d.stop()
+        subprocess.run(["umount", data], capture_output=True)
+
+
 if __name__ == "__main__":
-    for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact):
+    for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact,
+              test_kill_at_every_stage, test_full_disk):
         only = os.environ.get("GANTRY_SERVICE_TESTS")
         if only and t.__name__ not in only.split(","):
             continue

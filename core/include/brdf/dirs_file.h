@@ -29,6 +29,9 @@ nlohmann::json direction_json(const merl::Cell& cell);
 nlohmann::json dirs_json(const Model& model, const DirectionSet& set, const nlohmann::json& extra);
 
 std::vector<Sample> read_samples(const std::filesystem::path& path);
+// The largest |rgb| or sigma a samples file (and a scan journal) may hold [1/sr]: no measured BRDF comes
+// near it (the brightest MERL peaks are about 1e4).
+inline constexpr double kMaxBrdf = 1e7;
 std::vector<Sample> parse_samples(const std::string& text, const std::filesystem::path& where);
 
 // Writes through the output layer (brdf/output_file.h): a reader or a crash never sees half a file,

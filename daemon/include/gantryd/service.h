@@ -137,6 +137,7 @@ class Service {
   std::optional<std::string> current_;
   bool estop_ = false, stopping_ = false, homing_ = false;
   std::string history_error_;  // the last history write that failed, until one succeeds
+  std::map<std::string, HistoryRecord> unsaved_;  // records whose last write failed: what scan() and history() show
   std::atomic<bool> estop_requested_{false};  // for a homing run outside a scan
   int id_counter_ = 0;
   std::atomic<double> last_beat_s_{0};
