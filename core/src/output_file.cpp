@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -17,11 +18,22 @@ namespace brdf {
 namespace {
 
 std::mutex g_inputs_mutex;
-std::set<std::pair<dev_t, ino_t>> g_inputs;
+// Each input by (device, inode), with the path it was read from: it stays an input only while that
+// path still names that inode. An input since removed or replaced is gone, and the inode the file
+// system may give to a later file (a long-running service writes many) is no input.
+std::map<std::pair<dev_t, ino_t>, std::set<std::string>> g_inputs;
 
 bool is_input(const struct stat& st) {
   std::lock_guard lock(g_inputs_mutex);
-  return g_inputs.count({st.st_dev, st.st_ino}) > 0;
+  const auto it = g_inputs.find({st.st_dev, st.st_ino});
+  if (it == g_inputs.end()) return false;
+  std::erase_if(it->second, [&](const std::string& p) {
+    struct stat now {};
+    return ::stat(p.c_str(), &now) != 0 || now.st_dev != st.st_dev || now.st_ino != st.st_ino;
+  });
+  if (!it->second.empty()) return true;
+  g_inputs.erase(it);
+  return false;
 }
 
 }  // namespace
@@ -29,8 +41,25 @@ bool is_input(const struct stat& st) {
 void note_input(const std::filesystem::path& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return;
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
   std::lock_guard lock(g_inputs_mutex);
-  g_inputs.insert({st.st_dev, st.st_ino});
+  g_inputs[{st.st_dev, st.st_ino}].insert((ec ? path : abs).string());
+}
+
+void check_output_folder(const std::filesystem::path& dir, const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::path d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
+  std::lock_guard lock(g_inputs_mutex);
+  for (const auto& [key, paths] : g_inputs)
+    for (const std::string& p : paths) {
+      struct stat now {};
+      if (::stat(p.c_str(), &now) != 0 || now.st_dev != key.first || now.st_ino != key.second) continue;  // gone
+      const std::filesystem::path f = std::filesystem::weakly_canonical(p, ec);
+      const auto rel = f.lexically_relative(d);
+      if (!rel.empty() && *rel.begin() != ".." && rel != ".")
+        throw InputError(dir.string() + ": " + what + ": holds " + p + ", an input of this command; choose another folder");
+    }
 }
 
 void check_output_target(const std::filesystem::path& target, const std::string& what) {
@@ -120,6 +149,32 @@ void write_output_file(const std::filesystem::path& target, std::string_view byt
   OutputFile f(target, what);
   f.write(bytes);
   f.commit();
+}
+
+OutputSet::~OutputSet() {
+  for (const Entry& e : entries_) ::unlink(e.temp.c_str());
+}
+
+std::filesystem::path OutputSet::add(const std::filesystem::path& target, const std::string& what) {
+  check_output_target(target, what);
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string name = ".";  // built by appending: GCC 12 warns (-Wrestrict) on "." + string + "..."
+  name += target.filename().string();
+  name += ".tmp.XXXXXX";
+  std::string t = (dir / name).string();
+  const int fd = ::mkstemp(t.data());
+  if (fd < 0) throw std::runtime_error(target.string() + ": " + what + ": cannot create a file in " + dir.string() + ": " + std::strerror(errno));
+  ::close(fd);
+  entries_.push_back({t, target, what});
+  return t;
+}
+
+void OutputSet::commit() {
+  for (const Entry& e : entries_) check_output_target(e.target, e.what);
+  for (const Entry& e : entries_)
+    if (::rename(e.temp.c_str(), e.target.c_str()) != 0)
+      throw std::runtime_error(e.target.string() + ": " + e.what + ": cannot be replaced: " + std::strerror(errno));
+  entries_.clear();
 }
 
 }  // namespace brdf

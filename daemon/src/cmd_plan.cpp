@@ -25,11 +25,11 @@ Action add_plan(CLI::App& app) {
   app.add_option("--config", a->config, "Gantry description (JSON)")->required();
   app.add_option("--model", a->model, "Model (default: the built-in model)");
   app.add_option("--directions", a->set, "optimized | table1 | industry | random | DIRS.json")->required();
-  app.add_option("-n", a->n, "Number of directions (default 20; a DIRS.json gives its own)");
+  CLI::Option* n_opt = app.add_option("-n", a->n, "Number of directions (default 20; a DIRS.json gives its own)");
   app.add_option("--seed", a->seed, "Optimiser / random seed")->capture_default_str();
   app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--json", a->json, "PLAN.json to write")->required();
-  return [a] {
+  return [a, n_opt] {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
     validate_devices(cfg);  // the whole description, as dry-run and the service read it
@@ -37,9 +37,9 @@ Action add_plan(CLI::App& app) {
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
     const brdf::Model model = brdf::Model::open(model_path);
     brdf::check_output_target(a->json, "PLAN.json");
-    int n = a->n;
-    if (n == 0) n = brdf::file_direction_count(a->set);
-    if (n == 0) n = 20;
+    int n = a->n;  // given: as given (0 is refused below, not read as "not given")
+    if (!n_opt->count()) n = brdf::file_direction_count(a->set);
+    if (!n_opt->count() && n == 0) n = 20;
     if (n < 1 || n > 200) throw brdf::InputError("-n " + std::to_string(n) + " outside [1, 200]");
     brdf::DirectionRequest req;
     req.set = a->set;

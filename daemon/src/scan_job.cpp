@@ -233,6 +233,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     rep["status"] = out.status;
     rep["error"] = *out.error;
     if (std::filesystem::is_directory(o.folder)) brdf::write_json(o.folder / "report.json", rep);
+    out.json = std::move(rep);
     emit(out.status);
     return out;
   };

@@ -49,6 +49,7 @@ int journaled(const fs::path& journal) {
 // A scan's history figures from its report.json: at the end of the scan, and at a start after a kill
 // that came between the report and the history, so that the two never disagree.
 void record_report(HistoryRecord& r, const nlohmann::json& rep) {
+  if (!rep.is_object()) return;
   auto number = [&](const nlohmann::json::json_pointer& p) -> std::optional<double> {
     if (rep.contains(p) && rep[p].is_number()) return rep[p].get<double>();
     return std::nullopt;
@@ -615,7 +616,22 @@ void Service::worker() {
       publish_state_locked();
     }
     last_beat_s_ = wall_s();
-    run(id);
+    try {
+      run(id);
+    } catch (const std::exception& e) {
+      // A fault of the service's own bookkeeping ends the scan, never the service.
+      spdlog::critical("scan {}: {}", id, e.what());
+      std::lock_guard lock(m_);
+      if (auto it = jobs_.find(id); it != jobs_.end()) {
+        it->second.record.status = "failed";
+        it->second.record.error = std::string("internal error: ") + e.what();
+        it->second.record.ended_at = utc_now_iso();
+        put_history(it->second.record);
+        jobs_.erase(it);
+      }
+      current_.reset();
+      publish_state_locked();
+    }
     last_beat_s_ = wall_s();
   }
 }

@@ -23,6 +23,15 @@ expect 0 "--directions" -- "$bin" plan --help
 expect 0 "--material" -- "$bin" dry-run --help
 expect 2 "subcommand" -- "$bin"
 expect 2 "--config" -- "$bin" plan --directions table1 --json "$tmp/p.json"
+# Values as a person means them: empty is not "not given", whole numbers are decimal and in range.
+expect 2 "-n 0 outside \[1, 200\]" -- "$bin" plan --config "$cfg" --directions table1 -n 0 --json "$tmp/p.json"
+expect 2 "-n: value 017 is not a whole number in decimal" -- "$bin" plan --config "$cfg" --directions table1 -n 017 --json "$tmp/p.json"
+expect 2 "--seed: value -1 is not a whole number in decimal >= 0" -- "$bin" plan --config "$cfg" --directions table1 --seed -1 --json "$tmp/p.json"
+expect 2 "--seed: value 18446744073709551616 is out of range" -- "$bin" plan --config "$cfg" --directions table1 --seed 18446744073709551616 --json "$tmp/p.json"
+expect 2 "--json: an empty value" -- "$bin" plan --config "$cfg" --directions table1 --json ""
+expect 2 "--material: an empty value" -- "$bin" dry-run --config "$cfg" --material "" --out "$tmp/d"
+expect 2 "--clients: value 0x10 is not a whole number in decimal" -- "$bin" soak --config "$cfg" --clients 0x10
+[ ! -e "$tmp/p.json" ] && echo "ok:   no refused command wrote its output" || { echo "FAIL: a refused command wrote PLAN.json"; fails=$((fails + 1)); }
 
 # Bad configs name the file, the JSON pointer, the value and the bound.
 python3 - "$cfg" "$tmp" <<'PY'

@@ -120,10 +120,27 @@ cp "$tmp/r.binary" "$tmp/dry2/reconstruction.binary"
 expect 2 "dry2/run.json: /files/3 = \"../m.model\": is not a plain file name" -- \
   "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/dry2"
 echo '{"run": "x", "files": ["plan.json", "keep.txt", "reconstruction.binary"]}' > "$tmp/dry2/run.json"
-expect 2 "reconstruction.binary: file of an earlier run: the same file as an input" -- \
+expect 2 "dry2: dry-run folder: holds .*dry2/reconstruction.binary, an input of this command" -- \
   "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --material "$tmp/dry2/reconstruction.binary" --out "$tmp/dry2"
 [ -f "$tmp/dry2/keep.txt" ] && [ -f "$tmp/dry2/plan.json" ] && cmp -s "$tmp/dry2/reconstruction.binary" "$tmp/r.binary" && [ -f "$tmp/m.model" ] \
   && echo "ok:   unlisted files and inputs kept" || { echo "FAIL: a run.json removed what it must not"; fails=$((fails + 1)); }
+
+# No output folder holds an input, and nothing is removed before the new set is whole (issue 30, row 13).
+expect 0 "mapped RMSE" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/golden"
+cp "$tmp/golden/samples.json" "$tmp/golden.samples"
+expect 2 "golden: holds --qc-reference .*golden, an input of this run" -- \
+  "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --qc-reference "$tmp/golden" --out "$tmp/golden"
+expect 2 "golden: holds --directions .*golden/plan.json, an input of this run" -- \
+  "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --directions "$tmp/golden/plan.json" --out "$tmp/golden"
+cmp -s "$tmp/golden/samples.json" "$tmp/golden.samples" && [ -f "$tmp/golden/plan.json" ] && [ -f "$tmp/golden/report.json" ] \
+  && echo "ok:   a refused dry run keeps the scan that holds its inputs" || { echo "FAIL: a refused dry run lost an input"; fails=$((fails + 1)); }
+mkdir "$tmp/fetched" && echo '{"samples": []}' > "$tmp/fetched/samples.json" && echo '{}' > "$tmp/fetched/report.json"
+expect 2 "fetched: holds files no dry run wrote .*no run.json" -- \
+  "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/fetched"
+[ ! -e "$tmp/fetched/run.json" ] && [ "$(cat "$tmp/fetched/report.json")" = "{}" ] \
+  && echo "ok:   a folder of another scan is refused and left as it was" || { echo "FAIL: a refused dry run wrote into a foreign folder"; fails=$((fails + 1)); }
+expect 2 "folder .*golden is in use by another gantryd" -- \
+  flock "$tmp/golden/.dry-run.lock" "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/golden"
 
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

@@ -60,3 +60,10 @@ TEST_CASE("history: QC figures the database holds that are not JSON are reported
   CHECK(j["qc"]["error"].get<std::string>().find("not JSON") != std::string::npos);
   CHECK(nlohmann::json::parse(j.dump())["qc"] == j["qc"]);  // the whole record serialises as JSON
 }
+
+TEST_CASE("history: a query date must exist", "[history]") {
+  for (const char* ok : {"2026-12-22", "2024-02-29", "2026-12-22T23:59:59Z", "2000-02-29"}) CHECK(d::valid_iso_time(ok));
+  for (const char* no : {"2026-13-45", "2026-00-10", "2026-04-31", "2023-02-29", "1900-02-29", "2026-12-22T24:00:00Z",
+                         "2026-12-22T10:60:00Z", "2026-12-22T10:00:60Z", "2026-1-5", "yesterday", ""})
+    CHECK_FALSE(d::valid_iso_time(no));
+}

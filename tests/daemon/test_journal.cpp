@@ -86,6 +86,15 @@ TEST_CASE("journal: whole lines are kept, a torn last line is dropped, anything 
   bad["sigma"][0] = -1;
   CHECK_THROWS_WITH(d::parse_journal(line(bad), config(), 4, "J"), Contains("sigma/0: -1 outside"));
   CHECK_THROWS_AS(d::parse_journal(std::string(200, '[') + "\n", config(), 4, "J"), brdf::InputError);
+  // As strict as a fresh measurement, which clamps f at 0 (a resume used to accept rgb -5 and fail
+  // only after measuring the rest).
+  bad = d::sample_json(config(), sample(0));
+  bad["rgb"] = {-5, -5, -5};
+  CHECK_THROWS_WITH(d::parse_journal(line(bad), config(), 4, "J"), Contains("rgb/0: -5 outside [0"));
+  bad["rgb"] = {0.1, 2e7, 0.1};
+  CHECK_THROWS_WITH(d::parse_journal(line(bad), config(), 4, "J"), Contains("rgb/1"));
+  // JSON after a NUL byte used to be ignored (nlohmann's lexer ends the text there).
+  CHECK_THROWS_WITH(d::parse_journal(a.substr(0, a.size() - 1) + std::string(1, '\0') + "x\n", config(), 4, "J"), Contains("NUL byte"));
 }
 
 TEST_CASE("scan request: fields are checked by name, value and bound", "[request]") {
@@ -113,4 +122,9 @@ TEST_CASE("scan request: fields are checked by name, value and bound", "[request
   CHECK_THAT(bad({{"name", "x"}, {"render", 1}}), Contains("render: 1 is not true or false"));
   CHECK_THAT(bad(nlohmann::json::array()), Contains("is not a JSON object"));
   CHECK(d::scan_request_from_json({{"name", "x"}, {"samples", 4.0}}).samples == 4);
+  // 128 characters, not bytes: 128 two-byte characters are within the limit, 129 are not.
+  std::string e128;
+  for (int i = 0; i < 128; ++i) e128 += "\xc3\xa9";
+  CHECK(d::scan_request_from_json({{"name", e128}}).name == e128);
+  CHECK_THAT(bad({{"name", e128 + "\xc3\xa9"}}), Contains("name: longer than 128 characters"));
 }

@@ -11,6 +11,7 @@ with the server. Every socket it opens is closed when its test ends; every daemo
 import json
 import os
 import re
+import signal
 import socket
 import statistics
 import subprocess
@@ -271,11 +272,9 @@ def test_kill_at_every_stage():
     cfg = rig.fast_config()
     d = Daemon(data, config=cfg)
     try:
-        ref = rig.submit(d, material="blue-acrylic", name="uninterrupted")
-        rig.wait_for(lambda: rig.scan_state(d, ref) == "complete")
-        want = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
-        hit = []
-        for stage in ("queued", "planning", "preparing", "measuring", "parking", "reconstructing", "writing", "complete"):
+        hit, rmse = [], {}
+        # Planning first: a fresh daemon has no plan cached (later scans of the same request reuse it).
+        for stage in ("planning", "queued", "preparing", "measuring", "parking", "reconstructing", "writing", "complete"):
             sid = rig.submit(d, material="blue-acrylic", name="kill-" + stage)
             seen = stage == "queued" or rig.wait_for(
                 lambda: call(d, "GET", "/api/v1/status")[1].get("stage") == stage or rig.scan_state(d, sid) == "complete" and stage == "complete",
@@ -305,7 +304,11 @@ def test_kill_at_every_stage():
             rep = json.load(open(os.path.join(data, "scans", sid, "report.json")))
             rec = call(d, "GET", "/api/v1/scans/" + sid)[1]
             check(rep["status"] == rec["state"] == "complete" and rec["samples_done"] == 10, "killed at %s: report and history agree (%s, %s)" % (stage, rep["status"], rec["state"]))
-            got = rep["truth"]["mapped_rmse"]
+            rmse[stage] = rep["truth"]["mapped_rmse"]
+        ref = rig.submit(d, material="blue-acrylic", name="uninterrupted")
+        rig.wait_for(lambda: rig.scan_state(d, ref) == "complete")
+        want = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
+        for stage, got in rmse.items():
             check(abs(got - want) < 0.02 + 0.1 * want, "killed at %s: RMSE %.4f within noise of the uninterrupted %.4f" % (stage, got, want))
         print("stages killed in: %s" % hit)
         check({"planning", "measuring", "writing"} <= set(hit), "the kills hit planning, measuring and writing at least (%s)" % hit)
@@ -352,9 +355,38 @@ def test_full_disk():
         subprocess.run(["umount", data], capture_output=True)
 
 
+def test_stop_while_planning():
+    data = os.path.join(TMP, "planning")
+    d = Daemon(data)
+    try:
+        for how in ("abort", "estop", "SIGTERM"):
+            sid = rig.submit(d, samples=20, restarts=500, seed=int(time.time() * 1000) % 100000 + 7, name="plan-" + how)
+            rig.wait_for(lambda: call(d, "GET", "/api/v1/status")[1].get("stage") == "planning", every=0.01)
+            time.sleep(0.5)
+            t = time.time()
+            if how == "SIGTERM":
+                d.p.send_signal(signal.SIGTERM)
+                rc = d.p.wait(30 * SCALE)
+                took = time.time() - t
+                check(rc == 0 and took < 2 * SCALE, "SIGTERM while planning 500 restarts: exit %s in %.2f s" % (rc, took))
+                d = Daemon(data)
+                check(rig.scan_state(d, sid) == "interrupted", "and the scan is interrupted, resumable")
+                continue
+            code, _ = call(d, "POST", "/api/v1/" + how)
+            ended = rig.wait_for(lambda: rig.scan_state(d, sid) not in ("running", "queued"), timeout=30, every=0.01)
+            took = time.time() - t
+            want = {"abort": "aborted", "estop": "stopped"}[how]
+            check(code == 200 and ended and rig.scan_state(d, sid) == want and took < 1 * SCALE,
+                  "%s while planning 500 restarts: the scan is %s after %.2f s" % (how, rig.scan_state(d, sid), took))
+            if how == "estop":
+                call(d, "POST", "/api/v1/reset")
+    finally:
+        d.stop()
+
+
 if __name__ == "__main__":
     for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact,
-              test_kill_at_every_stage, test_full_disk):
+              test_stop_while_planning, test_kill_at_every_stage, test_full_disk):
         only = os.environ.get("GANTRY_SERVICE_TESTS")
         if only and t.__name__ not in only.split(","):
             continue

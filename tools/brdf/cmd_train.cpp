@@ -127,27 +127,30 @@ int run_train(const TrainArgs& a) {
   if (a.split == "soft-specular")
     for (const char* role : {"soft", "specular"}) check_output_target(sibling_model(out, role), "model");
   TrainedModel tm = train_model(training, holdout, opt, progress);
-  const std::uint64_t sum = write_model(out, tm);
-  print_summary(out, tm, sum, holdout.size());
-
+  // The models of one command are one set: each is written under a temporary name, and only once all
+  // are written are they renamed into place, so a failure leaves the earlier set whole.
+  OutputSet set;
+  print_summary(out, tm, write_model(set.add(out), tm), holdout.size());
   if (a.split == "soft-specular") {
     std::vector<const Material*> soft, specular;
     for (std::size_t t = 0; t < training.size(); ++t)
       (tm.split_rule.is_specular(tm.peak_ratio[t]) ? specular : soft).push_back(training[t]);
     std::printf("soft/specular split at peak ratio %.3g: %zu soft, %zu specular\n", a.split_threshold, soft.size(),
                 specular.size());
-    for (const auto& [role, set] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}}) {
-      if (set->size() < 2)
-        throw InputError(std::string("--split: the ") + role + " set has " + std::to_string(set->size()) +
+    for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}})
+      if (part->size() < 2)
+        throw InputError(std::string("--split: the ") + role + " set has " + std::to_string(part->size()) +
                          " materials, at least 2 are needed (adjust --split-threshold)");
+    tm = TrainedModel{};  // its memory, before the next training
+    for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}}) {
       TrainOptions sub = opt;
       sub.role = role;
-      TrainedModel stm = train_model(*set, holdout, sub, progress);
+      const TrainedModel stm = train_model(*part, holdout, sub, progress);
       const auto path = sibling_model(out, role);
-      const std::uint64_t s2 = write_model(path, stm);
-      print_summary(path, stm, s2, holdout.size());
+      print_summary(path, stm, write_model(set.add(path), stm), holdout.size());
     }
   }
+  set.commit();
   return 0;
 }
 

@@ -44,9 +44,40 @@ inline CLI::Validator finite_positive() {
       "FINITE > 0");
 }
 
+// Every value as a person means it (added to each option that takes one by strict_values): an empty
+// value is an error, not "not given"; a whole number is decimal, without leading zeros or a sign its
+// type cannot have, within 64 bits (CLI11 reads 017 as octal 15 and 0x10 as 16, and wraps -1 to
+// 2^64 - 1 for an unsigned option).
+inline CLI::Validator plain_value(const std::string& type) {
+  return CLI::Validator(
+      [type](std::string& s) -> std::string {
+        if (s.empty()) return "an empty value (leave the option out for its default)";
+        if (type != "INT" && type != "UINT") return {};
+        const bool negative = s[0] == '-';
+        const std::string digits = negative ? s.substr(1) : s;
+        const bool decimal = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos &&
+                             (digits == "0" || digits[0] != '0');
+        if (!decimal || (negative && type == "UINT")) return "value " + s + " is not a whole number in decimal" + (type == "UINT" ? " >= 0" : "");
+        const std::string max = type == "UINT" ? "18446744073709551615" : negative ? "9223372036854775808" : "9223372036854775807";
+        if (digits.size() > max.size() || (digits.size() == max.size() && digits > max)) return "value " + s + " is out of range";
+        return {};
+      },
+      "", "plain value");
+}
+
+inline void strict_values(CLI::App& app) {
+  for (CLI::Option* o : app.get_options())
+    if (o->get_type_size() > 0) {
+      const std::string t = o->get_type_name();
+      o->check(plain_value(t.substr(0, t.find(':'))));
+    }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) strict_values(*sub);
+}
+
 // Parses the command line; the exit code to return at once (help printed: 0; bad usage: 2), or
 // nothing when the command should run.
 inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  strict_values(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace brdf {
 
@@ -34,6 +35,27 @@ class OutputFile {
   bool committed_ = false;
 };
 
+// The files of one command, written as a set: add() checks a target and names the temporary file to
+// write it to (beside it, named as OutputFile's temporaries); commit() renames every one into place,
+// so that nothing of the earlier set changes before the whole new set is written. Destroyed without
+// commit(), it removes the temporaries and every target stays as it was.
+class OutputSet {
+ public:
+  OutputSet() = default;
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+  std::filesystem::path add(const std::filesystem::path& target, const std::string& what = "output");
+  void commit();  // InputError or runtime_error naming the target that could not be replaced
+
+ private:
+  struct Entry {
+    std::filesystem::path temp, target;
+    std::string what;
+  };
+  std::vector<Entry> entries_;
+};
+
 // The checks OutputFile makes of its target, for a command to make before long work (after it has
 // opened its inputs): InputError when the target would be refused.
 void check_output_target(const std::filesystem::path& target, const std::string& what);
@@ -45,6 +67,10 @@ void write_output_file(const std::filesystem::path& target, std::string_view byt
 // whether a name is one, and removing those directly in `dir` (the number removed). Never results.
 bool is_temporary_output(const std::string& file_name);
 int remove_temporary_outputs(const std::filesystem::path& dir);
+
+// InputError when `dir` (or a folder inside it) holds a file this process read: an output folder
+// never holds an input.
+void check_output_folder(const std::filesystem::path& dir, const std::string& what);
 
 // Remembers a file this process read, so that no output replaces it (called by the input layer and
 // by the model loader). `path` must exist.

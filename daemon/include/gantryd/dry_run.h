@@ -1,8 +1,11 @@
 #pragma once
 // `gantryd dry-run`: a whole scan in one process on the simulated gantry, through the scan job of the
 // service (scan_job.h, which lists the files of a scan's folder). The output folder also holds
-//   run.json   the run's id and the files it writes (a later run into the folder removes them first, so
-//              the folder never mixes two runs; report.json carries the id as "scan")
+//   run.json   the run's id and the files it wrote; report.json carries the id as "scan"
+// and is replaced as a set: the run writes into OUT/.run-XXXXXX and moves its files in only once all
+// are written (the earlier run's other files are removed then), so a failed write or a kill leaves the
+// earlier run whole. A folder with files no dry run wrote, one holding an input of the run, or one
+// another dry run is writing (OUT/.dry-run.lock) is refused (InputError).
 // report.json has the error against the ground truth (truth.mapped_rmse, truth.mapped_rmse_noise_free).
 #include <filesystem>
 #include <functional>
