@@ -292,8 +292,8 @@ MHD_Result HttpServer::Impl::stream(MHD_Connection* mc, const std::shared_ptr<Co
       if (streams_of[client] == 0) streams_of.erase(client);
       ++counts.refused_streams;
       HttpResponse busy = plain_error(503, "");
-      busy.body = R"({"error":"too many open event streams (at most )" + std::to_string(limits.max_streams) + " in all, " +
-                  std::to_string(limits.streams_per_client) + R"( per client); close one and try again"})";
+      busy.body = "{\"error\":\"too many open event streams (at most " + std::to_string(limits.max_streams) + " in all, " +
+                  std::to_string(limits.streams_per_client) + " per client); close one and try again\"}";
       busy.headers.push_back({"Retry-After", "5"});
       return queue(mc, busy);
     }

@@ -301,13 +301,7 @@ nlohmann::json Service::status() {
   return s;
 }
 
-nlohmann::json Service::submit(const nlohmann::json& body) {
-  ScanRequest r;
-  try {
-    r = scan_request_from_json(body);
-  } catch (const RequestError& e) {
-    throw ServiceError(400, e.what(), e.field());
-  }
+void Service::check_request(const ScanRequest& r) const {
   if (r.sim_seed) throw ServiceError(400, "sim_seed: the service's simulation keeps the seed of its config (/simulation/seed)", "sim_seed");
   if (r.directions != "optimized" && r.directions != "table1" && r.directions != "industry" && r.directions != "random")
     throw ServiceError(400, "directions: \"" + r.directions.substr(0, 64) + "\" is not optimized, table1, industry or random", "directions");
@@ -316,6 +310,16 @@ nlohmann::json Service::submit(const nlohmann::json& body) {
     throw ServiceError(400, "samples: " + std::to_string(r.samples) + " directions of " + r.directions + " do not exist (" +
                                 (r.directions == "industry" ? "n = 5" : "n = 1, 2, 5, 10 or 20") + ")",
                        "samples");
+}
+
+nlohmann::json Service::submit(const nlohmann::json& body) {
+  ScanRequest r;
+  try {
+    r = scan_request_from_json(body);
+  } catch (const RequestError& e) {
+    throw ServiceError(400, e.what(), e.field());
+  }
+  check_request(r);
   if (!r.material.empty() && !session_->simulated())
     throw ServiceError(400, "material: only a simulated gantry takes a material (this one measures the real sample)", "material");
   try {
@@ -421,6 +425,11 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   ScanRequest req;
   try {
     req = scan_request_from_json(brdf::read_json_for_display(folder(id) / "request.json", "request of scan " + id));
+    check_request(req);  // as strictly as a new one: no directions file, no sim_seed
+  } catch (const RequestError& e) {
+    throw ServiceError(409, std::string("scan ") + id + " cannot resume: request.json: " + e.what());
+  } catch (const ServiceError& e) {
+    throw ServiceError(409, std::string("scan ") + id + " cannot resume: request.json: " + e.what());
   } catch (const brdf::InputError& e) {
     throw ServiceError(409, std::string("scan ") + id + " cannot resume: " + e.what());
   }

@@ -167,8 +167,8 @@ TEST_CASE("dry run: degrees read as radians by the drives make the error several
   auto j = nlohmann::json::parse(slurp(o.config));
   for (auto& a : j["axes"])
     if (a["type"] == "rotary") a["backend"]["positioning_error_sd"] = 0, a["backend"]["encoder_resolution"] = 0;
-  fs::create_directories(o.out);
-  o.config = o.out / "sim-exact.json";
+  // Beside the output folder, not in it: an output folder never holds an input.
+  o.config = o.out.string() + "-sim-exact.json";
   std::ofstream(o.config) << j.dump(2);
   o.wrap_axis = [](std::unique_ptr<gantry::hw::Axis> a) -> std::unique_ptr<gantry::hw::Axis> {
     if (a->spec().kind != gantry::hw::AxisKind::rotary) return a;
@@ -195,8 +195,7 @@ TEST_CASE("dry run: a lamp failure mid-scan keeps the samples measured so far", 
   auto j = nlohmann::json::parse(slurp(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json"));
   j["simulation"]["faults"] = {{{"device", "light"}, {"kind", "failure"}, {"at", 20}}};
   auto o = options("lamp");
-  fs::create_directories(o.out);
-  const fs::path cfg = o.out / "sim-lamp.json";
+  const fs::path cfg = o.out.string() + "-sim-lamp.json";
   std::ofstream(cfg) << j.dump(2);
   o.config = cfg;
   const auto r = gantry::daemon::dry_run(o);

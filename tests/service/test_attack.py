@@ -120,6 +120,8 @@ def test_estop_cannot_be_starved():
             s.sendall(b"GET /api/v1/events HTTP/1.1\r\nHost: x\r\n\r\n")
             head = s.recv(4096)
             code = status_code(head)
+            if code == 503 and streams_refused == 0:
+                check(b"too many open event streams (at most 32 in all, 16 per client)" in head, "a refused stream says why (%r)" % head[-120:])
             streams_ok += code == 200
             streams_refused += code == 503
             socks.append(s)
@@ -384,9 +386,32 @@ def test_stop_while_planning():
         d.stop()
 
 
+def test_resume_reads_the_request_strictly():
+    d = Daemon(os.path.join(TMP, "edited"))
+    try:
+        sid = rig.submit(d, samples=10)
+        rig.wait_for(lambda: rig.journal_lines(d, sid) >= 1, every=0.01)
+        call(d, "POST", "/api/v1/abort")
+        rig.wait_for(lambda: rig.scan_state(d, sid) == "aborted")
+        path = os.path.join(d.data, "scans", sid, "request.json")
+        original = json.load(open(path))
+        for field, value in (("directions", "/etc/passwd"), ("sim_seed", 777), ("samples", 0)):
+            edited = dict(original, **{field: value})
+            json.dump(edited, open(path, "w"))
+            code, r = call(d, "POST", "/api/v1/scans/%s/resume" % sid)
+            check(code == 409 and "request.json" in r.get("error", "") and field in r.get("error", ""),
+                  "resume of a request.json with %s = %r is refused naming it (%d: %s)" % (field, value, code, r.get("error", "")[:120]))
+        json.dump(original, open(path, "w"))
+        code, r = call(d, "POST", "/api/v1/scans/%s/resume" % sid)
+        check(code == 202, "the request as written resumes (%d)" % code)
+        rig.wait_for(lambda: rig.scan_state(d, sid) == "complete")
+    finally:
+        d.stop()
+
+
 if __name__ == "__main__":
     for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact,
-              test_stop_while_planning, test_kill_at_every_stage, test_full_disk):
+              test_stop_while_planning, test_resume_reads_the_request_strictly, test_kill_at_every_stage, test_full_disk):
         only = os.environ.get("GANTRY_SERVICE_TESTS")
         if only and t.__name__ not in only.split(","):
             continue

@@ -118,6 +118,9 @@ class Service {
   void check_material(const std::string& spec) const;
   // A QC reference: a complete scan of this service by id, else a material as `material`.
   QcReference reference(const std::string& spec) const;
+  // What the service takes beyond the request's own format (named direction sets and their n, no
+  // sim_seed); ServiceError 400 naming the field. For new scans and for a resumed scan's request.json.
+  void check_request(const ScanRequest& r) const;
   std::string state_locked() const;
   // A history write whose failure (a full disk) cannot end the caller: logged and shown by status();
   // under m_.
