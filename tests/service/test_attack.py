@@ -230,13 +230,10 @@ def test_bodies_and_pipelining():
 
 
 def test_token_is_exact():
-    token = os.path.join(TMP, "attack-token")
-    with open(token, "w") as f:
-        f.write("s3cret-token-0123456789\n")
-    os.chmod(token, 0o600)
+    token = rig.token_file("attack-token", 0o600)
     d = Daemon(os.path.join(TMP, "tok"), extra=["--token-file", token])
     try:
-        t = "s3cret-token-0123456789"
+        t = rig.TOKEN
         cases = [([("Authorization", "Bearer " + t)], 200), ([], 401), ([("Authorization", "Bearer " + t + "x")], 401),
                  ([("Authorization", "bearer " + t)], 401), ([("Authorization", "Bearer  " + t)], 401),
                  ([("Authorization", "Bearer " + t), ("Authorization", "Bearer " + t)], 401),

@@ -329,11 +329,20 @@ def test_kill_and_sigterm():
         d.stop()
 
 
+TOKEN = "s3cret-token-0123456789"
+
+
+def token_file(name, mode):
+    """A token file holding TOKEN and a newline, with the given mode."""
+    path = os.path.join(TMP, name)
+    with open(path, "w") as f:
+        f.write(TOKEN + "\n")
+    os.chmod(path, mode)
+    return path
+
+
 def test_token():
-    token = os.path.join(TMP, "token")
-    with open(token, "w") as f:
-        f.write("s3cret-token-0123456789\n")
-    os.chmod(token, 0o644)
+    token = token_file("token", 0o644)
     data = os.path.join(TMP, "data-d")
     d = Daemon(data, extra=["--listen", "0.0.0.0:0"], expect_start=False)
     d.p.wait(60 * SCALE)
@@ -348,7 +357,7 @@ def test_token():
         check(code == 401, "missing token on a non-loopback bind -> 401")
         code, r = call(d, "GET", "/api/v1/status", token="wrong-token-000000000")
         check(code == 401, "wrong token -> 401")
-        code, r = call(d, "GET", "/api/v1/status", token="s3cret-token-0123456789")
+        code, r = call(d, "GET", "/api/v1/status", token=TOKEN)
         check(code == 200, "right token -> 200")
         code, r = call(d, "POST", "/api/v1/estop")
         check(code == 401 and status_unauth(d), "even an e-stop needs the token off loopback")
@@ -485,7 +494,7 @@ def test_qc():
 
 
 def status_unauth(d):
-    return call(d, "GET", "/api/v1/status", token="s3cret-token-0123456789")[1]["state"] == "idle"
+    return call(d, "GET", "/api/v1/status", token=TOKEN)[1]["state"] == "idle"
 
 
 if __name__ == "__main__":
