@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,9 @@ float finite_float(const std::filesystem::path& path, const Json& v, const std::
   if (!v.is_number()) fail(path, pointer, "expected a number, got " + json_excerpt(v));
   const double d = v.get<double>();
   if (!std::isfinite(d)) fail(path, pointer, "non-finite value");
+  // The network runs in float32: a weight beyond it would become infinity (a black rendering).
+  if (std::abs(d) > std::numeric_limits<float>::max())
+    fail(path, pointer, json_excerpt(v) + " beyond float32 (+-3.4e38)");
   return static_cast<float>(d);
 }
 

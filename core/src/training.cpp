@@ -6,6 +6,7 @@
 #include <string>
 
 #include "brdf/error.h"
+#include "brdf/input_file.h"
 #include "brdf/median.h"
 #include "brdf/merl_grid.h"
 
@@ -147,6 +148,9 @@ TrainedModel train_model(std::span<const Material* const> training, std::span<co
 
   // 4. Held-out materials: RMSE of the projection onto the first k components (V = Q S^-1).
   const Eigen::Index k = tm.pca.sigma.size();
+  if (k == 0)
+    throw InputError("the mapped materials do not vary (no principal component): eps = " + json_excerpt(options.mapping.eps) +
+                     " swamps every value of eq. 1 (the paper's is 0.001)");
   const auto q = tm.pca.q();
   if (!holdout.empty()) report(progress, "projecting " + std::to_string(holdout.size()) + " held-out materials");
   tm.holdout.resize(holdout.size());

@@ -125,6 +125,19 @@ expect 2 "dry2: dry-run folder: holds .*dry2/reconstruction.binary, an input of 
 [ -f "$tmp/dry2/keep.txt" ] && [ -f "$tmp/dry2/plan.json" ] && cmp -s "$tmp/dry2/reconstruction.binary" "$tmp/r.binary" && [ -f "$tmp/m.model" ] \
   && echo "ok:   unlisted files and inputs kept" || { echo "FAIL: a run.json removed what it must not"; fails=$((fails + 1)); }
 
+# Values that parse but cannot be meant (issue 30, row 13): denormals, an eps that swamps every value,
+# a network weight beyond float32.
+expect 2 "--eta: value 4e-320 is below the smallest normal double" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --eta 4e-320 --out "$tmp/r2.binary"
+expect 2 "do not vary .*eps = 1e\+308" -- "$brdf" train --builtin 3 --eps 1e308 --out "$tmp/eps.model"
+[ ! -e "$tmp/eps.model" ] && echo "ok:   no model of 0 components written" || { echo "FAIL: brdf train wrote a model of 0 components"; fails=$((fails + 1)); }
+python3 - "$src/../shared/data/nbrdf/merl/blue-acrylic.json" "$tmp/big.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["layers"][0]["kernel_in_by_out"][0][0] = 1e39
+json.dump(j, open(sys.argv[2], "w"))
+PY
+expect 2 "big.json: /layers/0/kernel_in_by_out/0/0: 1e\+39 beyond float32" -- "$brdf" render --brdf "$tmp/big.json" --out "$tmp/big.png"
+
 # No output folder holds an input, and nothing is removed before the new set is whole (issue 30, row 13).
 expect 0 "mapped RMSE" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/golden"
 cp "$tmp/golden/samples.json" "$tmp/golden.samples"

@@ -28,6 +28,7 @@ inline CLI::Validator finite_in(double lo, double hi) {
         const double v = std::strtod(s.c_str(), &end);
         if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
           return "value " + s + " is not a finite number within [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+        if (std::fpclassify(v) == FP_SUBNORMAL) return "value " + s + " is below the smallest normal double (2.2e-308)";
         return {};
       },
       "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
@@ -39,6 +40,7 @@ inline CLI::Validator finite_positive() {
         char* end = nullptr;
         const double v = std::strtod(s.c_str(), &end);
         if (s.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0)) return "value " + s + " is not a finite number above 0";
+        if (std::fpclassify(v) == FP_SUBNORMAL) return "value " + s + " is below the smallest normal double (2.2e-308)";
         return {};
       },
       "FINITE > 0");
