@@ -169,10 +169,17 @@ def test_scan_and_bad_requests():
         check(rc == 0 and len(h) == 1 and h[0]["status"] == "complete" and h[0]["mapped_rmse"] > 0, "history by name")
         rc, out, _ = ctl(d, "--json", "history", "--status", "complete", "--since", time.strftime("%Y-%m-%d", time.gmtime()))
         check(rc == 0 and len(json.loads(out)["scans"]) == 2, "history by status and date")
+        other = [r["scan"] for r in json.loads(out)["scans"] if r["scan"] != sid]
         out_dir = os.path.join(TMP, "fetched")
         rc, out, _ = ctl(d, "fetch", sid, "--out", out_dir)
         check(rc == 0 and os.path.getsize(os.path.join(out_dir, "reconstruction.binary")) == os.path.getsize(os.path.join(folder, "reconstruction.binary")),
               "gantryctl fetch copies the scan's files")
+        rc, _, _ = ctl(d, "fetch", sid, "--out", out_dir)
+        check(rc == 0, "the same scan fetched again into its folder")
+        rc, _, err = ctl(d, "fetch", other[0] if other else "none", "--out", out_dir)
+        check(rc == 2 and ("holds scan " + sid) in err, "another scan is not fetched into that folder (%d: %s)" % (rc, err.strip()[:160]))
+        rc, _, err = ctl(d, "fetch", sid, "--out", os.path.dirname(folder))
+        check(rc == 2 and "holds other files" in err, "nor into a folder of other files (%d: %s)" % (rc, err.strip()[:160]))
 
         # Bad requests of every kind, each refused with a 4xx naming the problem.
         cases = [

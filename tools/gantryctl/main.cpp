@@ -267,6 +267,16 @@ int main(int argc, char** argv) {
       const std::string base = v1 + "/scans/" + gantryctl::url_encode(fetch_id);
       const nlohmann::json list = api.get(base + "/files");
       if (fs::exists(fetch_out) && !fs::is_directory(fetch_out)) throw brdf::InputError("--out " + fetch_out + ": exists and is not a folder");
+      // One scan per folder: a folder that holds anything must hold this scan (its .gantry-scan names it).
+      const fs::path marker = fs::path(fetch_out) / ".gantry-scan";
+      if (fs::is_directory(fetch_out) && !fs::is_empty(fetch_out)) {
+        const std::string held = fs::is_regular_file(fs::symlink_status(marker)) ? brdf::read_file_unnoted(marker, 256, "scan marker") : "";
+        if (held != fetch_id + "\n")
+          throw brdf::InputError("--out " + fetch_out + ": holds " + (held.empty() ? std::string("other files") : "scan " + held.substr(0, held.size() - 1)) +
+                                 "; fetch into an empty folder (or one holding scan " + fetch_id + ")");
+      }
+      // The files as one set: all fetched under temporary names, then renamed into place.
+      brdf::OutputSet set;
       std::size_t n = 0, bytes = 0;
       for (const auto& f : list.value("files", nlohmann::json::array())) {
         if (!f.is_string() || !safe_file_name(f.get<std::string>()))
@@ -275,10 +285,12 @@ int main(int argc, char** argv) {
         const fs::path target = fs::path(fetch_out) / name;
         fs::create_directories(target.parent_path());
         const std::string data = api.get_bytes(base + "/files/" + name);
-        brdf::write_output_file(target, data, "fetched file");
+        brdf::write_output_file(set.add(target, "fetched file"), data, "fetched file");
         ++n;
         bytes += data.size();
       }
+      brdf::write_output_file(set.add(marker, "scan marker"), fetch_id + "\n", "scan marker");
+      set.commit();
       if (json) print({{"scan", fetch_id}, {"files", n}, {"bytes", bytes}, {"out", fetch_out}});
       else std::printf("%zu files (%zu bytes) of scan %s -> %s\n", n, bytes, fetch_id.c_str(), fetch_out.c_str());
       return 0;
