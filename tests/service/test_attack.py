@@ -407,15 +407,6 @@ def test_resume_reads_the_request_strictly():
 
 
 if __name__ == "__main__":
-    for t in (test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining, test_token_is_exact,
-              test_stop_while_planning, test_resume_reads_the_request_strictly, test_kill_at_every_stage, test_full_disk):
-        only = os.environ.get("GANTRY_SERVICE_TESTS")
-        if only and t.__name__ not in only.split(","):
-            continue
-        print("== " + t.__name__, flush=True)
-        try:
-            t()
-        except Exception as e:  # a test that throws is a failure, not a crash of the suite
-            check(False, "%s raised %r" % (t.__name__, e))
-    print("%d failure(s)" % len(rig.failures))
-    sys.exit(1 if rig.failures else 0)
+    sys.exit(rig.run_tests((test_bytes_never_end_the_service, test_estop_cannot_be_starved, test_two_daemons, test_bodies_and_pipelining,
+                            test_token_is_exact, test_stop_while_planning, test_resume_reads_the_request_strictly,
+                            test_kill_at_every_stage, test_full_disk)))

@@ -504,10 +504,10 @@ def status_unauth(d):
     return call(d, "GET", "/api/v1/status", token=TOKEN)[1]["state"] == "idle"
 
 
-if __name__ == "__main__":
-    for t in (test_scan_and_bad_requests, test_pause_abort_estop_and_queue, test_kill_and_sigterm, test_token, test_systemd_notify,
-              test_qc):
-        only = os.environ.get("GANTRY_SERVICE_TESTS")
+def run_tests(tests):
+    """Runs the tests ($GANTRY_SERVICE_TESTS=a,b picks some by name); the exit code."""
+    only = os.environ.get("GANTRY_SERVICE_TESTS")
+    for t in tests:
         if only and t.__name__ not in only.split(","):
             continue
         print("== " + t.__name__, flush=True)
@@ -516,4 +516,9 @@ if __name__ == "__main__":
         except Exception as e:  # a test that throws is a failure, not a crash of the suite
             check(False, "%s raised %r" % (t.__name__, e))
     print("%d failure(s)" % len(failures))
-    sys.exit(1 if failures else 0)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(run_tests((test_scan_and_bad_requests, test_pause_abort_estop_and_queue, test_kill_and_sigterm, test_token,
+                        test_systemd_notify, test_qc)))
