@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "brdf/units.h"
 
@@ -182,7 +183,8 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
   return out;
 }
 
-Calibration calibrate(const ChannelSignal& tile, const TileConfig& t, double light_zenith_rad, double view_zenith_rad) {
+hw::Result<Calibration> calibrate(const ChannelSignal& tile, const TileConfig& t, double light_zenith_rad,
+                                  double view_zenith_rad) {
   Calibration c;
   const double ci = std::cos(light_zenith_rad);
   for (int ch = 0; ch < 3; ++ch) {
@@ -192,7 +194,39 @@ Calibration calibrate(const ChannelSignal& tile, const TileConfig& t, double lig
   }
   c.light_zenith_deg = brdf::rad_to_deg(light_zenith_rad);
   c.camera_zenith_deg = brdf::rad_to_deg(view_zenith_rad);
+  if (auto s = check_calibration(c, tile); !s) return s.fault();
   return c;
+}
+
+hw::Status check_calibration(const Calibration& c, const ChannelSignal& tile) {
+  static constexpr const char* kChannel[3] = {"R", "G", "B"};
+  char gains[160];
+  std::snprintf(gains, sizeof gains, "white-tile gain K = [%.4g, %.4g, %.4g] DN/us", c.k[0], c.k[1], c.k[2]);
+  const auto refuse = [&](const std::string& why) {
+    return hw::Fault{hw::FaultKind::failed, "calibration",
+                     std::string(gains) + ": " + why +
+                         "; nothing is scanned on it (check the light, /white_tile in_position and the dark frames)"};
+  };
+  for (int ch = 0; ch < 3; ++ch) {
+    if (!std::isfinite(c.k[ch]) || !std::isfinite(c.k_sigma[ch]))
+      return refuse(std::string("channel ") + kChannel[ch] + " is not finite");
+    if (!(c.k[ch] > 0)) return refuse(std::string("channel ") + kChannel[ch] + " is not above 0 (no light on the tile)");
+    if (c.k_sigma[ch] > kMaxCalibrationRelSigma * c.k[ch]) {
+      char why[120];
+      std::snprintf(why, sizeof why, "channel %s is uncertain by %.3g %% (at most %.3g %%)", kChannel[ch],
+                    100 * c.k_sigma[ch] / c.k[ch], 100 * kMaxCalibrationRelSigma);
+      return refuse(why);
+    }
+  }
+  if (tile.underexposed) return refuse("the tile stays underexposed at the longest exposure");
+  const auto [lo, hi] = std::minmax({c.k[0], c.k[1], c.k[2]});
+  if (hi > kMaxCalibrationChannelRatio * lo) {
+    char why[120];
+    std::snprintf(why, sizeof why, "its channels differ %.3g-fold (at most %.3g-fold for a white tile)", hi / lo,
+                  kMaxCalibrationChannelRatio);
+    return refuse(why);
+  }
+  return {};
 }
 
 Reflectance to_reflectance(const ChannelSignal& s, const Calibration& c, double light_zenith_rad) {

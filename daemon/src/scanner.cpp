@@ -124,7 +124,9 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   if (!sig) return sig.status();
   r.exposure_s += sig->exposure_time_s;
   const ArmDirections reached = k_.forward(back.value());
-  Calibration c = calibrate(sig.value(), g_.tile, zenith_rad(reached.light), zenith_rad(reached.camera));
+  auto cal = calibrate(sig.value(), g_.tile, zenith_rad(reached.light), zenith_rad(reached.camera));
+  if (!cal) return cal.status();
+  Calibration c = cal.value();
   c.time_s = clock.now_s();
   c.light_on_since_s = on_since;
   calibration_ = c;

@@ -20,9 +20,11 @@ SimAxis::SimAxis(std::shared_ptr<SimWorld> world, const AxisConfig& config)
     : world_(std::move(world)), config_(config), rng_(Gaussian(world_->settings().seed * 1000003ull + brdf::checksum64(config.name.data(), config.name.size()))) {
   const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
   b.only_keys({"type", "positioning_error_sd", "encoder_resolution", "hard_limit_margin", "initial_position"});
-  error_sd_ = b.at_least("positioning_error_sd", b.number("positioning_error_sd", 0), 0);
-  resolution_ = b.at_least("encoder_resolution", b.number("encoder_resolution", 0), 0);
-  hard_margin_ = b.above("hard_limit_margin", b.number("hard_limit_margin", 2), 0);
+  // Physical bounds in the axis's unit (deg or mm): an encoder coarser than twice the tolerance
+  // could never report an arrival, an error beyond 10 units or a margin beyond 1000 is no gantry.
+  error_sd_ = b.range("positioning_error_sd", 0, 0, 10);
+  resolution_ = b.at_most("encoder_resolution", b.range("encoder_resolution", 0, 0, 1), 2 * config.tolerance);
+  hard_margin_ = b.range("hard_limit_margin", 2, 1e-3, 1000);
   const double initial = b.number("initial_position", config.home_position);
   if (initial < config.min - hard_margin_ || initial > config.max + hard_margin_)
     b.fail("initial_position", "must lie within the hard limits");

@@ -20,14 +20,16 @@ SimCamera::SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config
   const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
   b.only_keys({"type", "sensitivity_e_per_us", "full_well_e", "read_noise_e", "dark_current_e_per_s", "e_per_dn",
                "black_level_dn", "readout_s"});
-  sensor_.sensitivity_e_per_us = b.above("sensitivity_e_per_us", b.number("sensitivity_e_per_us"), 0);
-  sensor_.full_well_e = b.above("full_well_e", b.number("full_well_e"), 0);
-  sensor_.read_noise_e = b.at_least("read_noise_e", b.number("read_noise_e", 0), 0);
-  sensor_.dark_current_e_per_s = b.at_least("dark_current_e_per_s", b.number("dark_current_e_per_s", 0), 0);
-  sensor_.e_per_dn = b.above("e_per_dn", b.number("e_per_dn"), 0);
+  // Physical bounds of a scientific sensor (electrons, DN, seconds): denormal or astronomic values
+  // parse as numbers but describe no camera, and make the noise model overflow or vanish.
+  sensor_.sensitivity_e_per_us = b.range("sensitivity_e_per_us", 1e-6, 1e6);
+  sensor_.full_well_e = b.range("full_well_e", 100, 1e8);
+  sensor_.read_noise_e = b.at_most("read_noise_e", b.range("read_noise_e", 0, 0, 1e4), sensor_.full_well_e / 10);
+  sensor_.dark_current_e_per_s = b.range("dark_current_e_per_s", 0, 0, 1e7);
+  sensor_.e_per_dn = b.range("e_per_dn", 1e-3, 1e5);
   sensor_.black_level_dn = b.at_least("black_level_dn", b.number("black_level_dn", 0), 0);
   b.at_most("black_level_dn", sensor_.black_level_dn, (1 << config.bits) / 4.0);
-  sensor_.readout_s = b.at_least("readout_s", b.number("readout_s", 0.02), 0);
+  sensor_.readout_s = b.range("readout_s", 0.02, 0, 10);
   exposure_us_ = config.exposure_min_us;
   region_ = {0, 0, config.width_px, config.height_px};
   format_ = pixel_format_of(config);

@@ -8,7 +8,7 @@ SimLight::SimLight(std::shared_ptr<SimWorld> world, const LightConfig& config) :
   const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
   b.only_keys({"type", "warmup_drift", "warmup_time_constant_s"});
   drift_ = b.at_most("warmup_drift", b.at_least("warmup_drift", b.number("warmup_drift", 0), 0), 0.9);
-  tau_s_ = b.above("warmup_time_constant_s", b.number("warmup_time_constant_s", 60), 0);
+  tau_s_ = b.range("warmup_time_constant_s", 60, 1e-3, 86400);
   world_->set_light_output([this] { return output(); });
 }
 

@@ -28,15 +28,19 @@ void SimClock::wait_s(double d) {
   t_s_ += d;
 }
 
+namespace {
+constexpr long kMaxExactSeed = 1L << 53;  // JSON numbers are doubles: whole numbers are exact up to 2^53
+}  // namespace
+
 SimSettings parse_sim_settings(const GantryConfig& config) {
   SimSettings s;
   if (!config.raw.contains("simulation")) return s;
   const ConfigNode n(config.raw["simulation"], config.file, "/simulation");
   n.only_keys({"time_scale", "seed", "light_samples", "aperture_samples", "faults", "peers"});
-  s.time_scale = n.at_most("time_scale", n.at_least("time_scale", n.number("time_scale", 0), 0), 10);
-  const double seed = n.number("seed", 1);
-  if (seed < 0 || seed != std::floor(seed)) n.fail("seed", "must be a whole number >= 0");
-  s.seed = static_cast<std::uint64_t>(seed);
+  // 0 (virtual time) or a real-time scale: below 1e-4 the simulated clock outruns doubles' steps.
+  s.time_scale = n.range("time_scale", 0, 0, 10);
+  if (s.time_scale != 0 && s.time_scale < 1e-4) n.fail("time_scale", "must be 0 (virtual time) or within [0.0001, 10]");
+  s.seed = static_cast<std::uint64_t>(n.integer("seed", 1, 0, kMaxExactSeed));
   s.light_samples = static_cast<int>(n.at_most("light_samples", n.at_least("light_samples", n.number("light_samples", 4), 1), 64));
   s.aperture_samples =
       static_cast<int>(n.at_most("aperture_samples", n.at_least("aperture_samples", n.number("aperture_samples", 2), 1), 64));

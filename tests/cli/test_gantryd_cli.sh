@@ -56,8 +56,8 @@ j["simulation"]["time_scale"] = -3
 json.dump(j, open(sys.argv[2] + "/bad-time.json", "w"))
 PY
 # plan and reachable read the whole description as dry-run does (backend and /simulation settings).
-expect 2 "bad-sim.json: /axes/0/backend/positioning_error_sd = -1: must be at least 0" -- "$bin" plan --config "$tmp/bad-sim.json" --directions table1 --json "$tmp/p.json"
-expect 2 "bad-time.json: /simulation/time_scale = -3: must be at least 0" -- "$bin" reachable --config "$tmp/bad-time.json" --out "$tmp/m.bin"
+expect 2 "bad-sim.json: /axes/0/backend/positioning_error_sd = -1: must lie within \[0, 10\]" -- "$bin" plan --config "$tmp/bad-sim.json" --directions table1 --json "$tmp/p.json"
+expect 2 "bad-time.json: /simulation/time_scale = -3: must lie within \[0, 10\]" -- "$bin" reachable --config "$tmp/bad-time.json" --out "$tmp/m.bin"
 expect 0 "20 poses" -- "$bin" plan --config "$src/config/sim-protocols.json" --directions table1 -n 20 --json "$tmp/pp.json"
 expect 2 "bad-accel.json: /axes/1/acceleration = 0: must lie within \\[0.001, 1e\\+07\\]" -- "$bin" reachable --config "$tmp/bad-accel.json" --out "$tmp/m.bin"
 expect 2 "/geometry/type = \"hexapod\": unknown geometry" -- "$bin" plan --config "$tmp/bad-geometry.json" --directions table1 --json "$tmp/p.json"

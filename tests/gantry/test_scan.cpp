@@ -6,6 +6,7 @@
 #include "brdf/direction_sets.h"
 #include "gantry_test.h"
 #include "gantryd/backends.h"
+#include "gantryd/measurement.h"
 #include "gantryd/scanner.h"
 #include "sim/world.h"
 
@@ -240,4 +241,72 @@ TEST_CASE("scan: a mono 16-bit camera measures the luminance mix of the channels
     CHECK(smp.value.f[1] == smp.value.f[2]);
     CHECK(std::abs(smp.value.f[1] - lum) < 5 * smp.value.sigma[1] + 0.01 * lum);
   }
+}
+
+TEST_CASE("calibration: an implausible white-tile gain is refused with its values and the limit", "[scan][calibration]") {
+  gantry::daemon::ChannelSignal tile;
+  gantry::daemon::Calibration c;
+  c.k = {0.5, 0.8, 0.3};
+  c.k_sigma = {0.001, 0.001, 0.001};
+  CHECK(gantry::daemon::check_calibration(c, tile));
+  c.k = {-0.039, 0.081, -0.0004};  // the gains a foreign peer's dark frames gave
+  auto s = gantry::daemon::check_calibration(c, tile);
+  REQUIRE(!s);
+  CHECK_THAT(s.fault().message, Contains("white-tile gain K = [-0.039, 0.081, -0.0004] DN/us: channel R is not above 0"));
+  CHECK_THAT(s.fault().message, Contains("nothing is scanned on it"));
+  c.k = {0.5, std::nan(""), 0.3};
+  CHECK_THAT(gantry::daemon::check_calibration(c, tile).fault().message, Contains("channel G is not finite"));
+  c.k = {0.5, 0.8, 0.3};
+  c.k_sigma = {0.001, 0.08, 0.001};
+  CHECK_THAT(gantry::daemon::check_calibration(c, tile).fault().message, Contains("channel G is uncertain by 10 % (at most 5 %)"));
+  c.k_sigma = {0.001, 0.001, 0.001};
+  c.k = {0.5, 0.8, 0.001};
+  c.k_sigma = {0.001, 0.001, 0.00001};
+  CHECK_THAT(gantry::daemon::check_calibration(c, tile).fault().message, Contains("channels differ 800-fold (at most 20-fold"));
+  c.k = {0.5, 0.8, 0.3};
+  tile.underexposed = true;
+  CHECK_THAT(gantry::daemon::check_calibration(c, tile).fault().message, Contains("underexposed"));
+}
+
+namespace {
+
+// A camera whose lens is capped while the light is on: the dark frames are right, every lit frame is
+// black (below the dark level), so the white tile gives a negative gain.
+class CappedWhenLit final : public gantry::hw::Camera {
+ public:
+  CappedWhenLit(std::unique_ptr<gantry::hw::Camera> c, gantry::hw::Light& light) : c_(std::move(c)), light_(light) {}
+  gantry::hw::Status connect() override { return c_->connect(); }
+  gantry::hw::Result<gantry::hw::DeviceInfo> info() override { return c_->info(); }
+  gantry::hw::Result<gantry::hw::CameraLimits> limits() override { return c_->limits(); }
+  gantry::hw::Status set_exposure_us(double e) override { return c_->set_exposure_us(e); }
+  gantry::hw::Status set_gain_db(double g) override { return c_->set_gain_db(g); }
+  gantry::hw::Status set_region(const gantry::hw::Region& r) override { return c_->set_region(r); }
+  gantry::hw::Status set_pixel_format(gantry::hw::PixelFormat f) override { return c_->set_pixel_format(f); }
+  gantry::hw::Status trigger() override { return c_->trigger(); }
+  gantry::hw::Result<gantry::hw::Frame> grab(double timeout_s) override {
+    auto f = c_->grab(timeout_s);
+    const auto st = light_.state();
+    if (!f || !st || !st->on) return f;
+    gantry::hw::Frame black = f.value();
+    std::fill(black.pixels.begin(), black.pixels.end(), 0);
+    black.checksum = gantry::hw::frame_checksum(black.pixels);
+    return black;
+  }
+  gantry::hw::Result<gantry::hw::CameraStats> stats() override { return c_->stats(); }
+
+ private:
+  std::unique_ptr<gantry::hw::Camera> c_;
+  gantry::hw::Light& light_;
+};
+
+}  // namespace
+
+TEST_CASE("scan: a white tile that gives no light ends the calibration, and nothing is scanned", "[scan][calibration]") {
+  ScanRig s(test::sim_json(), 5);
+  s.dev.camera = std::make_unique<CappedWhenLit>(std::move(s.dev.camera), *s.dev.light);
+  gantry::daemon::Scanner scanner(*s.rig.planner, s.dev);
+  const auto r = scanner.run(s.plan);
+  REQUIRE(r.error);
+  CHECK_THAT(*r.error, Contains("calibration: failed: white-tile gain K = [-"));
+  CHECK(r.samples.empty());
 }

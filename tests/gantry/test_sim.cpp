@@ -132,7 +132,57 @@ TEST_CASE("backends: unknown names and bad backend parameters are config errors"
   j = test::sim_json();
   j["axes"][0]["backend"]["positioning_error_sd"] = -1;
   const auto g2 = gantry::parse_gantry_config(j, "t.json");
-  CHECK_THROWS_WITH(gantry::daemon::make_devices(g2, {mat, nullptr}), Contains("/axes/0/backend/positioning_error_sd = -1: must be at least 0"));
+  CHECK_THROWS_WITH(gantry::daemon::make_devices(g2, {mat, nullptr}), Contains("/axes/0/backend/positioning_error_sd = -1: must lie within [0, 10]"));
+}
+
+TEST_CASE("sim backends: every physical field has bounds (no denormal, astronomic or impossible device)", "[sim][backends]") {
+  auto mat = std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(0, 5));
+  const auto error = [&](const nlohmann::json& j) -> std::string {
+    try {
+      const auto g = gantry::parse_gantry_config(j, "t.json");
+      gantry::daemon::make_devices(g, {mat, nullptr});
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto j = test::sim_json();
+  j["axes"][0]["backend"]["encoder_resolution"] = 1e308;
+  CHECK_THAT(error(j), Contains("/axes/0/backend/encoder_resolution = 1e+308: must lie within [0, 1]"));
+  j["axes"][0]["backend"]["encoder_resolution"] = 0.5;  // coarser than twice the axis's 0.05 deg tolerance
+  CHECK_THAT(error(j), Contains("/axes/0/backend/encoder_resolution = 0.5: must be at most 0.1"));
+  j = test::sim_json();
+  j["axes"][1]["backend"]["positioning_error_sd"] = 1e300;
+  CHECK_THAT(error(j), Contains("/axes/1/backend/positioning_error_sd = 1e+300: must lie within [0, 10]"));
+  j = test::sim_json();
+  j["simulation"]["time_scale"] = 5e-324;  // the clock overflowed to inf
+  CHECK_THAT(error(j), Contains("/simulation/time_scale = 5e-324: must be 0 (virtual time) or within [0.0001, 10]"));
+  j = test::sim_json();
+  j["simulation"]["seed"] = 1e30;
+  CHECK_THAT(error(j), Contains("/simulation/seed"));
+  j = test::sim_json();
+  j["camera"]["backend"]["readout_s"] = 1e300;
+  CHECK_THAT(error(j), Contains("/camera/backend/readout_s = 1e+300: must lie within [0, 10]"));
+  j = test::sim_json();
+  j["camera"]["backend"]["full_well_e"] = 5e-324;
+  CHECK_THAT(error(j), Contains("/camera/backend/full_well_e = 5e-324: must lie within [100, 1e+08]"));
+  j = test::sim_json();
+  j["camera"]["backend"]["read_noise_e"] = 5000;  // half the 10000 e- full well
+  CHECK_THAT(error(j), Contains("/camera/backend/read_noise_e = 5000: must be at most 1000"));
+  j = test::sim_json();
+  j["camera"]["backend"]["e_per_dn"] = 1e-300;
+  CHECK_THAT(error(j), Contains("/camera/backend/e_per_dn"));
+  j = test::sim_json();
+  j["light"]["backend"]["warmup_time_constant_s"] = 5e-324;
+  CHECK_THAT(error(j), Contains("/light/backend/warmup_time_constant_s = 5e-324: must lie within [0.001, 86400]"));
+  j = test::sim_json();
+  j["white_tile"]["factor"] = {1e-300, 1, 1, 1, 1};
+  CHECK_THAT(error(j), Contains("/white_tile/factor"));
+  CHECK_THAT(error(j), Contains("must lie within [0.25, 4]"));
+  j = test::sim_json();
+  j["white_tile"]["reflectance"] = {1e-300, 0.9, 0.9};
+  CHECK_THAT(error(j), Contains("/white_tile/reflectance"));
+  CHECK(error(test::sim_json()).empty());
 }
 
 TEST_CASE("sim clock: time scale 0 is instant, a positive scale runs by itself at 1/scale x real time", "[sim][clock]") {

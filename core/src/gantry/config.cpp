@@ -11,6 +11,10 @@
 namespace gantry {
 namespace {
 
+// A calibration reference: a diffuse standard reflects 1-100 %, and its BRDF stays within a factor
+// of 4 of Lambertian at the zeniths a gantry uses (Spectralon: within about 1.5 up to 75 deg).
+constexpr double kMinTileReflectance = 0.01;
+constexpr double kMinTileFactor = 0.25, kMaxTileFactor = 4;
 
 BackendConfig parse_backend(const ConfigNode& parent) {
   const ConfigNode b = parent.child("backend");
@@ -28,7 +32,7 @@ AxisConfig parse_axis(const ConfigNode& n) {
   a.name = n.string("name");
   if (a.name.empty()) n.fail("name", "must not be empty");
   // Names that faults use for other devices and stages (hw/status.h).
-  for (const char* reserved : {"camera", "light", "planner", "measurement", "motion"})
+  for (const char* reserved : {"camera", "light", "planner", "measurement", "motion", "calibration"})
     if (a.name == reserved) n.fail("name", std::string("is reserved (faults of the ") + reserved + " carry it): name the axis otherwise");
   const std::string type = n.one_of("type", n.string("type"), {"rotary", "linear"});
   a.kind = type == "rotary" ? AxisKind::rotary : AxisKind::linear;
@@ -175,7 +179,8 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
   TileConfig t;
   const auto r = n.numbers("reflectance", 3);
   for (int c = 0; c < 3; ++c)
-    if (!(r[c] > 0 && r[c] <= 1)) n.fail("reflectance", "each channel must lie in (0, 1]");
+    if (!(r[c] >= kMinTileReflectance && r[c] <= 1))
+      n.fail("reflectance", "each channel must lie within [0.01, 1] (a reference tile reflects at least 1 %)");
   t.reflectance = {r[0], r[1], r[2]};
   if (n.has("factor_zenith_deg") || n.has("factor")) {
     const std::size_t k = n.child("factor_zenith_deg").size();
@@ -185,7 +190,8 @@ TileConfig parse_tile(const ConfigNode& n, const std::vector<AxisConfig>& axes) 
     for (std::size_t i = 0; i < k; ++i) {
       if (i > 0 && !(z[i] > z[i - 1])) n.fail("factor_zenith_deg", "angles must increase");
       if (z[i] < 0 || z[i] > 90) n.fail("factor_zenith_deg", "angles must lie within [0, 90]");
-      if (!(f[i] > 0)) n.fail("factor", "factors must be above 0");
+      if (!(f[i] >= kMinTileFactor && f[i] <= kMaxTileFactor))
+        n.fail("factor", "factors must lie within [0.25, 4] (a reference tile is near-Lambertian)");
       t.factor_zenith_rad.push_back(z[i] * brdf::kRadPerDeg);
       t.factor.push_back(f[i]);
     }

@@ -75,7 +75,16 @@ struct Reflectance {
 };
 Reflectance to_reflectance(const ChannelSignal& s, const Calibration& c, double light_zenith_rad);
 
-// The calibration from a white-tile signal at read-back zeniths.
-Calibration calibrate(const ChannelSignal& tile, const TileConfig& t, double light_zenith_rad, double view_zenith_rad);
+// The calibration from a white-tile signal at read-back zeniths, or a `calibration` fault when it
+// fails check_calibration.
+hw::Result<Calibration> calibrate(const ChannelSignal& tile, const TileConfig& t, double light_zenith_rad,
+                                  double view_zenith_rad);
+
+// Plausibility of a white-tile calibration (docs/measurement.md): every K_c finite and above 0, known
+// to within kMaxCalibrationRelSigma, the tile well exposed, and the channels of a white tile within
+// kMaxCalibrationChannelRatio of one another.
+inline constexpr double kMaxCalibrationRelSigma = 0.05;
+inline constexpr double kMaxCalibrationChannelRatio = 20;
+hw::Status check_calibration(const Calibration& c, const ChannelSignal& tile);
 
 }  // namespace gantry::daemon

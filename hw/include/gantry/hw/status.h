@@ -7,7 +7,7 @@
 // a fault (MotionController::index_of), so a driver that reports another name (its bus address, the
 // controller's name) makes a recoverable fault unrecoverable. Faults that belong to no device (the
 // planner refusing a move, the measurement finding no pixel) use the stage's own name ("planner",
-// "measurement", "motion"), which no axis may take (the config reader refuses them).
+// "measurement", "motion", "calibration"), which no axis may take (the config reader refuses them).
 #include <optional>
 #include <string>
 #include <utility>
