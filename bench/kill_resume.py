@@ -4,8 +4,10 @@ killed with SIGKILL at a random moment of its life (queued to just after its rep
 restarted and the scan resumed. Counts samples lost and measured twice, scans that did not complete,
 report/history disagreements, and compares each result with the uninterrupted scan's.
 
-usage: bench/kill_resume.py BIN_DIR SOURCE_DIR MODEL MATERIALS_DIR [KILLS] [SEED]
-e.g.   bench/kill_resume.py build/bin . build/default.model ../shared/data/nbrdf/merl 50 1
+usage: bench/kill_resume.py BIN_DIR SOURCE_DIR MODEL MATERIALS_DIR [KILLS] [SEED] [LAMP_DRIFT]
+e.g.   bench/kill_resume.py build/bin . build/default.model ../shared/data/nbrdf/merl 50 1 0
+LAMP_DRIFT (default 0, a lamp without warm-up drift, with which a resumed scan's RMSE equals the
+uninterrupted one's to the bit; 0.03 is config/sim.json's lamp).
 """
 import json
 import os
@@ -17,6 +19,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "service"))
 KILLS = int(sys.argv[5]) if len(sys.argv) > 5 else 50
 SEED = int(sys.argv[6]) if len(sys.argv) > 6 else 1
+LAMP_DRIFT = float(sys.argv[7]) if len(sys.argv) > 7 else 0.0
 sys.argv = sys.argv[:5]
 import test_service as rig  # noqa: E402  (the daemon rig)
 
@@ -31,7 +34,7 @@ def indices(data, sid):
 def main():
     rng = random.Random(SEED)
     data = os.path.join(rig.TMP, "kill-resume")
-    cfg = rig.fast_config()
+    cfg = rig.fast_config(lamp_drift=LAMP_DRIFT)
     d = rig.Daemon(data, config=cfg)
     ref = rig.submit(d, material="blue-acrylic", name="uninterrupted")
     t0 = time.time()

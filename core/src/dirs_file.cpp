@@ -112,6 +112,9 @@ std::vector<Sample> parse_samples(const std::string& text, const std::filesystem
     throw InputError(path.string() + ": /samples: expected a non-empty array");
   std::vector<Sample> out;
   const Json& s = j.at("samples");
+  if (s.size() > kMaxReconstructionSamples)
+    throw InputError(path.string() + ": /samples: " + std::to_string(s.size()) + " samples, at most " +
+                     std::to_string(kMaxReconstructionSamples) + " (reconstruction time grows with the cube of the count)");
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string ptr = "/samples/" + std::to_string(i);
     Sample smp;

@@ -6,12 +6,15 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
 
 #include "brdf/checksum.h"
+#include "brdf/dirs_file.h"
 #include "brdf/error.h"
 #include "brdf/input_file.h"
 #include "brdf/merl_grid.h"
@@ -51,6 +54,15 @@ struct Header {
 static_assert(sizeof(Header) == 512);
 constexpr char kMagic[8] = {'G', 'N', 'T', 'R', 'Y', 'P', 'C', 'A'};
 constexpr std::uint64_t kAlign = 64;
+constexpr std::size_t kMaxMetaEntries = 1 << 20;  // materials, components, held-out rows
+constexpr std::size_t kMaxMetaText = 4096;        // a name or the source line, in bytes
+
+// A number for an error message, as %g with 7 digits (float32 storage).
+std::string g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.7g", v);
+  return buf;
+}
 
 std::uint64_t align_up(std::uint64_t v) { return (v + kAlign - 1) / kAlign * kAlign; }
 
@@ -60,18 +72,6 @@ Json rule_to_json(const SoftSpecularRule& r) {
                 {"phi_d_deg", rad_to_deg(h.phi_d_rad)}};
   };
   return Json{{"in_peak", dir(r.in_peak)}, {"out_of_peak", dir(r.out_of_peak)}, {"threshold", r.threshold}};
-}
-
-SoftSpecularRule rule_from_json(const Json& j) {
-  auto dir = [](const Json& d) {
-    return HalfDiff{deg_to_rad(d.at("theta_h_deg").get<double>()), deg_to_rad(d.at("theta_d_deg").get<double>()),
-                    deg_to_rad(d.at("phi_d_deg").get<double>())};
-  };
-  SoftSpecularRule r;
-  r.in_peak = dir(j.at("in_peak"));
-  r.out_of_peak = dir(j.at("out_of_peak"));
-  r.threshold = j.at("threshold").get<double>();
-  return r;
 }
 
 std::string meta_json(const TrainedModel& m) {
@@ -91,17 +91,87 @@ std::string meta_json(const TrainedModel& m) {
   return j.dump();
 }
 
+// The metadata's members, each checked for presence, type and range: errors name the JSON pointer and
+// the value ("metadata /split_rule/threshold = -1: must lie within ...").
+class MetaNode {
+ public:
+  MetaNode(const Json& j, std::string pointer) : j_(j), pointer_(std::move(pointer)) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError("metadata " + (pointer_.empty() ? std::string("/") : pointer_) + ": " + what);
+  }
+  MetaNode at(const char* key) const {
+    if (!j_.is_object()) fail("must be an object, not " + json_excerpt(j_));
+    const auto it = j_.find(key);
+    if (it == j_.end()) MetaNode(j_, pointer_ + "/" + key).fail("missing");
+    return {*it, pointer_ + "/" + key};
+  }
+  MetaNode at(std::size_t i) const { return {j_[i], pointer_ + "/" + std::to_string(i)}; }
+  std::size_t size(std::size_t lo, std::size_t hi) const {
+    if (!j_.is_array()) fail("must be an array, not " + json_excerpt(j_));
+    if (j_.size() < lo || j_.size() > hi)
+      fail("has " + std::to_string(j_.size()) + " entries, expected " +
+           (lo == hi ? std::to_string(lo) : "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"));
+    return j_.size();
+  }
+  double number(double lo, double hi) const {
+    if (!j_.is_number()) fail("must be a number, not " + json_excerpt(j_));
+    const double v = j_.get<double>();
+    if (!(v >= lo && v <= hi))
+      fail(json_excerpt(j_) + " must lie within [" + g(lo) + ", " + g(hi) + "]");
+    return v;
+  }
+  std::string string(std::size_t max_chars) const {
+    if (!j_.is_string()) fail("must be a string, not " + json_excerpt(j_));
+    const auto& v = j_.get_ref<const std::string&>();
+    if (v.size() > max_chars) fail("longer than " + std::to_string(max_chars) + " bytes");
+    return v;
+  }
+  std::vector<double> numbers(double lo, double hi, std::size_t max_count = kMaxMetaEntries) const {
+    std::vector<double> v(size(0, max_count));
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = at(i).number(lo, hi);
+    return v;
+  }
+
+ private:
+  const Json& j_;
+  std::string pointer_;
+};
+
+HalfDiff direction_from_meta(const MetaNode& d) {
+  return HalfDiff{deg_to_rad(d.at("theta_h_deg").number(0, 90)), deg_to_rad(d.at("theta_d_deg").number(0, 90)),
+                  deg_to_rad(d.at("phi_d_deg").number(0, 360))};
+}
+
 ModelInfo info_from_json(const std::string& text) {
   const Json j = parse_json_input(text, "metadata");
+  const MetaNode root(j, "");
   ModelInfo info;
-  info.role = j.at("role").get<std::string>();
-  info.source = j.at("source").get<std::string>();
-  info.materials = j.at("materials").get<std::vector<std::string>>();
-  info.peak_ratio = j.at("peak_ratio").get<std::vector<double>>();
-  info.split_rule = rule_from_json(j.at("split_rule"));
-  info.explained_variance = j.at("explained_variance").get<std::vector<double>>();
-  for (const auto& h : j.at("holdout"))
-    info.holdout.push_back({h.at("material").get<std::string>(), h.at("rmse_by_k").get<std::vector<std::array<double, 3>>>()});
+  info.role = root.at("role").string(16);
+  if (info.role != "all" && info.role != "soft" && info.role != "specular")
+    root.at("role").fail("\"" + info.role + "\" must be one of: all, soft, specular");
+  info.source = root.at("source").string(kMaxMetaText);
+  const MetaNode materials = root.at("materials");
+  for (std::size_t i = 0, n = materials.size(1, kMaxMetaEntries); i < n; ++i)
+    info.materials.push_back(materials.at(i).string(kMaxMetaText));
+  info.peak_ratio = root.at("peak_ratio").numbers(0, std::numeric_limits<double>::max());
+  const MetaNode rule = root.at("split_rule");
+  info.split_rule.in_peak = direction_from_meta(rule.at("in_peak"));
+  info.split_rule.out_of_peak = direction_from_meta(rule.at("out_of_peak"));
+  info.split_rule.threshold = rule.at("threshold").number(kMinSplitThreshold, kMaxSplitThreshold);
+  info.explained_variance = root.at("explained_variance").numbers(0, 1);
+  const MetaNode holdout = root.at("holdout");
+  for (std::size_t i = 0, n = holdout.size(0, kMaxMetaEntries); i < n; ++i) {
+    const MetaNode h = holdout.at(i);
+    HoldoutProjection hp;
+    hp.material = h.at("material").string(kMaxMetaText);
+    const MetaNode rows = h.at("rmse_by_k");
+    for (std::size_t r = 0, nr = rows.size(1, kMaxMetaEntries); r < nr; ++r) {
+      rows.at(r).size(3, 3);
+      const auto v = rows.at(r).numbers(0, 1e6, 3);
+      hp.rmse_by_k.push_back({v[0], v[1], v[2]});
+    }
+    info.holdout.push_back(std::move(hp));
+  }
   return info;
 }
 
@@ -218,6 +288,65 @@ Eigen::Map<const Eigen::MatrixXd> Model::u() const {
   return {u_, static_cast<Eigen::Index>(observations_), static_cast<Eigen::Index>(sigma_.size())};
 }
 
+// The tables' values, beyond the checksum (which proves the file whole, not sane). Every bound
+// follows from how training makes them (core/src/pca.cpp, training.cpp):
+//   sigma     descending, sigma_1 <= kMaxMapped * 2 sqrt(p m) (|X - mu| <= 2 kMaxMapped),
+//             sigma_1 >= kMinMappedRms sqrt(p m) (an RMS deviation float32 mapped values resolve), and
+//             sigma_k >= 1e-5 sigma_1 (training keeps eigenvalues above 1e-10 of the largest)
+//   explained sigma_i^2 / sum sigma^2, as written
+//   ref       rho_ref in [0, kMaxBrdf];  cw in [cos_clip, 1] (eq. 2);  |mu| <= kMaxMapped (eq. 1)
+//   Q = A U   |Q_ij| <= ||Q_j|| = sigma_j;   U has orthonormal columns: |U_ij| <= 1
+void Model::check_tables(const Model& model) {
+  const auto bad = [&](const std::string& what) {
+    return InputError(model.path_.string() + ": not a valid model file: " + what);
+  };
+  const std::size_t p = model.cells_.size(), k = model.sigma_.size();
+  const double m = model.observations_;
+  constexpr double kSlack = 1e-3;  // float32 storage and summation order
+  const std::span<const double> sigma = model.sigma_;
+  for (std::size_t i = 0; i < k; ++i)
+    if (!std::isfinite(sigma[i]) || !(sigma[i] > 0) || (i > 0 && sigma[i] > sigma[i - 1]))
+      throw bad("singular values not positive, finite and descending at " + std::to_string(i) + " (" +
+                g(sigma[i]) + ")");
+  if (sigma[0] > 2 * kMaxMapped * std::sqrt(p * m))
+    throw bad("singular value " + g(sigma[0]) + " beyond what " + std::to_string(p) + " cells of mapped values in [-" +
+              g(kMaxMapped) + ", " + g(kMaxMapped) + "] can give");
+  if (sigma[0] < kMinMappedRms * std::sqrt(p * m))
+    throw bad("singular value " + g(sigma[0]) + " below " + g(kMinMappedRms) + " sqrt(cells x observations) = " +
+              g(kMinMappedRms * std::sqrt(p * m)) + ": the materials would differ by less than float32 resolves");
+  if (sigma[k - 1] < kMinSigmaRatio * sigma[0])
+    throw bad("singular value " + std::to_string(k - 1) + " is " + g(sigma[k - 1]) + ", below " +
+              g(kMinSigmaRatio) + " of the first (" + g(sigma[0]) + "): training never keeps it");
+  double total = 0;
+  for (double v : sigma) total += v * v;
+  for (std::size_t i = 0; i < k; ++i)
+    if (std::abs(model.info_.explained_variance[i] - sigma[i] * sigma[i] / total) > kSlack)
+      throw bad("metadata: explained variance " + g(model.info_.explained_variance[i]) + " of component " +
+                std::to_string(i) + " disagrees with its singular value (" + g(sigma[i] * sigma[i] / total) + ")");
+  const double cw_lo = model.mapping_.cos_clip * (1 - kSlack), cw_hi = 1 + kSlack;
+  for (std::size_t r = 0; r < p; ++r) {
+    if (!(model.ref_[r] >= 0 && model.ref_[r] <= kMaxBrdf))
+      throw bad("reference " + g(model.ref_[r]) + " at row " + std::to_string(r) + " outside [0, " + g(kMaxBrdf) + "]");
+    if (!(model.cw_[r] >= cw_lo && model.cw_[r] <= cw_hi))
+      throw bad("cosine weight " + g(model.cw_[r]) + " at row " + std::to_string(r) + " outside [cos clip, 1]");
+    if (!(std::abs(model.mean_[r]) <= kMaxMapped))
+      throw bad("mean " + g(model.mean_[r]) + " at row " + std::to_string(r) + " outside [-" +
+                g(kMaxMapped) + ", " + g(kMaxMapped) + "]");
+  }
+  std::vector<float> q_max(k);
+  for (std::size_t i = 0; i < k; ++i) q_max[i] = static_cast<float>(sigma[i] * (1 + kSlack));
+  for (std::size_t r = 0; r < p; ++r) {
+    const float* row = model.q_ + r * k;
+    for (std::size_t i = 0; i < k; ++i)
+      if (!(std::abs(row[i]) <= q_max[i]))
+        throw bad("Q(" + std::to_string(r) + ", " + std::to_string(i) + ") = " + g(row[i]) +
+                  " beyond its component's singular value " + g(sigma[i]));
+  }
+  for (std::size_t v = 0; v < static_cast<std::size_t>(m) * k; ++v)
+    if (!(std::abs(model.u_[v]) <= 1 + kSlack))
+      throw bad("U entry " + std::to_string(v) + " = " + g(model.u_[v]) + " outside [-1, 1] (orthonormal columns)");
+}
+
 Model Model::open(const std::filesystem::path& path) {
   const std::string where = path.string();
   auto bad = [&](const std::string& what) { return InputError(where + ": not a valid model file: " + what); };
@@ -264,8 +393,10 @@ Model Model::open(const std::filesystem::path& path) {
   if (p == 0 || p > merl::kCells) throw bad("cell count " + std::to_string(p) + " outside [1, 1458000]");
   if (k == 0 || k >= h.observations) throw bad("components " + std::to_string(k) + " for " +
                                                std::to_string(h.observations) + " observations");
-  if (!(h.eps > 0) || !(h.cos_clip > 0) || !std::isfinite(h.eps) || !std::isfinite(h.cos_clip))
-    throw bad("eps or cos clip not positive");
+  if (!(h.eps >= kMinMappingEps && h.eps <= kMaxMappingEps))
+    throw bad("eps " + g(h.eps) + " outside [" + g(kMinMappingEps) + ", " + g(kMaxMappingEps) + "]");
+  if (!(h.cos_clip >= kMinCosClip && h.cos_clip <= 1))
+    throw bad("cos clip " + g(h.cos_clip) + " outside [" + g(kMinCosClip) + ", 1]");
   const std::uint64_t want[kSectionCount] = {0, p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4,
                                              std::uint64_t{h.observations} * k * 8};
   for (int s = 0; s < kSectionCount; ++s) {
@@ -284,8 +415,8 @@ Model Model::open(const std::filesystem::path& path) {
   auto at = [&](int s) { return bytes + h.sections[s].offset; };
   try {
     model.info_ = info_from_json(std::string(reinterpret_cast<const char*>(at(kMeta)), h.sections[kMeta].bytes));
-  } catch (const std::exception& e) {
-    throw bad(std::string("metadata: ") + e.what());
+  } catch (const InputError& e) {
+    throw bad(e.what());
   }
   const ModelInfo& info = model.info_;
   if (info.materials.size() * 3 != h.observations)
@@ -298,7 +429,9 @@ Model Model::open(const std::filesystem::path& path) {
     throw bad("metadata has " + std::to_string(info.explained_variance.size()) + " explained variances for " +
               std::to_string(k) + " components");
   for (const auto& ho : info.holdout)
-    if (ho.rmse_by_k.size() > k + 1) throw bad("metadata: held-out errors of " + ho.material + " beyond the components");
+    if (ho.rmse_by_k.size() != k + 1)
+      throw bad("metadata: " + std::to_string(ho.rmse_by_k.size()) + " held-out errors of " + ho.material + ", expected " +
+                std::to_string(k + 1) + " (0 to " + std::to_string(k) + " components)");
   model.mapping_ = {h.eps, h.cos_clip};
   model.checksum_ = h.payload_checksum;
   model.observations_ = static_cast<int>(h.observations);
@@ -322,13 +455,7 @@ Model Model::open(const std::filesystem::path& path) {
     if (c >= merl::kCells || (r > 0 && c <= model.cells_[r - 1]) || model.rows_[c] != static_cast<std::int32_t>(r))
       throw bad("cell table inconsistent at row " + std::to_string(r));
   }
-  for (std::uint64_t i = 0; i < k; ++i)
-    if (!(model.sigma_[i] > 0) || !std::isfinite(model.sigma_[i]) || (i > 0 && model.sigma_[i] > model.sigma_[i - 1]))
-      throw bad("singular values not positive, finite and descending at " + std::to_string(i));
-  for (std::size_t r = 0; r < p; ++r)
-    if (!(model.ref_[r] >= 0) || !std::isfinite(model.ref_[r]) || !(model.cw_[r] > 0) || !std::isfinite(model.cw_[r]) ||
-        !std::isfinite(model.mean_[r]))
-      throw bad("reference, weight or mean out of range at row " + std::to_string(r));
+  check_tables(model);
   note_input(path);
   return model;
 }

@@ -77,7 +77,10 @@ NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesyste
   m.name_ = material.get<std::string>();
   const Json& layers = member(path, doc, "", "layers");
   if (!layers.is_array() || layers.empty()) fail(path, "/layers", "expected a non-empty array");
+  if (layers.size() > kMaxNbrdfLayers)
+    fail(path, "/layers", std::to_string(layers.size()) + " layers, at most " + std::to_string(kMaxNbrdfLayers));
   int expected_in = 6;
+  std::size_t weights = 0;
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const std::string lp = "/layers/" + std::to_string(l);
     const Json& layer = layers[l];
@@ -86,6 +89,10 @@ NbrdfMaterial NbrdfMaterial::parse(const std::string& text, const std::filesyste
     if (n_in != expected_in)
       fail(path, lp + "/in", "expected " + std::to_string(expected_in) + " (previous layer's output), got " +
                                  std::to_string(n_in));
+    weights += static_cast<std::size_t>(n_in) * static_cast<std::size_t>(n_out);
+    if (weights > kMaxNbrdfWeights)
+      fail(path, lp, "the network reaches " + std::to_string(weights) + " weights here, at most " +
+                         std::to_string(kMaxNbrdfWeights) + " (decoding costs one multiply-add per weight and cell)");
     const bool last = l + 1 == layers.size();
     const std::string act = member(path, layer, lp, "activation").is_string()
                                 ? layer.at("activation").get<std::string>()

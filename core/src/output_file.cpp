@@ -47,29 +47,50 @@ void note_input(const std::filesystem::path& path) {
   g_inputs[{st.st_dev, st.st_ino}].insert((ec ? path : abs).string());
 }
 
-void check_output_folder(const std::filesystem::path& dir, const std::string& what) {
+bool path_within(const std::filesystem::path& p, const std::filesystem::path& dir) {
   std::error_code ec;
-  const std::filesystem::path d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
+  const auto rel = std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec)
+                       .lexically_relative(std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec));
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+void check_output_folder(const std::filesystem::path& dir, const std::string& what) {
   std::lock_guard lock(g_inputs_mutex);
   for (const auto& [key, paths] : g_inputs)
     for (const std::string& p : paths) {
       struct stat now {};
       if (::stat(p.c_str(), &now) != 0 || now.st_dev != key.first || now.st_ino != key.second) continue;  // gone
-      const std::filesystem::path f = std::filesystem::weakly_canonical(p, ec);
-      const auto rel = f.lexically_relative(d);
-      if (!rel.empty() && *rel.begin() != ".." && rel != ".")
+      if (path_within(p, dir) && !path_within(dir, p))  // inside it, not the folder itself
         throw InputError(dir.string() + ": " + what + ": holds " + p + ", an input of this command; choose another folder");
     }
 }
 
 void check_output_target(const std::filesystem::path& target, const std::string& what) {
   struct stat st {};
+  // A symbolic link is never replaced (the rename would put the file where the link was, not where
+  // it points): the message names what it points to.
+  if (::lstat(target.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    std::error_code ec;
+    const std::filesystem::path to = std::filesystem::read_symlink(target, ec);
+    const bool dangling = ::stat(target.c_str(), &st) != 0;
+    throw InputError(target.string() + ": " + what + ": a symbolic link to " + (ec ? std::string("?") : to.string()) +
+                     (dangling ? std::string(" (") + std::strerror(errno) + ")" : std::string()) +
+                     "; refusing to replace it (name the file itself)");
+  }
   if (::stat(target.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
       throw InputError(target.string() + ": " + what + ": the target exists and is not a regular file; refusing to replace it");
     if (is_input(st)) throw InputError(target.string() + ": " + what + ": the same file as an input of this command; choose another output");
   } else if (errno != ENOENT) {
     throw InputError(target.string() + ": " + what + ": " + std::strerror(errno));
+  } else {
+    // Absent: its folder must take it, checked now rather than after the work.
+    const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+    if (::stat(dir.c_str(), &st) != 0)
+      throw InputError(target.string() + ": " + what + ": the folder " + dir.string() + ": " + std::strerror(errno));
+    if (!S_ISDIR(st.st_mode)) throw InputError(target.string() + ": " + what + ": " + dir.string() + " is not a folder");
+    if (::access(dir.c_str(), W_OK) != 0)
+      throw InputError(target.string() + ": " + what + ": the folder " + dir.string() + " does not take files: " + std::strerror(errno));
   }
 }
 
@@ -97,7 +118,14 @@ OutputFile::OutputFile(const std::filesystem::path& target, const std::string& w
   std::vector<char> buf(t.begin(), t.end());
   buf.push_back('\0');
   fd_ = ::mkstemp(buf.data());
-  if (fd_ < 0) throw std::runtime_error(target.string() + ": " + what + ": cannot create a file in " + dir.string() + ": " + std::strerror(errno));
+  if (fd_ < 0) {
+    const int e = errno;
+    const std::string msg = target.string() + ": " + what + ": cannot create a file in " + dir.string() + ": " + std::strerror(e);
+    // A folder that is missing, read-only or not a folder is the caller's path; a full disk is not.
+    if (e == EACCES || e == EROFS || e == ENOENT || e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP || e == EPERM)
+      throw InputError(msg);
+    throw std::runtime_error(msg);
+  }
   temp_ = buf.data();
   ::fchmod(fd_, 0644);
 }
@@ -134,7 +162,7 @@ void OutputFile::commit() {
   if (::close(fd) != 0) fail(std::string("close failed: ") + std::strerror(errno));
   // The target is checked again: something may have appeared there since.
   struct stat st {};
-  if (::stat(target_.c_str(), &st) == 0 && (!S_ISREG(st.st_mode) || is_input(st))) fail("the target is no longer a replaceable file");
+  if (::lstat(target_.c_str(), &st) == 0 && (!S_ISREG(st.st_mode) || is_input(st))) fail("the target is no longer a replaceable file");
   if (::rename(temp_.c_str(), target_.c_str()) != 0) fail(std::string("rename failed: ") + std::strerror(errno));
   committed_ = true;
   const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");

@@ -223,6 +223,9 @@ Reconstruction reconstruction_from_coefficients(const Model& model, const RidgeS
 
 Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, const ReconstructionOptions& o) {
   if (samples.empty()) throw InputError("no samples to reconstruct from");
+  if (samples.size() > kMaxReconstructionSamples)
+    throw InputError(std::to_string(samples.size()) + " samples, at most " + std::to_string(kMaxReconstructionSamples) +
+                     " in one reconstruction");
   std::vector<RowBlend> rows;
   std::vector<Rgb> rgb;
   Eigen::MatrixXd weights = Eigen::MatrixXd::Ones(static_cast<Eigen::Index>(samples.size()), 3);
@@ -440,11 +443,52 @@ Rgb Reconstruction::albedo(double theta_i_rad) const {
 
 namespace brdf {
 
+void check_soft_specular_set(const Model& joint, const Model& soft, const Model& specular) {
+  const std::string set = joint.path().string() + ", " + soft.path().string() + " and " + specular.path().string();
+  const auto bad = [&](const Model& m, const std::string& what) {
+    return InputError("soft/specular models " + set + " are not one training: " + m.path().string() + " " + what +
+                      " (train them together: brdf train --split soft-specular)");
+  };
+  for (const auto& [m, role] : {std::pair{&joint, "all"}, std::pair{&soft, "soft"}, std::pair{&specular, "specular"}})
+    if (m->info().role != role) throw bad(*m, "has role \"" + m->info().role + "\", expected \"" + role + "\"");
+  const SoftSpecularRule& rule = joint.info().split_rule;
+  // Each material of the joint training, in its order, went to the soft or the specular model by its
+  // peak ratio against the joint's rule (tools/brdf/cmd_train.cpp); both keep the joint's ratio.
+  std::size_t next[2] = {0, 0};
+  for (const Model* m : {&soft, &specular}) {
+    if (m->mapping().eps != joint.mapping().eps || m->mapping().cos_clip != joint.mapping().cos_clip)
+      throw bad(*m, "maps with eps " + std::to_string(m->mapping().eps) + ", cos clip " + std::to_string(m->mapping().cos_clip) +
+                    ", the joint model with " + std::to_string(joint.mapping().eps) + ", " + std::to_string(joint.mapping().cos_clip));
+    const SoftSpecularRule& r = m->info().split_rule;
+    const auto same = [](const HalfDiff& a, const HalfDiff& b) {
+      return a.theta_h_rad == b.theta_h_rad && a.theta_d_rad == b.theta_d_rad && a.phi_d_rad == b.phi_d_rad;
+    };
+    if (r.threshold != rule.threshold || !same(r.in_peak, rule.in_peak) || !same(r.out_of_peak, rule.out_of_peak))
+      throw bad(*m, "records another soft/specular rule (threshold " + std::to_string(r.threshold) + ") than the joint model (" +
+                        std::to_string(rule.threshold) + ")");
+    if (m->info().source != joint.info().source)
+      throw bad(*m, "comes from \"" + m->info().source + "\", the joint model from \"" + joint.info().source + "\"");
+  }
+  const ModelInfo& j = joint.info();
+  for (std::size_t t = 0; t < j.materials.size(); ++t) {
+    const int part = rule.is_specular(j.peak_ratio[t]) ? 1 : 0;
+    const ModelInfo& p = (part ? specular : soft).info();
+    std::size_t& i = next[part];
+    if (i >= p.materials.size() || p.materials[i] != j.materials[t] || p.peak_ratio[i] != j.peak_ratio[t])
+      throw bad(part ? specular : soft, "lacks training material \"" + j.materials[t] + "\" (peak ratio " +
+                                            std::to_string(j.peak_ratio[t]) + ") of the joint model at its place " + std::to_string(i));
+    ++i;
+  }
+  for (int part = 0; part < 2; ++part) {
+    const Model& m = part ? specular : soft;
+    if (next[part] != m.info().materials.size())
+      throw bad(m, "has training material \"" + m.info().materials[next[part]] + "\" the joint model does not split to it");
+  }
+}
+
 SplitReconstruction reconstruct_soft_specular(const Model& joint, const Model& soft, const Model& specular,
                                               std::span<const Sample> samples, const ReconstructionOptions& o) {
-  if (soft.info().role != "soft" || specular.info().role != "specular")
-    throw InputError("soft/specular models have roles \"" + soft.info().role + "\" and \"" + specular.info().role +
-                     "\", expected \"soft\" and \"specular\"");
+  check_soft_specular_set(joint, soft, specular);
   const Reconstruction first = reconstruct(joint, samples, o);
   const SoftSpecularRule& rule = joint.info().split_rule;
   const double ratio = rule.ratio(first.eval(rule.in_peak), first.eval(rule.out_of_peak));

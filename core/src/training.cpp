@@ -9,6 +9,7 @@
 #include "brdf/input_file.h"
 #include "brdf/median.h"
 #include "brdf/merl_grid.h"
+#include "brdf/model_file.h"
 
 namespace brdf {
 namespace {
@@ -88,8 +89,10 @@ TrainedModel train_model(std::span<const Material* const> training, std::span<co
   const auto t0 = Clock::now();
   if (training.size() < 2)
     throw InputError("training needs at least 2 materials, got " + std::to_string(training.size()));
-  if (!(options.mapping.eps > 0.0) || !(options.mapping.cos_clip > 0.0) || options.mapping.cos_clip > 1.0)
-    throw InputError("mapping parameters out of range: eps must be > 0 and cos_clip in (0, 1]");
+  if (!(options.mapping.eps >= kMinMappingEps && options.mapping.eps <= kMaxMappingEps) ||
+      !(options.mapping.cos_clip >= kMinCosClip && options.mapping.cos_clip <= 1.0))
+    throw InputError("mapping parameters out of range: eps " + json_excerpt(options.mapping.eps) + " must lie in [1e-9, 1000], cos clip " +
+                     json_excerpt(options.mapping.cos_clip) + " in [1e-9, 1]");
 
   TrainedModel tm;
   tm.mapping = options.mapping;
@@ -151,6 +154,10 @@ TrainedModel train_model(std::span<const Material* const> training, std::span<co
   if (k == 0)
     throw InputError("the mapped materials do not vary (no principal component): eps = " + json_excerpt(options.mapping.eps) +
                      " swamps every value of eq. 1 (the paper's is 0.001)");
+  if (tm.pca.sigma(0) < kMinMappedRms * std::sqrt(static_cast<double>(p) * static_cast<double>(m)))
+    throw InputError("the mapped materials differ by less than float32 resolves (first singular value " +
+                     json_excerpt(tm.pca.sigma(0)) + "): the materials are copies of one another, or eps = " +
+                     json_excerpt(options.mapping.eps) + " swamps eq. 1");
   const auto q = tm.pca.q();
   if (!holdout.empty()) report(progress, "projecting " + std::to_string(holdout.size()) + " held-out materials");
   tm.holdout.resize(holdout.size());

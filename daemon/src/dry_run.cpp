@@ -31,13 +31,6 @@ const std::vector<std::string> kRunFiles = {"run.json",     "request.json",     
                                            "truth.png",     "reconstruction.png",    "comparison.png", "inplane.png",
                                            "qc.png"};
 
-// Whether `p` is `dir` or lies inside it (both may not exist yet).
-bool inside(const fs::path& p, const fs::path& dir) {
-  std::error_code ec;
-  const auto rel = fs::weakly_canonical(fs::absolute(p), ec).lexically_relative(fs::weakly_canonical(fs::absolute(dir), ec));
-  return !rel.empty() && *rel.begin() != "..";
-}
-
 bool private_name(const std::string& n) { return n.rfind(".run-", 0) == 0 || n == ".dry-run.lock"; }
 
 // A dry run's folder holds one run, replaced as a whole: the run writes into a private folder inside
@@ -142,7 +135,7 @@ DryRunResult dry_run(const DryRunOptions& o) {
   // any other is refused before the run's files are moved in (RunFolder::commit).
   for (const auto& [flag, value] : {std::pair<const char*, std::string>{"--directions", o.request.directions},
                                     {"--qc-reference", o.request.qc ? o.request.qc->reference : std::string()}})
-    if (!value.empty() && fs::exists(value) && inside(value, o.out))
+    if (!value.empty() && fs::exists(value) && brdf::path_within(value, o.out))
       throw brdf::InputError("out " + o.out.string() + ": holds " + flag + " " + value + ", an input of this run; choose another folder");
   RunFolder folder(o.out);
   const std::string run = new_run_id();

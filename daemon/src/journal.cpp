@@ -19,7 +19,6 @@
 namespace gantry::daemon {
 namespace {
 
-constexpr std::uint64_t kMaxJournalBytes = 16ull << 20;
 constexpr std::size_t kMaxBrackets = 64;
 
 [[noreturn]] void bad(const std::string& where, const std::string& field, const std::string& why) {

@@ -212,6 +212,7 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
   if (session.simulated()) {
     truth = session.resolve_material(request.material);
     dev.sim_world->set_material(truth);
+    dev.sim_world->begin_scan();  // its noise as a fresh or a resumed scan would have it (world.h)
   } else if (!request.material.empty()) {
     throw RequestError("material", "only a simulated gantry takes a material (this one measures the real sample)");
   }
@@ -328,8 +329,17 @@ ScanReport run_scan_job(ScanSession& session, const ScanRequest& request, JobCon
     emit("measuring");
     return control.checkpoint([&](bool paused) { emit(paused ? "paused" : "measuring"); });
   };
-  hooks.on_sample = [&](const ScanSample& s) {
-    journal.append(sample_json(cfg, s));
+  hooks.on_sample = [&](const ScanSample& measured_sample) {
+    const nlohmann::json line = sample_json(cfg, measured_sample);
+    journal.append(line);
+    // The scan goes on with the sample as journaled (directions in degrees, values as written), the
+    // form a resume reads back: resumed or not, the reconstruction sees the same numbers to the bit.
+    const ScanSample back = sample_from_json(cfg, line, static_cast<int>(sp.directions.size()), journal_path.string());
+    ScanSample s = measured_sample;
+    s.planned = back.planned;
+    s.measured = back.measured;
+    s.value.f = back.value.f;
+    s.value.sigma = back.value.sigma;
     if (s.attempt == 2) {
       remeasured.push_back(s);
       progress.pose = nullptr;

@@ -15,6 +15,7 @@
 #include "brdf/dirs_file.h"
 #include "brdf/input_file.h"
 #include "gantry/config.h"
+#include "gantryd/journal.h"
 #include "gantryd/scan_budget.h"
 #include "gantryd/truth_material.h"
 #include "sim/world.h"
@@ -32,18 +33,21 @@ bool resumable(const std::string& status) {
   return status == "interrupted" || status == "aborted" || status == "stopped" || status == "failed";
 }
 
-// Samples a scan's journal holds: the distinct indices of its whole lines (a sample measured once
-// more is one sample; a torn last line is none). The resume reads it strictly (read_journal).
-int journaled(const fs::path& journal) {
+// Samples a scan's journal holds, read as the resume reads it (parse_journal): the distinct indices
+// (a sample measured once more is one sample; a torn last line is none). A journal the resume would
+// refuse counts none, with the reason logged; the resume then reports it.
+int journaled(const fs::path& journal, const GantryConfig& g, int plan_size) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(journal, ec))) return 0;
-  const std::string text = brdf::read_file_unnoted(journal, 64ull << 20, "journal");
-  std::set<long long> indices;
-  for (std::size_t at = 0, nl; (nl = text.find('\n', at)) != std::string::npos; at = nl + 1) {
-    const auto line = nlohmann::json::parse(text.begin() + static_cast<long>(at), text.begin() + static_cast<long>(nl), nullptr, false);
-    if (line.is_object() && line.contains("index") && line["index"].is_number_integer()) indices.insert(line["index"].get<long long>());
+  try {
+    const std::string text = brdf::read_file_unnoted(journal, kMaxJournalBytes, "journal");
+    std::set<int> indices;
+    for (const auto& s : parse_journal(text, g, plan_size, journal.string()).samples) indices.insert(s.index);
+    return static_cast<int>(indices.size());
+  } catch (const brdf::InputError& e) {
+    spdlog::warn("{}", e.what());
+    return 0;
   }
-  return static_cast<int>(indices.size());
 }
 
 // A scan's history figures from its report.json: at the end of the scan, and at a start after a kill
@@ -110,7 +114,7 @@ void Service::open_gantry() {
     r.status = "interrupted";
     if (valid_id(r.id)) {
       remove_leftovers(folder(r.id));
-      r.samples_done = journaled(folder(r.id) / "journal.jsonl");
+      r.samples_done = journaled(folder(r.id) / "journal.jsonl", session_->gantry().config, r.n);
     }
     r.error = "the service ended while the scan was " + std::string(r.started_at.empty() ? "queued" : "running");
     if (r.ended_at.empty()) r.ended_at = utc_now_iso();
@@ -441,7 +445,7 @@ nlohmann::json Service::resume_scan(const std::string& id) {
   j.state = "queued";
   j.resume = fs::exists(folder(id) / "plan.json") || fs::exists(folder(id) / "journal.jsonl");
   j.control = std::make_shared<JobControl>();
-  r.samples_done = journaled(folder(id) / "journal.jsonl");
+  r.samples_done = journaled(folder(id) / "journal.jsonl", session_->gantry().config, r.n);
   j.record = r;
   j.record.status = "queued";
   j.record.error.clear();

@@ -1,5 +1,6 @@
 #include "sim/sim_axis.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -17,7 +18,7 @@ constexpr double kTimeEpsilon_s = 1e-9;  // the virtual clock adds durations in 
 }  // namespace
 
 SimAxis::SimAxis(std::shared_ptr<SimWorld> world, const AxisConfig& config)
-    : world_(std::move(world)), config_(config), rng_(Gaussian(world_->settings().seed * 1000003ull + brdf::checksum64(config.name.data(), config.name.size()))) {
+    : world_(std::move(world)), config_(config), name_hash_(brdf::checksum64(config.name.data(), config.name.size())) {
   const ConfigNode b(config.backend.params, world_->config().file, config.backend.pointer);
   b.only_keys({"type", "positioning_error_sd", "encoder_resolution", "hard_limit_margin", "initial_position"});
   // Physical bounds in the axis's unit (deg or mm): an encoder coarser than twice the tolerance
@@ -140,8 +141,10 @@ hw::Status SimAxis::start_move(double position) {
     return fault(hw::FaultKind::alarm, "drive fault (injected)");
   }
   pending_ = injected == "stall" ? Fault::stall : injected == "timeout" ? Fault::timeout : Fault::none;
-  double err = error_sd_ > 0 ? error_sd_ * rng_() : 0.0;
-  if (std::abs(position - from_) <= 0) err = 0;
+  // Repeatable, as a lead screw's pitch error: the same target is reached with the same error at
+  // every visit, whatever came before (a resumed scan reaches its poses as the uninterrupted one did).
+  const std::uint64_t key[3] = {world_->settings().seed, name_hash_, std::bit_cast<std::uint64_t>(position)};
+  double err = error_sd_ > 0 ? error_sd_ * Gaussian(brdf::checksum64(key, sizeof key))() : 0.0;
   begin(position, err);
   return {};
 }

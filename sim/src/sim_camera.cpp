@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "sim_util.h"
+#include "brdf/checksum.h"
 #include "brdf/units.h"
 
 namespace gantry::sim {
@@ -30,6 +31,11 @@ SimCamera::SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config
   sensor_.black_level_dn = b.at_least("black_level_dn", b.number("black_level_dn", 0), 0);
   b.at_most("black_level_dn", sensor_.black_level_dn, (1 << config.bits) / 4.0);
   sensor_.readout_s = b.range("readout_s", 0.02, 0, 10);
+  // Every pixel of a frame is rendered (light_samples x aperture_samples BRDF evaluations each).
+  if (static_cast<long>(config.width_px) * config.height_px > kMaxSimCameraPixels)
+    throw ConfigError(world_->config().file + ": /camera/width_px x height_px = " + std::to_string(config.width_px) + " x " +
+                      std::to_string(config.height_px) + ": the simulated camera renders at most " +
+                      std::to_string(kMaxSimCameraPixels) + " px (4096 x 4096)");
   exposure_us_ = config.exposure_min_us;
   region_ = {0, 0, config.width_px, config.height_px};
   format_ = pixel_format_of(config);
@@ -119,7 +125,10 @@ hw::Frame SimCamera::render(const Region& r, double t_us, double gain_db, hw::Pi
   f.exposure_us = t_us;
   f.gain_db = gain_db;
   f.pixels.resize(static_cast<std::size_t>(r.width) * r.height);
-  Gaussian g(world_->settings().seed * 0x9E3779B97F4A7C15ull + id * 0xD1B54A32D192ED03ull);
+  // The noise follows what the frame shows (world.h, noise_seed), not its id.
+  const double what[] = {t_us, gain_db, static_cast<double>(r.x), static_cast<double>(r.y), static_cast<double>(r.width),
+                         static_cast<double>(r.height), static_cast<double>(format), output > 0 ? 1.0 : 0.0};
+  Gaussian g(world_->noise_seed(brdf::checksum64(what, sizeof what), output > 0));
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * r.width + x;

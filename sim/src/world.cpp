@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <thread>
 
+#include "brdf/checksum.h"
 #include "sim/sim_axis.h"
 
 namespace gantry::sim {
@@ -81,6 +82,21 @@ AxisValues SimWorld::true_positions() const {
     v.push_back(it->second->true_position());
   }
   return v;
+}
+
+std::uint64_t SimWorld::noise_seed(std::uint64_t key, bool lit) {
+  std::vector<double> v;  // the true pose (a pose the axes reach is the same pose at every visit); a dark frame sees none
+  if (lit && axes_.size() == config_.axes.size())
+    for (double p : true_positions()) v.push_back(p);
+  std::uint64_t words[4] = {settings_.seed, key, brdf::checksum64(v.data(), v.size() * sizeof(double)), 0};
+  std::lock_guard lock(noise_mutex_);
+  words[3] = noise_draws_[brdf::checksum64(words, 3 * sizeof(std::uint64_t))]++;
+  return brdf::checksum64(words, sizeof words);
+}
+
+void SimWorld::begin_scan() {
+  std::lock_guard lock(noise_mutex_);
+  noise_draws_.clear();
 }
 
 bool SimWorld::tile_in_view(const AxisValues& pose) const {

@@ -90,6 +90,30 @@ expect 2 "--components: Value -5 not in range" -- "$bin" reconstruct --model "$t
 expect 2 "--exposure: value nan is not a finite number above 0" -- "$bin" render --brdf "$tmp/none.binary" --out "$tmp/x.png" --exposure nan
 expect 2 "--random-draws: Value 0 not in range" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/none.binary" --directions random --random-draws 0
 
+# A samples file beyond the reconstruction's size limit is refused before any work.
+python3 -c 'import json; print(json.dumps({"samples": [{"theta_h_deg": 10, "theta_d_deg": 10, "phi_d_deg": 90, "rgb": [1, 1, 1]}] * 1001}))' >"$tmp/many.json"
+expect 2 "many.json: /samples: 1001 samples, at most 1000" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/many.json" --out "$tmp/x.binary"
+
+# Sec. 8 models: a set from one training reconstructs; a sibling from another training is refused,
+# naming the files (peak ratios of the 8 materials: 1, 1.71, 3.18, 4.05, 36.1, 155, 692, 8.85e4).
+for t in 3 4; do
+  "$bin" train --builtin 8 --seed 3 --components 3 --split soft-specular --split-threshold $t --out "$tmp/s$t.model" >/dev/null
+done
+"$bin" train --builtin 8 --seed 4 --components 3 --split soft-specular --split-threshold 3 --out "$tmp/o.model" >/dev/null
+expect 0 "reconstructed .*ss.binary" -- "$bin" reconstruct --model "$tmp/s3.model" --samples "$tmp/samples.json" --soft-specular --out "$tmp/ss.binary"
+mkdir -p "$tmp/mix1" "$tmp/mix2"
+cp "$tmp/s3.model" "$tmp/s3.specular.model" "$tmp/mix1/" && cp "$tmp/s4.soft.model" "$tmp/mix1/s3.soft.model"
+expect 2 "soft/specular models .*mix1/s3.model.* are not one training: .*mix1/s3.soft.model records another soft/specular rule" -- \
+  "$bin" reconstruct --model "$tmp/mix1/s3.model" --samples "$tmp/samples.json" --soft-specular --out "$tmp/x.binary"
+cp "$tmp/s3.model" "$tmp/s3.soft.model" "$tmp/mix2/" && cp "$tmp/o.specular.model" "$tmp/mix2/s3.specular.model"
+expect 2 "not one training: .*mix2/s3.specular.model comes from .*seed 4" -- \
+  "$bin" reconstruct --model "$tmp/mix2/s3.model" --samples "$tmp/samples.json" --soft-specular --out "$tmp/x.binary"
+cp "$tmp/s3.soft.model" "$tmp/mix2/s3.model"
+expect 2 "mix2/s3.model has role \"soft\", expected \"all\"" -- \
+  "$bin" reconstruct --model "$tmp/mix2/s3.model" --samples "$tmp/samples.json" --soft-specular --out "$tmp/x.binary"
+[ ! -e "$tmp/x.binary" ] && echo "ok:   nothing written from a mixed set" || { echo "FAIL: x.binary written"; fails=$((fails + 1)); }
+rm -rf "$tmp/mix1" "$tmp/mix2" "$tmp"/s3.* "$tmp"/s4.* "$tmp"/o.*
+
 # The whole report, reduced: every file it promises.
 expect 0 "report written" -- "$bin" report --model "$tmp/b7.model" --test "$tmp/r.binary" --out "$tmp/report" --max-n 5 --restarts 1
 for f in accuracy.md report.json error_vs_n.png error_vs_time.png render-r-n5.png render-sphere-r-n2.png; do

@@ -38,6 +38,28 @@ expect 2 "/dev/null: .*not a regular file; refusing to replace it" -- "$brdf" re
 mkdir "$tmp/adir"
 expect 2 "adir: .*not a regular file" -- "$brdf" render --brdf "$tmp/r.binary" --out "$tmp/adir"
 
+# Paths the file system refuses: the path and the system's reason, exit 2, never a library's wording
+# (`filesystem error: ...`) and never a link replaced by a file.
+ln -s "$tmp/loop-b" "$tmp/loop-a" && ln -s "$tmp/loop-a" "$tmp/loop-b"
+expect 2 "loop-a: MERL .binary: a symbolic link to .*loop-b \(Too many levels of symbolic links\)" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/loop-a"
+ln -s "$tmp/nowhere/x.binary" "$tmp/dangling"
+expect 2 "dangling: MERL .binary: a symbolic link to .*nowhere/x.binary \(No such file or directory\); refusing to replace it" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/dangling"
+[ -L "$tmp/dangling" ] && echo "ok:   the dangling link is still a link" || { echo "FAIL: the dangling link was replaced"; fails=$((fails + 1)); }
+ln -s "$tmp/r.binary" "$tmp/link.binary"
+expect 2 "link.binary: PNG image: a symbolic link to .*r.binary; refusing" -- "$brdf" render --brdf "$tmp/r.binary" --out "$tmp/link.binary"
+expect 2 "nowhere/m.model: model: the folder .*nowhere: No such file or directory" -- timeout 3 "$brdf" train --builtin 3 --out "$tmp/nowhere/m.model"
+long=$(printf 'n%.0s' $(seq 300))
+expect 2 "model: File name too long" -- "$brdf" train --builtin 3 --out "$tmp/$long.model"
+expect 2 "gantryd dry-run: error: .*loop-a.*(Too many levels of symbolic links|not a folder)" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/loop-a/run"
+expect 2 "gantryd dry-run: error: .*File name too long" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/$long"
+if [ "$(id -u)" -eq 0 ] && mkdir "$tmp/ro" && mount -t tmpfs -o ro,size=64k tmpfs "$tmp/ro" 2>/dev/null; then
+  expect 2 "ro/m.model: model: the folder .*ro does not take files: Read-only file system" -- timeout 3 "$brdf" train --builtin 3 --out "$tmp/ro/m.model"
+  expect 2 "gantryd dry-run: error: .*ro/run.*Read-only file system" -- "$gantryd" dry-run --config "$src/config/sim.json" --samples 5 --restarts 2 --out "$tmp/ro/run"
+  umount "$tmp/ro"
+else
+  echo "note: a read-only folder needs root to mount one; not checked"
+fi
+
 # Inputs that are not regular files are refused before they are opened: nothing blocks.
 mkfifo "$tmp/fifo"
 expect 2 "fifo: model file: a FIFO, not a regular file" -- timeout 10 "$brdf" info "$tmp/fifo"
@@ -128,7 +150,7 @@ expect 2 "dry2: dry-run folder: holds .*dry2/reconstruction.binary, an input of 
 # Values that parse but cannot be meant (issue 30, row 13): denormals, an eps that swamps every value,
 # a network weight beyond float32.
 expect 2 "--eta: value 4e-320 is below the smallest normal double" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --eta 4e-320 --out "$tmp/r2.binary"
-expect 2 "do not vary .*eps = 1e\+308" -- "$brdf" train --builtin 3 --eps 1e308 --out "$tmp/eps.model"
+expect 2 "--eps: value 1e308 is not a finite number within \[1e-09, 1000\]" -- "$brdf" train --builtin 3 --eps 1e308 --out "$tmp/eps.model"
 [ ! -e "$tmp/eps.model" ] && echo "ok:   no model of 0 components written" || { echo "FAIL: brdf train wrote a model of 0 components"; fails=$((fails + 1)); }
 python3 - "$src/../shared/data/nbrdf/merl/blue-acrylic.json" "$tmp/big.json" <<'PY'
 import json, sys

@@ -86,6 +86,28 @@ TEST_CASE("Malformed NBRDF files name the JSON pointer", "[nbrdf]") {
   j = doc;
   j.erase("layers");
   expect(j, "missing field \"layers\"");
+  // Size limits: layers of `width` relu units, all weights zero (a valid network otherwise).
+  auto network = [&](int hidden_layers, int width) {
+    nlohmann::json n = doc;
+    n["layers"] = nlohmann::json::array();
+    int in = 6;
+    for (int l = 0; l <= hidden_layers; ++l) {
+      const bool last = l == hidden_layers;
+      const int out = last ? 3 : width;
+      n["layers"].push_back({{"in", in}, {"out", out}, {"activation", last ? "exp_minus_one" : "relu"},
+                             {"kernel_in_by_out", std::vector<std::vector<float>>(in, std::vector<float>(out, 0.0f))},
+                             {"bias", std::vector<float>(out, 0.0f)}});
+      in = out;
+    }
+    return n;
+  };
+  {
+    const fs::path p = dir / "wide-ok.json";
+    std::ofstream(p) << network(2, 200).dump();  // 6*200 + 200*200 + 200*3 = 41800 weights
+    CHECK(brdf::NbrdfMaterial::load(p).eval({0.1, 0.2, 0.3})[0] == 0.0);
+  }
+  expect(network(2, 300), "/layers/1: the network reaches 91800 weights here, at most 65536");
+  expect(network(16, 4), "/layers: 17 layers, at most 16");
   std::ofstream(dir / "bad.json") << "{ not json";
   CHECK_THROWS_AS(brdf::NbrdfMaterial::load(dir / "bad.json"), brdf::InputError);
   fs::remove_all(dir);

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
 
 #include "brdf/analytic/generator.h"
 #include "brdf/checksum.h"
@@ -195,5 +197,105 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
   std::vector<char> merl_like(12 + 3 * merl::kCells * 8, 0);
   expect(merl_like, "magic");
   CHECK_THROWS_AS(brdf::Model::open(dir / "missing.model"), brdf::InputError);
+  fs::remove_all(dir);
+}
+
+// Values a training could not have written, each in a file whose hashes are made to match (the
+// header layout of docs/model.md): the checksums prove a file whole, the bounds prove it sane.
+TEST_CASE("Model file: resealed values outside their bounds are errors naming the file and the value", "[model]") {
+  auto& f = fixture();
+  const auto dir = test::scratch_dir("model-bounds");
+  const fs::path good = dir / "m.model";
+  brdf::write_model(good, f.tm);
+  const std::string bytes = [&] {
+    std::ifstream in(good, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const auto u64 = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, bytes.data() + at, 8);
+    return v;
+  };
+  enum { kMeta, kCells, kRows, kRef, kCw, kMean, kSigma, kQ, kU };
+  const auto section = [&](int s) { return static_cast<std::size_t>(u64(72 + 16 * s)); };
+  const std::size_t k = f.tm.pca.sigma.size();
+  auto put = [](std::string b, std::size_t at, auto value) {
+    std::memcpy(b.data() + at, &value, sizeof value);
+    return b;
+  };
+  // Replace text in the metadata, padded with spaces to keep its length.
+  auto edit = [&](const std::string& from, const std::string& to) {
+    std::string b = bytes;
+    const std::size_t at = b.find(from, section(kMeta));
+    REQUIRE(at != std::string::npos);
+    REQUIRE(to.size() <= from.size());
+    b.replace(at, from.size(), to + std::string(from.size() - to.size(), ' '));
+    return b;
+  };
+  auto expect = [&](const std::string& b, const std::string& what) {
+    const fs::path bad = dir / "bad.model";
+    {
+      std::ofstream out(bad, std::ios::binary | std::ios::trunc);
+      const std::string sealed = brdf::reseal_model_bytes(b);
+      out.write(sealed.data(), static_cast<std::streamsize>(sealed.size()));
+    }
+    try {
+      brdf::Model::open(bad);
+      FAIL("accepted: " << what);
+    } catch (const brdf::InputError& e) {
+      CAPTURE(e.what());
+      CHECK(std::string(e.what()).find("bad.model") != std::string::npos);
+      CHECK(std::string(e.what()).find(what) != std::string::npos);
+    }
+  };
+  REQUIRE_NOTHROW(brdf::Model::open(good));
+  REQUIRE(brdf::reseal_model_bytes(bytes) == bytes);
+
+  // Header mapping parameters.
+  expect(put(bytes, 48, 0.0), "eps 0 outside [1e-09, 1000]");
+  expect(put(bytes, 48, std::nan("")), "eps");
+  expect(put(bytes, 56, 2.0), "cos clip 2 outside [1e-09, 1]");
+  expect(put(bytes, 56, 1.0000001), "cos clip");
+  // Tables.
+  expect(put(bytes, section(kQ), std::nanf("")), "Q(0, 0)");
+  expect(put(bytes, section(kQ) + 4 * (k - 1), static_cast<float>(2 * f.tm.pca.sigma(k - 1))), "beyond its component's singular value");
+  expect(put(bytes, section(kMean), 3e38f), "mean 3e+38 at row 0");
+  expect(put(bytes, section(kRef) + 4 * 7, -1.0f), "reference -1 at row 7");
+  expect(put(bytes, section(kCw), 0.0f), "cosine weight 0 at row 0");
+  expect(put(bytes, section(kSigma), 1e308), "singular value 1e+308 beyond");
+  expect(put(bytes, section(kSigma) + 8 * (k - 1), 1e-9 * f.tm.pca.sigma(0)), "training never keeps it");
+  {
+    std::string b = bytes;
+    for (std::size_t i = 0; i < k; ++i) b = put(b, section(kSigma) + 8 * i, 5e-324);
+    expect(b, "singular value 4.940656e-324 below 1e-06 sqrt(cells x observations)");
+  }
+  expect(put(bytes, section(kSigma) + 8, f.tm.pca.sigma(2)), "explained variance");
+  expect(put(bytes, section(kU) + 8 * 3, 1.5), "U entry 3 = 1.5");
+  // Metadata: types, members, ranges and row shapes, each named by its JSON pointer.
+  const std::string role = "\"role\":\"" + f.tm.role + "\"";
+  expect(edit(role, "\"role\":1"), "metadata /role: must be a string, not 1");
+  expect(edit(role, "\"role\":\"odd\""), "metadata /role: \"odd\" must be one of: all, soft, specular");
+  expect(edit("\"split_rule\"", "\"split_rulX\""), "metadata /split_rule: missing");
+  {
+    const std::size_t at = bytes.find("\"threshold\":", section(kMeta));
+    REQUIRE(at != std::string::npos);
+    const std::size_t end = bytes.find_first_of(",}", at);
+    expect(edit(bytes.substr(at, end - at), "\"threshold\":-1"), "metadata /split_rule/threshold: -1 must lie within");
+  }
+  {
+    // The first held-out row loses its blue error; then the last row goes.
+    const std::size_t open = bytes.find("\"rmse_by_k\":[[", section(kMeta));
+    REQUIRE(open != std::string::npos);
+    const std::size_t row_end = bytes.find(']', open);
+    const std::size_t comma = bytes.rfind(',', row_end);
+    std::string b = bytes;
+    std::fill(b.begin() + comma, b.begin() + row_end, ' ');
+    expect(b, "metadata /holdout/0/rmse_by_k/0: has 2 entries, expected 3");
+    const std::size_t last_end = bytes.find("]]", open);
+    const std::size_t last_open = bytes.rfind(",[", last_end);
+    b = bytes;
+    std::fill(b.begin() + last_open, b.begin() + last_end + 1, ' ');
+    expect(b, "held-out errors of");
+  }
   fs::remove_all(dir);
 }

@@ -172,6 +172,13 @@ TEST_CASE("sim backends: every physical field has bounds (no denormal, astronomi
   j = test::sim_json();
   j["camera"]["backend"]["e_per_dn"] = 1e-300;
   CHECK_THAT(error(j), Contains("/camera/backend/e_per_dn"));
+  // Sensor size: the config's bound (any camera), then the simulated one's (every pixel rendered).
+  j = test::sim_json();
+  j["camera"]["width_px"] = j["camera"]["height_px"] = 16384;
+  j["camera"]["min_roi_pixels"] = 300;
+  CHECK_THAT(error(j), Contains("/camera/height_px = 16384: width_px x height_px = 268435456 px, at most 67108864"));
+  j["camera"]["width_px"] = j["camera"]["height_px"] = 8192;
+  CHECK_THAT(error(j), Contains("t.json: /camera/width_px x height_px = 8192 x 8192: the simulated camera renders at most 16777216 px"));
   j = test::sim_json();
   j["light"]["backend"]["warmup_time_constant_s"] = 5e-324;
   CHECK_THAT(error(j), Contains("/light/backend/warmup_time_constant_s = 5e-324: must lie within [0.001, 86400]"));

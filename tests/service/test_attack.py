@@ -268,7 +268,7 @@ def journal_indices(data, sid):
 
 def test_kill_at_every_stage():
     data = os.path.join(TMP, "kills")
-    cfg = rig.fast_config()
+    cfg = rig.fast_config(lamp_drift=0)  # a lamp without drift: a resumed scan measures as the uninterrupted one
     d = Daemon(data, config=cfg)
     try:
         hit, rmse = [], {}
@@ -309,6 +309,9 @@ def test_kill_at_every_stage():
         want = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
         for stage, got in rmse.items():
             check(abs(got - want) < 0.02 + 0.1 * want, "killed at %s: RMSE %.4f within noise of the uninterrupted %.4f" % (stage, got, want))
+        # Equal to the bit is the aim (docs/reliability.md); printed, not yet required.
+        print("RMSE equal to the bit to the uninterrupted %.17g at: %s; differing at: %s" % (
+            want, [s for s, g in rmse.items() if g == want], ["%s %+.2g" % (s, g - want) for s, g in rmse.items() if g != want]))
         print("stages killed in: %s" % hit)
         check({"planning", "measuring", "writing"} <= set(hit), "the kills hit planning, measuring and writing at least (%s)" % hit)
     finally:

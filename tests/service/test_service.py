@@ -34,11 +34,14 @@ def check(cond, what):
     return cond
 
 
-def fast_config(time_scale=0.02):
+def fast_config(time_scale=0.02, lamp_drift=None):
+    """config/sim.json on a faster clock; lamp_drift replaces the lamp's warm-up drift (0: none)."""
     j = json.load(open(os.path.join(SRC, "config", "sim.json")))
     j["simulation"]["time_scale"] = time_scale
     j["light"]["warmup_s"] = 5
-    path = os.path.join(TMP, "sim-fast-%g.json" % time_scale)
+    if lamp_drift is not None:
+        j["light"]["backend"]["warmup_drift"] = lamp_drift
+    path = os.path.join(TMP, "sim-fast-%g%s.json" % (time_scale, "" if lamp_drift is None else "-drift-%g" % lamp_drift))
     json.dump(j, open(path, "w"))
     return path
 

@@ -168,12 +168,12 @@ Action add_train(CLI::App& app) {
                  "Materials kept out of training and reported as projection errors: paper10 or NAME,...");
   app.add_option("--out", a->out, "The model file to write")->required();
   app.add_option("--components", a->components, "Keep at most K components (default: all non-null)")->check(CLI::Range(1, 100000));
-  app.add_option("--eps", a->eps, "eps of the log-relative mapping (eq. 1)")->capture_default_str()->check(finite_positive());
-  app.add_option("--cos-clip", a->cos_clip, "Lower clip of the cosine weight (eq. 2)")->capture_default_str()->check(finite_in(1e-9, 1));
+  app.add_option("--eps", a->eps, "eps of the log-relative mapping (eq. 1)")->capture_default_str()->check(finite_in(kMinMappingEps, kMaxMappingEps));
+  app.add_option("--cos-clip", a->cos_clip, "Lower clip of the cosine weight (eq. 2)")->capture_default_str()->check(finite_in(kMinCosClip, 1));
   app.add_option("--split", a->split,
                  "soft-specular: also train the Sec. 8 soft and specular models (MODEL.soft.ext, MODEL.specular.ext)");
   app.add_option("--split-threshold", a->split_threshold, "Peak ratio above which a material is specular")
-      ->capture_default_str()->check(finite_positive());
+      ->capture_default_str()->check(finite_in(kMinSplitThreshold, kMaxSplitThreshold));
   return [a] { return run_train(*a); };
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -126,6 +127,14 @@ inline int run_tool(const char* tool, const char* description, const std::vector
       return action();
     } catch (const brdf::InputError& e) {
       std::fprintf(stderr, "%s: error: %s\n", who.c_str(), e.what());
+      return 2;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A path the file system refuses (a loop of symbolic links, a name too long, a read-only
+      // folder): the path and the system's reason, not the library's wording.
+      std::string paths = e.path1().string();
+      if (!e.path2().empty()) paths += " -> " + e.path2().string();
+      std::fprintf(stderr, "%s: error: %s: %s\n", who.c_str(), paths.empty() ? "a path" : paths.c_str(),
+                   e.code().message().c_str());
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: failure: %s\n", who.c_str(), e.what());

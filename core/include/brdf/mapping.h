@@ -13,6 +13,11 @@ struct MappingParams {
   double cos_clip = 0.01; // c_min of eq. 2, as the reference code
 };
 
+// The parameters' bounds (training options and model files): an eps below 1e-9 or above 1000 leaves
+// eq. 1 nothing to compare, a clip outside [1e-9, 1] is no cosine.
+inline constexpr double kMinMappingEps = 1e-9, kMaxMappingEps = 1e3;
+inline constexpr double kMinCosClip = 1e-9;
+
 inline double map_log_relative(double rho, double rho_ref, double cw, double eps) {
   return std::log((rho * cw + eps) / (rho_ref * cw + eps));
 }

@@ -11,6 +11,10 @@
 
 namespace brdf {
 
+// A split threshold's bounds (training option and model metadata): a peak ratio is positive and a
+// threshold above 1e12 would make every material soft.
+inline constexpr double kMinSplitThreshold = 1e-9, kMaxSplitThreshold = 1e12;
+
 struct SoftSpecularRule {
   HalfDiff in_peak;
   HalfDiff out_of_peak;

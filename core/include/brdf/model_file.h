@@ -16,7 +16,7 @@
 // Opening checks, every time: a regular file (before it is opened), magic, version, header hash, file
 // size, section bounds, the payload hash (at memory speed), and that the metadata and the tables agree
 // (materials for observations, one peak ratio per material, one explained variance per component,
-// cells and rows, descending singular values, finite reference, weights and mean). Any failure is an
+// cells and rows, and every table value within the bounds its making implies: check_tables). Any failure is an
 // InputError naming the file and the problem. Version 1 files (Checksum64) are refused with the fix.
 #include <cstdint>
 #include <filesystem>
@@ -35,6 +35,14 @@
 namespace brdf {
 
 inline constexpr std::uint32_t kModelFormatVersion = 2;
+// Bounds of a model's values, checked on opening (model_file.cpp, check_tables): mapped values
+// (eq. 1 with rho <= kMaxBrdf and eps >= kMinMappingEps) stay within ln(1e16) < kMaxMapped, and
+// training keeps no component whose singular value is below kMinSigmaRatio of the first.
+inline constexpr double kMaxMapped = 64;
+inline constexpr double kMinSigmaRatio = 1e-5;
+// The least RMS deviation of the training's mapped values from their mean that a model may describe:
+// below it, float32 storage resolves no difference between the materials.
+inline constexpr double kMinMappedRms = 1e-6;
 
 struct ModelInfo {
   std::string role;    // "all", "soft", "specular"
@@ -80,6 +88,7 @@ class Model {
  private:
   Model() = default;
   void unmap();
+  static void check_tables(const Model& model);  // the values' bounds (model_file.cpp); throws InputError
 
   std::filesystem::path path_;
   void* base_ = nullptr;

@@ -6,6 +6,7 @@
 // The output uses expm1(v) rather than exp(v) - 1: for dark cells (f_r ~ 1e-4) float32 exp(v) - 1 is
 // quantised to 1.2e-7 (one ulp at 1.0); expm1 keeps full relative precision there.
 #include <array>
+#include <cstddef>
 #include <filesystem>
 #include <vector>
 
@@ -14,6 +15,11 @@
 #include "brdf/material.h"
 
 namespace brdf {
+
+// Size limits of a network, refused on reading: the MERL networks have 3 layers and 630 weights
+// (6-21-21-3); 65536 weights decode the 1.46 M MERL cells in a few seconds.
+inline constexpr std::size_t kMaxNbrdfLayers = 16;
+inline constexpr std::size_t kMaxNbrdfWeights = 65536;
 
 class NbrdfMaterial final : public Material {
  public:

@@ -2,8 +2,8 @@
 // The one output layer for every file the tools write (docs/reliability.md): the bytes go to a
 // temporary file beside the target; every write is checked (a full disk is an error, never a short
 // file), the file is flushed, fsynced and closed, and only then renamed over the target, which must be
-// a regular file or absent (a device, a directory or a FIFO at the target is refused, /dev/null
-// included). A target that is the same file as anything this process has read (an input) is refused.
+// a regular file or absent (a device, a directory, a FIFO or a symbolic link at the target is refused,
+// /dev/null included). A target that is the same file as anything this process has read (an input) is refused.
 // On any failure the earlier file stays as it was and the temporary is removed.
 #include <cstddef>
 #include <filesystem>
@@ -15,8 +15,9 @@ namespace brdf {
 
 class OutputFile {
  public:
-  // Checks the target and creates the temporary; InputError for a refused target, runtime_error for
-  // a folder that cannot take the file.
+  // Checks the target and creates the temporary; InputError for a refused target (a symbolic link, a
+  // device, an input) or a folder that is missing, read-only or not a folder; runtime_error for a
+  // folder that cannot take the file otherwise (no space, no inodes).
   OutputFile(const std::filesystem::path& target, const std::string& what);
   ~OutputFile();  // removes the temporary unless committed
   OutputFile(const OutputFile&) = delete;
@@ -67,6 +68,10 @@ void write_output_file(const std::filesystem::path& target, std::string_view byt
 // whether a name is one, and removing those directly in `dir` (the number removed). Never results.
 bool is_temporary_output(const std::string& file_name);
 int remove_temporary_outputs(const std::filesystem::path& dir);
+
+// Whether `p` is `dir` or lies inside it, both resolved through existing symbolic links and `..`
+// (weakly_canonical: neither need exist).
+bool path_within(const std::filesystem::path& p, const std::filesystem::path& dir);
 
 // InputError when `dir` (or a folder inside it) holds a file this process read: an output folder
 // never holds an input.

@@ -148,8 +148,13 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
 // and no uncertainty.
 Reconstruction reconstruction_from_coefficients(const Model& model, const RidgeSettings& s, const Eigen::MatrixXd& coef);
 
+// The most samples one reconstruction takes (samples files too): its time grows about with the cube of
+// the count (the outlier check refits per sample), about 10 s at the limit (docs/benchmarks.md).
+inline constexpr std::size_t kMaxReconstructionSamples = 1000;
+
 // From measured samples at any directions. Throws InputError naming the sample for a direction below
-// the horizon or outside the model, a non-finite or negative value, or a non-positive sigma.
+// the horizon or outside the model, a non-finite or negative value, or a non-positive sigma, and for
+// more than kMaxReconstructionSamples samples.
 Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, const ReconstructionOptions& o);
 
 // Mapped targets of f_r values at blended rows: x - mu (eq. 1).
@@ -167,6 +172,11 @@ struct SplitReconstruction {
   std::string role;               // "soft" or "specular"
   double peak_ratio = 0;          // the rule's ratio on the joint reconstruction
 };
+
+// The three are one training: roles all, soft and specular; the same mapping, source and rule; and
+// the joint's materials, each in its order with its peak ratio, are exactly the soft model's (ratio at
+// most the threshold) and the specular model's (above). Otherwise an InputError naming the files.
+void check_soft_specular_set(const Model& joint, const Model& soft, const Model& specular);
 
 SplitReconstruction reconstruct_soft_specular(const Model& joint, const Model& soft, const Model& specular,
                                               std::span<const Sample> samples, const ReconstructionOptions& o);

@@ -70,6 +70,9 @@ struct LightConfig {
 
 enum class SensorKind { mono, bayer_rggb };
 
+// A camera's sensor, after binning, holds at most this many pixels (/camera/width_px x height_px).
+inline constexpr long kMaxCameraPixels = 8192L * 8192L;
+
 struct CameraConfig {
   double distance_mm = 0;           // entrance pupil to sample centre
   double focal_length_mm = 0;

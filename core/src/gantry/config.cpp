@@ -160,6 +160,10 @@ CameraConfig parse_camera(const ConfigNode& n) {
   c.pixel_pitch_um = n.range("pixel_pitch_um", 0.1, 1000);
   c.width_px = static_cast<int>(n.integer("width_px", 16, 16384));
   c.height_px = static_cast<int>(n.integer("height_px", 16, 16384));
+  // The largest GigE Vision sensors have about 65 Mpx (9344 x 7000); each frame is held whole.
+  if (static_cast<long>(c.width_px) * c.height_px > kMaxCameraPixels)
+    n.fail("height_px", "width_px x height_px = " + std::to_string(static_cast<long>(c.width_px) * c.height_px) +
+                            " px, at most " + std::to_string(kMaxCameraPixels) + " (8192 x 8192)");
   c.sensor = n.one_of("sensor", n.string("sensor"), {"mono", "bayer_rggb"}) == "mono" ? SensorKind::mono : SensorKind::bayer_rggb;
   c.bits = static_cast<int>(n.integer("bits", 8, 16));
   if (c.bits != 8 && c.bits != 12 && c.bits != 16) n.fail("bits", "must be 8, 12 or 16");

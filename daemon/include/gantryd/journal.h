@@ -2,6 +2,7 @@
 // A scan's journal (journal.jsonl): one JSON object per measured sample, one line each, appended,
 // flushed and fsynced before the next move, so that a crash, a power loss or `kill -9` loses nothing
 // measured. Each line is the sample as report.json lists it (sample_json).
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -35,6 +36,9 @@ class JournalWriter {
   std::filesystem::path path_;
   int fd_ = -1;
 };
+
+// A journal longer than this is refused (a 20-sample scan writes a few tens of kB).
+inline constexpr std::uint64_t kMaxJournalBytes = 16ull << 20;
 
 struct JournalContents {
   std::vector<ScanSample> samples;   // in the order measured (attempt 2 after attempt 1)

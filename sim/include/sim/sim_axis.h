@@ -39,7 +39,7 @@ class SimAxis final : public hw::Axis {
   std::shared_ptr<SimWorld> world_;
   const AxisConfig& config_;
   double error_sd_ = 0, resolution_ = 0, hard_margin_ = 0;
-  std::function<double()> rng_;  // standard normal variates
+  std::uint64_t name_hash_;  // keys the axis's repeatable positioning error
   mutable std::mutex mutex_;
   bool connected_ = false, homed_ = false, alarm_ = false, homing_ = false;
   std::string alarm_text_;

@@ -22,6 +22,10 @@ struct SensorParams {
   double readout_s = 0;
 };
 
+// The simulated sensor's size limit: a frame of 4096 x 4096 px renders in seconds, 16384 x 16384
+// took minutes (issue 30).
+inline constexpr long kMaxSimCameraPixels = 4096L * 4096L;
+
 class SimCamera final : public hw::Camera {
  public:
   SimCamera(std::shared_ptr<SimWorld> world, const CameraConfig& config);
@@ -37,7 +41,8 @@ class SimCamera final : public hw::Camera {
   hw::Result<hw::CameraStats> stats() override;
 
   // One frame of region r as the sensor delivers it in `format` (values rescaled from the sensor's own
-  // bit depth), noise seeded by `id`: the image behind trigger() and behind the GigE Vision peer.
+  // bit depth), its noise drawn from what it shows (SimWorld::noise_seed), `id` its number: the image
+  // behind trigger() and behind the GigE Vision peer.
   // Lets the exposure and readout time pass on the world's clock.
   hw::Frame capture(const Region& r, double exposure_us, double gain_db, hw::PixelFormat format, std::uint64_t id);
 

@@ -79,6 +79,14 @@ class SimWorld {
   AxisValues true_positions() const;
   // Whether the tile slide covers the sample at these (true) positions.
   bool tile_in_view(const AxisValues& pose) const;
+  // The noise of a simulated measurement follows what is measured, not when: a frame's noise is drawn
+  // from (seed, `key`: exposure, gain, region, format and lamp state; the true pose when `lit`, since
+  // a dark frame is the same wherever the axes are; and how many frames of that kind this scan took
+  // before). begin_scan() starts the count again, so a scan resumed in a new process measures its
+  // remaining poses, and takes its dark frames and calibration, with the noise the uninterrupted scan had.
+  std::uint64_t noise_seed(std::uint64_t key, bool lit);
+  void begin_scan();
+
   // Radiance per unit light output at each pixel of region r, RGB, for the current true pose.
   // Cached: the same pose and region give the stored image.
   const std::vector<std::array<float, 3>>& radiance(const Region& r);
@@ -92,6 +100,8 @@ class SimWorld {
   Kinematics physics_;
   std::map<std::string, SimAxis*> axes_;
   std::function<double()> light_output_;
+  std::mutex noise_mutex_;
+  std::map<std::uint64_t, std::uint64_t> noise_draws_;
   std::mutex cache_mutex_;
   AxisValues cache_pose_;
   Region cache_region_;
