@@ -16,7 +16,7 @@ constexpr double kTargetFraction = 0.6;         // aim for the 99th percentile h
 }  // namespace
 
 Measurer::Measurer(const GantryConfig& g, const Kinematics& k, hw::Camera& camera, hw::Clock& clock)
-    : g_(g), k_(k), camera_(camera), clock_(clock), exposure_us_(g.measurement.initial_exposure_us) {}
+    : g_(g), k_(k), camera_(camera), clock_(clock) {}
 
 hw::Status Measurer::configure() {
   if (auto s = camera_.connect(); !s) return s;
@@ -112,7 +112,9 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
   const double gain = std::pow(10.0, g_.measurement.gain_db / 20.0);
   std::vector<double> num(roi.size(), 0), den(roi.size(), 0);
   ChannelSignal out;
-  double t = std::clamp(exposure_us_, cam.exposure_min_us, cam.exposure_max_us);
+  // Every measurement brackets from the same first exposure, not from the last one's: a sample's value
+  // then depends on its pose alone, not on the order of the tour or what a restart skipped.
+  double t = std::clamp(g_.measurement.initial_exposure_us, cam.exposure_min_us, cam.exposure_max_us);
   for (int b = 0; b < g_.measurement.max_brackets; ++b) {
     auto f = capture(t);
     if (!f) return f.fault();
@@ -138,7 +140,6 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
       std::nth_element(level.begin(), level.begin() + q, level.end());
       p99 = level[q];
     }
-    exposure_us_ = t;
     if (saturated > kSaturatedShare * roi.size()) {
       if (t <= cam.exposure_min_us) break;
       t = std::max(cam.exposure_min_us, t / 4);

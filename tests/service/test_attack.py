@@ -308,10 +308,7 @@ def test_kill_at_every_stage():
         rig.wait_for(lambda: rig.scan_state(d, ref) == "complete")
         want = call(d, "GET", "/api/v1/scans/" + ref)[1]["mapped_rmse"]
         for stage, got in rmse.items():
-            check(abs(got - want) < 0.02 + 0.1 * want, "killed at %s: RMSE %.4f within noise of the uninterrupted %.4f" % (stage, got, want))
-        # Equal to the bit is the aim (docs/reliability.md); printed, not yet required.
-        print("RMSE equal to the bit to the uninterrupted %.17g at: %s; differing at: %s" % (
-            want, [s for s, g in rmse.items() if g == want], ["%s %+.2g" % (s, g - want) for s, g in rmse.items() if g != want]))
+            check(got == want, "killed at %s: RMSE %.17g equal to the bit to the uninterrupted %.17g" % (stage, got, want))
         print("stages killed in: %s" % hit)
         check({"planning", "measuring", "writing"} <= set(hit), "the kills hit planning, measuring and writing at least (%s)" % hit)
     finally:

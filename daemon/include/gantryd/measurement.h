@@ -63,7 +63,6 @@ class Measurer {
   hw::Clock& clock_;
   std::vector<float> dark_offset_, dark_rate_;  // B_j [DN], C_j [DN/us], whole sensor
   Region region_{};
-  double exposure_us_ = 0;
   int frames_retried_ = 0;
   std::function<void(const hw::Frame&)> frame_sink_;
 };
