@@ -85,10 +85,9 @@ AxisValues SimWorld::true_positions() const {
 }
 
 std::uint64_t SimWorld::noise_seed(std::uint64_t key, bool lit) {
-  std::vector<double> v;  // the true pose (a pose the axes reach is the same pose at every visit); a dark frame sees none
-  if (lit && axes_.size() == config_.axes.size())
-    for (double p : true_positions()) v.push_back(p);
-  std::uint64_t words[4] = {settings_.seed, key, brdf::checksum64(v.data(), v.size() * sizeof(double)), 0};
+  // The true pose (a pose the axes reach is the same pose at every visit); a dark frame sees none.
+  const AxisValues pose = lit && axes_.size() == config_.axes.size() ? true_positions() : AxisValues{};
+  std::uint64_t words[4] = {settings_.seed, key, brdf::checksum64(pose.data(), pose.size() * sizeof(double)), 0};
   std::lock_guard lock(noise_mutex_);
   words[3] = noise_draws_[brdf::checksum64(words, 3 * sizeof(std::uint64_t))]++;
   return brdf::checksum64(words, sizeof words);

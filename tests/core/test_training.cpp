@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 
 #include "brdf/analytic/generator.h"
 #include "brdf/checksum.h"
@@ -32,6 +33,21 @@ struct Fixture {
 Fixture& fixture() {
   static Fixture f;
   return f;
+}
+
+// Writes `bytes` as DIR/bad.model and requires opening it to fail with an InputError that names the
+// file and contains `what`.
+void expect_refused(const fs::path& dir, std::string_view bytes, const std::string& what) {
+  const fs::path bad = dir / "bad.model";
+  std::ofstream(bad, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  try {
+    brdf::Model::open(bad);
+    FAIL("accepted: " << what);
+  } catch (const brdf::InputError& e) {
+    CAPTURE(e.what());
+    CHECK(std::string(e.what()).find("bad.model") != std::string::npos);
+    CHECK(std::string(e.what()).find(what) != std::string::npos);
+  }
 }
 
 }  // namespace
@@ -152,16 +168,7 @@ TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are e
     return std::vector<char>(std::istreambuf_iterator<char>(in), {});
   }();
   auto expect = [&](const std::vector<char>& b, const std::string& what) {
-    const fs::path bad = dir / "bad.model";
-    std::ofstream(bad, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
-    try {
-      brdf::Model::open(bad);
-      FAIL("accepted: " << what);
-    } catch (const brdf::InputError& e) {
-      CAPTURE(e.what());
-      CHECK(std::string(e.what()).find("bad.model") != std::string::npos);
-      CHECK(std::string(e.what()).find(what) != std::string::npos);
-    }
+    expect_refused(dir, std::string_view(b.data(), b.size()), what);
   };
   expect({bytes.begin(), bytes.end() - 100}, "truncated");
   expect({bytes.begin(), bytes.begin() + 100}, "header alone");
@@ -232,22 +239,7 @@ TEST_CASE("Model file: resealed values outside their bounds are errors naming th
     b.replace(at, from.size(), to + std::string(from.size() - to.size(), ' '));
     return b;
   };
-  auto expect = [&](const std::string& b, const std::string& what) {
-    const fs::path bad = dir / "bad.model";
-    {
-      std::ofstream out(bad, std::ios::binary | std::ios::trunc);
-      const std::string sealed = brdf::reseal_model_bytes(b);
-      out.write(sealed.data(), static_cast<std::streamsize>(sealed.size()));
-    }
-    try {
-      brdf::Model::open(bad);
-      FAIL("accepted: " << what);
-    } catch (const brdf::InputError& e) {
-      CAPTURE(e.what());
-      CHECK(std::string(e.what()).find("bad.model") != std::string::npos);
-      CHECK(std::string(e.what()).find(what) != std::string::npos);
-    }
-  };
+  auto expect = [&](const std::string& b, const std::string& what) { expect_refused(dir, brdf::reseal_model_bytes(b), what); };
   REQUIRE_NOTHROW(brdf::Model::open(good));
   REQUIRE(brdf::reseal_model_bytes(bytes) == bytes);
 
