@@ -17,6 +17,15 @@ option(GANTRY_SANITIZE "Build everything with AddressSanitizer and UndefinedBeha
 # The fuzz build (scripts/fuzz): clang, libFuzzer and both sanitizers; only the libraries the parsers
 # live in and tests/fuzz are built.
 option(GANTRY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+# Programmer errors abort loudly in every build, Release (the default, CI's) included: assert() stays
+# on. Eigen's own index checks stay off (EIGEN_NO_DEBUG): they are in every inner loop.
+option(GANTRY_ASSERTS "Keep assert() on in Release builds" ON)
+if(GANTRY_ASSERTS)
+  foreach(flags CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS_MINSIZEREL)
+    string(REPLACE "-DNDEBUG" "" ${flags} "${${flags}}")
+  endforeach()
+  add_compile_definitions(EIGEN_NO_DEBUG)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(GANTRY_FUZZ)

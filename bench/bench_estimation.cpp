@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <numbers>
 
+#include "base/rng.h"
 #include "brdf/direction_sets.h"
 #include "brdf/directions.h"
 #include "brdf/reconstruction.h"
 #include "brdf/replay_objective.h"
-#include "brdf/rng.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include "drivers/config/serial_config.h"
 #include "drivers/grbl.h"
 #include "drivers/modbus_axis.h"
-#include "gantryd/dry_run.h"
+#include "gantryd/engine/dry_run.h"
 #include "sim/peers/drive_peers.h"
 #include "sim/peers/gige_camera_peer.h"
 #include "sim/peers/grbl_peer.h"

@@ -46,4 +46,4 @@ add_library(gantry_driver_config STATIC
   config/src/aravis_config.cpp
 )
 target_include_directories(gantry_driver_config PUBLIC config/include)
-target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_core)
+target_link_libraries(gantry_driver_config PUBLIC gantry_drivers gantry_base)

@@ -3,6 +3,7 @@
 add_library(gantry_hw STATIC
   src/camera.cpp
   src/clock.cpp
+  src/count_scale.cpp
   src/reconnect.cpp
 )
 target_include_directories(gantry_hw PUBLIC include)

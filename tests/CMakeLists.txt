@@ -10,13 +10,24 @@ endforeach()
 # Catch2's main, compiled once (it is the slowest file of every test executable to compile).
 add_library(catch_main STATIC catch_main.cpp)
 target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+# support/: the helpers every test folder shares (scratch folders, the simulated gantry's config,
+# the small model, child processes).
+target_include_directories(catch_main PUBLIC support)
 
-add_subdirectory(core)
+# One folder per library.
+add_subdirectory(brdf)
+add_subdirectory(qc)
 add_subdirectory(gantry)
+add_subdirectory(sim)
 add_subdirectory(daemon)
 add_subdirectory(drivers)
 add_subdirectory(fuzz)
 add_subdirectory(tools)
+
+# The shape of the tree (tests/layout): each folder includes only its own library and the ones below it.
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/test_layers.py ${CMAKE_SOURCE_DIR})
+# No function in product code over 80 lines, generated code aside.
+add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/test_function_length.py ${CMAKE_SOURCE_DIR})
 
 # Command-line contract.
 add_test(NAME brdf_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

@@ -15,11 +15,4 @@ std::uint32_t unpack32(const std::uint16_t* w, WordOrder order) {
   return order == WordOrder::high_first ? (a << 16) | b : (b << 16) | a;
 }
 
-std::optional<std::int32_t> CountScale::to_counts(double units) const {
-  const double c = std::round(to_counts_exact(units));
-  if (!std::isfinite(c) || c < std::numeric_limits<std::int32_t>::min() || c > std::numeric_limits<std::int32_t>::max())
-    return std::nullopt;
-  return static_cast<std::int32_t>(c);
-}
-
 }  // namespace gantry::drivers

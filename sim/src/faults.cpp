@@ -1,6 +1,43 @@
 #include "sim/faults.h"
 
+#include <initializer_list>
+#include <utility>
+
 namespace gantry::sim {
+namespace {
+
+constexpr std::pair<InjectedFault, const char*> kFaultNames[] = {
+    {InjectedFault::stall, "stall"},
+    {InjectedFault::timeout, "timeout"},
+    {InjectedFault::alarm, "alarm"},
+    {InjectedFault::disconnect, "disconnect"},
+    {InjectedFault::outage, "outage"},
+    {InjectedFault::dropped_frame, "dropped_frame"},
+    {InjectedFault::corrupt_frame, "corrupt_frame"},
+    {InjectedFault::failure, "failure"},
+    {InjectedFault::flash, "flash"},
+};
+
+// The faults each kind of device takes, by name (ConfigNode::one_of's list).
+std::vector<std::string> names_of(std::initializer_list<InjectedFault> faults) {
+  std::vector<std::string> out;
+  for (const auto f : faults) out.emplace_back(fault_name(f));
+  return out;
+}
+
+}  // namespace
+
+const char* fault_name(InjectedFault f) {
+  for (const auto& [fault, name] : kFaultNames)
+    if (fault == f) return name;
+  return "none";
+}
+
+std::optional<InjectedFault> fault_from_name(const std::string& name) {
+  for (const auto& [fault, n] : kFaultNames)
+    if (name == n) return fault;
+  return std::nullopt;
+}
 
 FaultPlan::FaultPlan(const GantryConfig& config, std::uint64_t seed) : rng_(seed ^ 0xFA017ull) {
   if (!config.raw.contains("simulation")) return;
@@ -13,12 +50,15 @@ FaultPlan::FaultPlan(const GantryConfig& config, std::uint64_t seed) : rng_(seed
     FaultSpec s;
     s.device = f.string("device");
     const bool is_axis = config.axis_index(s.device) >= 0;
-    if (is_axis) s.kind = f.one_of("kind", f.string("kind"), {"stall", "timeout", "alarm", "disconnect", "outage"});
-    else if (s.device == "camera") s.kind = f.one_of("kind", f.string("kind"), {"dropped_frame", "corrupt_frame", "disconnect"});
-    else if (s.device == "light") s.kind = f.one_of("kind", f.string("kind"), {"failure", "flash", "disconnect"});
+    using enum InjectedFault;
+    std::vector<std::string> allowed;
+    if (is_axis) allowed = names_of({stall, timeout, alarm, disconnect, outage});
+    else if (s.device == "camera") allowed = names_of({dropped_frame, corrupt_frame, disconnect});
+    else if (s.device == "light") allowed = names_of({failure, flash, disconnect});
     else f.fail("device", "must be an axis name, \"camera\" or \"light\"");
+    s.kind = *fault_from_name(f.one_of("kind", f.string("kind"), allowed));
     if (f.has("at") == f.has("probability")) f.fail("", "give exactly one of \"at\" and \"probability\"");
-    if (s.kind == "outage") s.duration_s = f.range("duration_s", 1e-3, 600);
+    if (s.kind == outage) s.duration_s = f.range("duration_s", 1e-3, 600);
     else if (f.has("duration_s")) f.fail("duration_s", "belongs to kind \"outage\"");
     if (f.has("at")) {
       s.at = f.integer("at", 1, 1000000000);  // the operation count at which it strikes
@@ -43,9 +83,9 @@ long FaultPlan::count(const std::string& device) {
   return 0;
 }
 
-std::string FaultPlan::next(const std::string& device) {
+InjectedFault FaultPlan::next(const std::string& device) {
   const auto f = next_fault(device);
-  return f ? f->kind : std::string();
+  return f ? f->kind : InjectedFault::none;
 }
 
 std::optional<FaultSpec> FaultPlan::next_fault(const std::string& device) {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/checksum.h"
 #include "gantry/motion.h"
-#include "brdf/checksum.h"
 #include "sim_util.h"
 
 namespace gantry::sim {
@@ -135,9 +135,9 @@ hw::Status SimAxis::start_homing() {
 hw::Status SimAxis::start_move(double position) {
   std::lock_guard lock(mutex_);
   const auto spec = world_->faults().next_fault(config_.name);
-  const std::string injected = spec ? spec->kind : std::string();
-  if (injected == "disconnect") connected_ = false;
-  if (injected == "outage") {
+  const InjectedFault injected = spec ? spec->kind : InjectedFault::none;
+  if (injected == InjectedFault::disconnect) connected_ = false;
+  if (injected == InjectedFault::outage) {
     connected_ = false;
     outage_until_real_s_ = hw::steady_now_s() + spec->duration_s;
   }
@@ -149,12 +149,12 @@ hw::Status SimAxis::start_move(double position) {
   if (!std::isfinite(position) || position < config_.min || position > config_.max)
     return fault(hw::FaultKind::invalid_argument,
                  fmt("target %.4f outside the soft limits [%g, %g]", position, config_.min, config_.max));
-  if (injected == "alarm") {
+  if (injected == InjectedFault::alarm) {
     alarm_ = true;
     alarm_text_ = "drive fault (injected)";
     return fault(hw::FaultKind::alarm, "drive fault (injected)");
   }
-  pending_ = injected == "stall" ? Fault::stall : injected == "timeout" ? Fault::timeout : Fault::none;
+  pending_ = injected == InjectedFault::stall ? Fault::stall : injected == InjectedFault::timeout ? Fault::timeout : Fault::none;
   // Repeatable, as a lead screw's pitch error: the same target is reached with the same error at
   // every visit, whatever came before (a resumed scan reaches its poses as the uninterrupted one did).
   const std::uint64_t key[3] = {world_->settings().seed, name_hash_, std::bit_cast<std::uint64_t>(position)};

@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "sim_util.h"
-#include "brdf/checksum.h"
-#include "brdf/units.h"
+#include "base/checksum.h"
+#include "base/units.h"
 
 namespace gantry::sim {
 namespace {
@@ -160,17 +160,17 @@ hw::Frame SimCamera::capture(const Region& r, double exposure_us, double gain_db
 }
 
 hw::Status SimCamera::trigger() {
-  const std::string injected = world_->faults().next("camera");
-  if (injected == "disconnect") connected_ = false;
+  const InjectedFault injected = world_->faults().next("camera");
+  if (injected == InjectedFault::disconnect) connected_ = false;
   if (auto s = check_link(); !s) return s;
   hw::Frame f = capture(region_, exposure_us_, gain_db_, format_, next_id_++);
   ++stats_.frames;
-  if (injected == "dropped_frame") {
+  if (injected == InjectedFault::dropped_frame) {
     ++stats_.dropped;
     pending_.reset();
     return {};
   }
-  if (injected == "corrupt_frame")
+  if (injected == InjectedFault::corrupt_frame)
     for (std::size_t i = 0; i < f.pixels.size(); i += 7) f.pixels[i] ^= 0x0A50;
   pending_ = std::move(f);
   return {};

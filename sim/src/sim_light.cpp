@@ -50,11 +50,11 @@ hw::Status SimLight::set_intensity(double f) {
 }
 
 hw::Result<hw::LightState> SimLight::state() {
-  const std::string injected = world_->faults().next("light");
+  const InjectedFault injected = world_->faults().next("light");
   std::lock_guard lock(mutex_);
-  if (injected == "disconnect") connected_ = false;
-  flash_ = injected == "flash";
-  if (injected == "failure") {
+  if (injected == InjectedFault::disconnect) connected_ = false;
+  flash_ = injected == InjectedFault::flash;
+  if (injected == InjectedFault::failure) {
     lamp_ok_ = false;
     on_ = false;
   }

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
 
 namespace gantry::sim {
 

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <thread>
 
-#include "brdf/checksum.h"
+#include "base/checksum.h"
 #include "sim/sim_axis.h"
 
 namespace gantry::sim {

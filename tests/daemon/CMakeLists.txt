@@ -1,5 +1,6 @@
-# The scan job, its journal and requests, the files of a scan folder read back, the history, and (test_service) the service end to end.
+# The daemon (daemon/): the scanner on the simulated gantry, the scan job, its journal and requests, the files of a scan folder read back, the history, and (test_service) the service end to end.
 add_executable(test_daemon
+  test_scan.cpp
   test_scan_job.cpp
   test_qc_job.cpp
   test_journal.cpp

@@ -1,10 +1,11 @@
-// The scan history (gantryd/history.h): what is put comes back, and what the database holds is shown
+// The scan history (gantryd/service/history.h): what is put comes back, and what the database holds is shown
 // as valid JSON even when the file was edited.
 #include <catch2/catch.hpp>
 
 #include <sqlite3.h>
 
-#include "gantryd/history.h"
+#include "gantryd/service/history.h"
+#include "catch_names.h"
 #include "scratch.h"
 
 namespace d = gantry::daemon;
@@ -20,11 +21,25 @@ d::HistoryRecord record(const std::string& id) {
   r.n = 20;
   r.samples_done = 20;
   r.queued_at = "2026-12-21T10:00:00Z";
-  r.status = "complete";
+  r.status = d::ScanState::complete;
   r.mapped_rmse = 0.1;
   r.qc_verdict = "pass";
   r.qc_figures = R"({"reference": "sample:grey-felt", "samples_used": 8, "criteria": {"delta_e00": 0.4}})";
   return r;
+}
+
+// A history holding record s1, then edited with `sql` as a user with sqlite3 could; opened again.
+std::filesystem::path edited_history(const std::string& name, const char* sql) {
+  const auto file = test::scratch_folder("history", name) / "history.sqlite";
+  {
+    d::History h(file);
+    h.put(record("s1"));
+  }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(file.c_str(), &db) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  return file;
 }
 
 }  // namespace
@@ -43,22 +58,23 @@ TEST_CASE("history: a record put comes back, its QC figures as JSON", "[history]
 }
 
 TEST_CASE("history: QC figures the database holds that are not JSON are reported, not passed on", "[history]") {
-  const auto dir = test::scratch_folder("history", "edited");
-  const auto file = dir / "history.sqlite";
-  {
-    d::History h(file);
-    h.put(record("s1"));
-  }
-  sqlite3* db = nullptr;
-  REQUIRE(sqlite3_open(file.c_str(), &db) == SQLITE_OK);
-  REQUIRE(sqlite3_exec(db, "UPDATE scans SET qc_figures = '{\"criteria\": ' WHERE id = 's1'", nullptr, nullptr, nullptr) == SQLITE_OK);
-  sqlite3_close(db);
-  d::History h(file);
+  d::History h(edited_history("edited", "UPDATE scans SET qc_figures = '{\"criteria\": ' WHERE id = 's1'"));
   const auto r = h.get("s1");
   REQUIRE(r.has_value());
   const nlohmann::json j = d::to_json(*r);
   CHECK(j["qc"]["error"].get<std::string>().find("not JSON") != std::string::npos);
   CHECK(nlohmann::json::parse(j.dump())["qc"] == j["qc"]);  // the whole record serialises as JSON
+}
+
+TEST_CASE("history: a status the database holds that is no scan state is reported, not taken for one", "[history]") {
+  d::History h(edited_history("edited-status", "UPDATE scans SET status = 'finished' WHERE id = 's1'"));
+  const auto r = h.get("s1");
+  REQUIRE(r.has_value());
+  CHECK(r->status == d::ScanState::failed);
+  CHECK_THAT(r->error, Catch::Matchers::Contains("\"finished\", which is no scan state"));
+  d::HistoryQuery q;
+  q.status = d::ScanState::complete;
+  CHECK(h.query(q).empty());  // not listed as what it is not
 }
 
 TEST_CASE("history: a query date must exist", "[history]") {

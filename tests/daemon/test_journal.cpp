@@ -2,10 +2,11 @@
 
 #include <filesystem>
 
-#include "brdf/error.h"
+#include "base/error.h"
 #include "gantry/config.h"
-#include "gantryd/journal.h"
-#include "gantryd/scan_request.h"
+#include "gantryd/formats/journal.h"
+#include "gantryd/formats/scan_request.h"
+#include "sim_config.h"
 
 using Catch::Matchers::Contains;
 namespace d = gantry::daemon;
@@ -13,7 +14,7 @@ namespace d = gantry::daemon;
 namespace {
 
 const gantry::GantryConfig& config() {
-  static const auto g = gantry::load_gantry_config((std::filesystem::path(GANTRY_SOURCE_DIR) / "config" / "sim.json").string());
+  static const auto g = gantry::load_gantry_config(test::sim_config_path().string());
   return g;
 }
 

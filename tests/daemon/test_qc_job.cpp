@@ -8,12 +8,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/input_file.h"
 #include "brdf/dirs_file.h"
-#include "brdf/input_file.h"
-#include "gantryd/qc_job.h"
-#include "gantryd/scan_job.h"
+#include "gantryd/engine/qc_job.h"
+#include "gantryd/engine/scan_job.h"
+#include "catch_names.h"
 #include "scratch.h"
-#include "gantryd/truth_material.h"
+#include "sim/world.h"
+#include "gantryd/engine/truth_material.h"
+#include "sim_config.h"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
@@ -56,17 +59,17 @@ d::ScanReport run(d::ScanSession& s, const d::ScanRequest& r, const fs::path& fo
 void golden_scan(d::ScanSession& s, const std::string& material, int n, const fs::path& folder) {
   auto r = qc_request(material, material, n);
   r.qc.reset();
-  REQUIRE(run(s, r, folder).status == "complete");
+  REQUIRE(run(s, r, folder).status == d::ScanState::complete);
 }
 
 }  // namespace
 
 TEST_CASE("QC job: a clearly different part fails early, parks, and journals only what it measured", "[qc-job]") {
-  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
   const fs::path early = scratch("early"), full = scratch("full");
   const auto r = qc_request("sample:orange-lacquer,tint=0.8/0.8/1", "sample:orange-lacquer", 12);
   const d::ScanReport e = run(s, r, early);
-  REQUIRE(e.status == "complete");
+  REQUIRE(e.status == d::ScanState::complete);
   REQUIRE(e.qc_verdict);
   CHECK(*e.qc_verdict == "fail");
   CHECK(e.samples_done < e.samples_total);
@@ -114,7 +117,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
     // the comparison at the same directions cancels what the model misses. A pass only at the end.
     const fs::path same = scratch("same");
     const d::ScanReport p = run(s, qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12), same);
-    REQUIRE(p.status == "complete");
+    REQUIRE(p.status == d::ScanState::complete);
     CHECK(p.json["qc"]["truth"]["verdict"] == "pass");
     for (const auto& st : p.json["qc"]["steps"]) {
       CHECK(st["verdict"] != "fail");
@@ -129,7 +132,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
   auto r2 = r;
   r2.qc->early_stop = false;
   const d::ScanReport f = run(s, r2, full);
-  REQUIRE(f.status == "complete");
+  REQUIRE(f.status == d::ScanState::complete);
   CHECK(f.samples_done == f.samples_total);
   CHECK(*f.qc_verdict == "fail");
   CHECK(f.json["qc"]["stopped_early"] == false);
@@ -139,13 +142,13 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
 }
 
 TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is refused before anything moves", "[qc-job]") {
-  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("ref"), part = scratch("part"), bad = scratch("bad");
   golden_scan(s, "sample:orange-lacquer", 8, ref);
   auto r = qc_request("sample:orange-lacquer", ref.string(), 8);
   r.qc->min_samples = 8;
   const d::ScanReport p = run(s, r, part);
-  REQUIRE(p.status == "complete");
+  REQUIRE(p.status == d::ScanState::complete);
   CHECK(p.json["qc"]["reference"]["kind"] == "scan");
   CHECK(p.json["qc"]["reference"]["samples"] == 8);
   CHECK(p.json["qc"]["steps"].size() == 1);
@@ -153,6 +156,7 @@ TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is r
   for (const auto& c : p.json["qc"]["criteria"])
     if (c["name"].get<std::string>().rfind("dE00", 0) == 0) CHECK(c["value"].get<double>() < 1.0);
 
+  const auto before = s.devices().sim_world->true_positions();
   auto missing = qc_request("sample:orange-lacquer", (bad / "nothing-here").string(), 8);
   CHECK_THROWS_WITH(run(s, missing, bad), Contains("qc/reference"));
   fs::create_directories(bad / "empty-scan");
@@ -160,18 +164,19 @@ TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is r
   auto empty = qc_request("sample:orange-lacquer", (bad / "empty-scan").string(), 8);
   CHECK_THROWS_WITH(run(s, empty, bad), Contains("qc/reference") && Contains("samples.json") && Contains("/samples"));
   CHECK(!fs::exists(bad / "journal.jsonl"));
+  CHECK(s.devices().sim_world->true_positions() == before);  // nothing moved
   fs::remove_all(ref);
   fs::remove_all(part);
   fs::remove_all(bad);
 }
 
 TEST_CASE("QC job against a scan: a different part fails on the directions both measured, before the plan ends", "[qc-job]") {
-  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
   const fs::path ref = scratch("scan-ref"), same = scratch("scan-same"), other = scratch("scan-other");
   golden_scan(s, "sample:orange-lacquer", 12, ref);
 
   const d::ScanReport f = run(s, qc_request("sample:orange-lacquer,tint=0.8/0.8/1", ref.string(), 12), other);
-  REQUIRE(f.status == "complete");
+  REQUIRE(f.status == d::ScanState::complete);
   const nlohmann::json& q = f.json["qc"];
   CHECK(q["verdict"] == "fail");
   CHECK(q["truth"]["verdict"] == "fail");
@@ -183,7 +188,7 @@ TEST_CASE("QC job against a scan: a different part fails on the directions both 
 
   // The same material with other noise is never failed, at any look; a pass needs the whole reference.
   const d::ScanReport p = run(s, qc_request("sample:orange-lacquer", ref.string(), 12), same);
-  REQUIRE(p.status == "complete");
+  REQUIRE(p.status == d::ScanState::complete);
   CHECK(p.json["qc"]["verdict"] != "fail");
   for (const auto& st : p.json["qc"]["steps"]) {
     CHECK(st["verdict"] != "fail");
@@ -195,7 +200,7 @@ TEST_CASE("QC job against a scan: a different part fails on the directions both 
 }
 
 TEST_CASE("QC evaluator: a pass waits for the last look, and the same samples are looked at again when they are the last", "[qc-job]") {
-  d::ScanSession s(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL);
+  d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
   const fs::path scan = scratch("evaluator");
   golden_scan(s, "sample:orange-lacquer", 12, scan);
   const auto samples = brdf::read_samples(scan / "samples.json");

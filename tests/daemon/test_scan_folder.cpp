@@ -1,8 +1,8 @@
-// The files of an earlier scan that gantryd reads back (gantryd/scan_folder.h).
+// The files of an earlier scan that gantryd reads back (gantryd/formats/scan_folder.h).
 #include <catch2/catch.hpp>
 
-#include "brdf/error.h"
-#include "gantryd/scan_folder.h"
+#include "base/error.h"
+#include "gantryd/formats/scan_folder.h"
 
 using Catch::Matchers::Contains;
 namespace d = gantry::daemon;

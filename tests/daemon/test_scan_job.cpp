@@ -8,9 +8,11 @@
 #include <sstream>
 #include <thread>
 
-#include "gantryd/journal.h"
-#include "gantryd/scan_job.h"
+#include "gantryd/engine/scan_job.h"
+#include "gantryd/formats/journal.h"
+#include "catch_names.h"
 #include "scratch.h"
+#include "sim_config.h"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
@@ -31,7 +33,7 @@ d::ScanRequest request(int n = 8) {
 }
 
 std::unique_ptr<d::ScanSession> session(std::uint64_t sim_seed = 1) {
-  return std::make_unique<d::ScanSession>(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json", GANTRY_DEFAULT_MODEL,
+  return std::make_unique<d::ScanSession>(test::sim_config_path(), GANTRY_DEFAULT_MODEL,
                                           d::BackendOptions{}, sim_seed);
 }
 
@@ -63,13 +65,13 @@ TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives th
   const fs::path full = scratch("full"), cut = scratch("cut");
   auto s1 = session();
   const d::ScanReport ref = run_until(*s1, r, full, -1, d::StopKind::none);
-  REQUIRE(ref.status == "complete");
+  REQUIRE(ref.status == d::ScanState::complete);
   REQUIRE(ref.mapped_rmse);
   CHECK(lines(full / "journal.jsonl") == 8);
 
   auto s2 = session();
   const d::ScanReport part = run_until(*s2, r, cut, 3, d::StopKind::abort);
-  CHECK(part.status == "aborted");
+  CHECK(part.status == d::ScanState::aborted);
   CHECK(part.samples_done == 3);
   CHECK(lines(cut / "journal.jsonl") == 3);
   CHECK(fs::exists(cut / "report.json"));
@@ -78,7 +80,7 @@ TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives th
   // A new session, as after a restart, with another noise seed.
   auto s3 = session(7);
   const d::ScanReport rest = run_until(*s3, r, cut, -1, d::StopKind::none, true);
-  REQUIRE(rest.status == "complete");
+  REQUIRE(rest.status == d::ScanState::complete);
   CHECK(rest.resumed_samples == 3);
   CHECK(rest.samples_done == 8);
   CHECK(lines(cut / "journal.jsonl") == 8);
@@ -94,11 +96,11 @@ TEST_CASE("scan job: a journal line cut short by a crash is dropped on resume", 
   const auto r = request(6);
   const fs::path f = scratch("torn");
   auto s1 = session();
-  REQUIRE(run_until(*s1, r, f, 2, d::StopKind::shutdown).status == "interrupted");
+  REQUIRE(run_until(*s1, r, f, 2, d::StopKind::shutdown).status == d::ScanState::interrupted);
   std::ofstream(f / "journal.jsonl", std::ios::app) << R"({"index": 4, "planned_dir)";
   auto s2 = session();
   const auto rest = run_until(*s2, r, f, -1, d::StopKind::none, true);
-  REQUIRE(rest.status == "complete");
+  REQUIRE(rest.status == d::ScanState::complete);
   CHECK(rest.resumed_samples == 2);
   CHECK(lines(f / "journal.jsonl") == 6);
 }
@@ -106,7 +108,7 @@ TEST_CASE("scan job: a journal line cut short by a crash is dropped on resume", 
 TEST_CASE("scan job: resuming refuses a plan that changed and a journal that is not of this plan", "[job]") {
   const fs::path f = scratch("changed");
   auto s1 = session();
-  REQUIRE(run_until(*s1, request(6), f, 2, d::StopKind::abort).status == "aborted");
+  REQUIRE(run_until(*s1, request(6), f, 2, d::StopKind::abort).status == d::ScanState::aborted);
   auto s2 = session();
   CHECK_THROWS_WITH(run_until(*s2, request(7), f, -1, d::StopKind::none, true), Contains("not resumable"));
   std::ofstream(f / "journal.jsonl", std::ios::app) << "{\"index\": 1}\n";
@@ -138,7 +140,7 @@ TEST_CASE("scan job: pause holds the scan after the current sample until resumed
   });
   const auto r = d::run_scan_job(*s, request(5), c, o);
   resumer.join();
-  CHECK(r.status == "complete");
+  CHECK(r.status == d::ScanState::complete);
   CHECK(done_at_pause == 2);
 }
 
@@ -147,8 +149,8 @@ TEST_CASE("scan job: directions for the same request come from the cache, skippe
   const auto r = request(5);
   const auto a = run_until(*s, r, scratch("cache-a"), -1, d::StopKind::none);
   const auto b = run_until(*s, r, scratch("cache-b"), -1, d::StopKind::none);
-  REQUIRE(a.status == "complete");
-  REQUIRE(b.status == "complete");
+  REQUIRE(a.status == d::ScanState::complete);
+  REQUIRE(b.status == d::ScanState::complete);
   CHECK(a.json["skipped"]["plan_from_cache"] == false);
   CHECK(b.json["skipped"]["plan_from_cache"] == true);
   // The second scan neither homes nor calibrates again (both still valid).
@@ -188,7 +190,7 @@ TEST_CASE("scan job: raw frames are kept when asked, as 16-bit PGM", "[job]") {
   auto r = request(3);
   r.raw_frames = true;
   const fs::path f = scratch("frames");
-  REQUIRE(run_until(*s, r, f, -1, d::StopKind::none).status == "complete");
+  REQUIRE(run_until(*s, r, f, -1, d::StopKind::none).status == d::ScanState::complete);
   int samples = 0, tiles = 0;
   for (const auto& e : fs::directory_iterator(f / "frames")) {
     const std::string n = e.path().filename().string();
@@ -215,11 +217,11 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
   r.material = "sample:grey-felt";
   auto clean_session = session();
   const d::ScanReport clean = run_until(*clean_session, r, scratch("flash-clean"), -1, d::StopKind::none);
-  REQUIRE(clean.status == "complete");
+  REQUIRE(clean.status == d::ScanState::complete);
   CHECK(clean.json["outliers"]["remeasured"].empty());
   CHECK(clean.json["outliers"]["rejected"].empty());
   nlohmann::json cfg;
-  std::ifstream(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json") >> cfg;
+  cfg = test::sim_json();
   bool seen = false;
   for (int at = 24; at <= 44 && !seen; ++at) {
     const fs::path dir = scratch("flash-" + std::to_string(at));
@@ -229,7 +231,7 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
     fs::create_directories(dir / "scan");
     const d::ScanReport rep = run_until(*s, r, dir / "scan", -1, d::StopKind::none);
     INFO("flash at light check " << at << ": " << rep.json.value("error", nlohmann::json()).dump());
-    REQUIRE(rep.status == "complete");
+    REQUIRE(rep.status == d::ScanState::complete);
     if (rep.json["outliers"]["remeasured"].empty()) continue;
     seen = true;
     INFO("flash at light check " << at);

@@ -30,7 +30,7 @@ struct SimAxisFixture {
   double far_target() const { return 180; }
   double short_wait_s() const { return 1.0; }
   void raise_alarm() {
-    sim.world->faults().add({"light_az", "alarm", sim.world->faults().count("light_az") + 1, 0});
+    sim.world->faults().add({"light_az", gantry::sim::InjectedFault::alarm, sim.world->faults().count("light_az") + 1, 0});
     REQUIRE(!a->start_move(near_target()));
   }
 };
@@ -93,7 +93,7 @@ struct SimCameraFixture {
   gantry::sim::SimCamera c{sim.world, sim.config.camera};
   hw::Camera& camera() { return c; }
   void drop_frames(bool on) {
-    if (on) sim.world->faults().add({"camera", "dropped_frame", sim.world->faults().count("camera") + 1, 0});
+    if (on) sim.world->faults().add({"camera", gantry::sim::InjectedFault::dropped_frame, sim.world->faults().count("camera") + 1, 0});
   }
 };
 
@@ -110,14 +110,14 @@ struct SimLightFixture {
   gantry::sim::SimLight l{sim.world, sim.config.light};
   hw::Light& light() { return l; }
   hw::Clock& clock() { return sim.world->clock(); }
-  void fail_lamp() { sim.world->faults().add({"light", "failure", 0, 1.0}); }
+  void fail_lamp() { sim.world->faults().add({"light", gantry::sim::InjectedFault::failure, 0, 1.0}); }
 };
 
 struct SerialLightFixture {
   test::LightRig rig;
   hw::Light& light() { return *rig.light; }
   hw::Clock& clock() { return rig.sim.world->clock(); }
-  void fail_lamp() { rig.sim.world->faults().add({"light", "failure", 0, 1.0}); }
+  void fail_lamp() { rig.sim.world->faults().add({"light", gantry::sim::InjectedFault::failure, 0, 1.0}); }
 };
 
 }  // namespace

@@ -46,7 +46,7 @@ TEST_CASE("serial light: a failed lamp is reported with the controller's fault, 
   LightRig r;
   REQUIRE(r.light->connect());
   REQUIRE(r.light->set_on(true));
-  r.sim.world->faults().add({"light", "failure", 0, 1.0});  // the lamp dies at the next look
+  r.sim.world->faults().add({"light", gantry::sim::InjectedFault::failure, 0, 1.0});  // the lamp dies at the next look
   const auto st = r.light->state().value();
   CHECK(!st.lamp_ok);
   CHECK_THAT(st.fault_text, Contains("lamp open circuit"));

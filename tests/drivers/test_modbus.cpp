@@ -187,7 +187,7 @@ TEST_CASE("modbus: a stalled move is an alarm with the drive's code, not a succe
   CAPTURE(family);
   ModbusRig r(family, "tcp");
   r.ready();
-  r.sim.world->faults().add({"light_az", "stall", 1, 0});  // the next move of the simulated motor stalls
+  r.sim.world->faults().add({"light_az", gantry::sim::InjectedFault::stall, 1, 0});  // the next move of the simulated motor stalls
   REQUIRE(r.axis->start_move(120));
   const auto w = r.axis->wait_idle(60);
   REQUIRE(!w);

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "gantry_test.h"
+#include "sim_config.h"
 
 using Catch::Matchers::Contains;
 

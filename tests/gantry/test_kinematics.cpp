@@ -3,10 +3,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
 #include "gantry/geometry.h"
 #include "gantry/motion.h"
-#include "gantry_test.h"
+#include "sim_config.h"
 
 namespace {
 

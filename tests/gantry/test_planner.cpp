@@ -5,12 +5,12 @@
 #include <numbers>
 #include <set>
 
+#include "base/rng.h"
 #include "brdf/direction_sets.h"
 #include "brdf/merl_grid.h"
-#include "brdf/rng.h"
 #include "gantry/motion.h"
 #include "gantry/reachability.h"
-#include "gantry_test.h"
+#include "sim_config.h"
 
 namespace {
 constexpr double kPi = std::numbers::pi;

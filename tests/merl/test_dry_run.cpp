@@ -9,11 +9,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "brdf/merl_binary.h"
-#include "brdf/units.h"
+#include "base/units.h"
 #include "brdf/dirs_file.h"
+#include "brdf/merl_binary.h"
 #include "gantry/geometry.h"
-#include "gantryd/dry_run.h"
+#include "gantryd/engine/dry_run.h"
+#include "sim_config.h"
+#include "scratch.h"
 
 namespace {
 
@@ -21,12 +23,12 @@ namespace fs = std::filesystem;
 
 // The output folder of a named run (the same for every call in this process).
 fs::path scratch(const std::string& name) {
-  return fs::temp_directory_path() / ("gantry-dry-" + name + "-" + std::to_string(::getpid()));
+  return test::scratch_path("gantry-dry", name);
 }
 
 gantry::daemon::DryRunOptions options(const std::string& name) {
   gantry::daemon::DryRunOptions o;
-  o.config = fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json";
+  o.config = test::sim_config_path();
   o.model = fs::path(GANTRY_FIXTURE_DIR) / "merl90.model";
   o.request.material = (fs::path(GANTRY_SHARED_DATA_DIR) / "nbrdf" / "merl" / "specular-violet-phenolic.json").string();
   o.request.samples = 20;
@@ -192,7 +194,7 @@ TEST_CASE("dry run: light and camera swapped in the geometry make the error seve
 
 TEST_CASE("dry run: a lamp failure mid-scan keeps the samples measured so far", "[dry-run]") {
   // A copy of the default config with a lamp failure at the 20th light check.
-  auto j = nlohmann::json::parse(slurp(fs::path(GANTRY_SOURCE_DIR) / "config" / "sim.json"));
+  auto j = nlohmann::json::parse(slurp(test::sim_config_path()));
   j["simulation"]["faults"] = {{{"device", "light"}, {"kind", "failure"}, {"at", 20}}};
   auto o = options("lamp");
   const fs::path cfg = o.out.string() + "-sim-lamp.json";

@@ -12,8 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gantryd/dry_run.h"
-#include "../drivers/subprocess.h"
+#include "gantryd/engine/dry_run.h"
+#include "subprocess.h"
+#include "scratch.h"
 
 namespace fs = std::filesystem;
 
@@ -29,7 +30,7 @@ gantry::daemon::DryRunOptions options(const std::string& config, const std::stri
   o.request.seed = 3;
   o.request.sim_seed = 11;
   o.request.render = false;
-  o.out = fs::temp_directory_path() / ("gantry-dry-" + name + "-" + std::to_string(::getpid()));
+  o.out = test::scratch_path("gantry-dry", name);
   return o;
 }
 

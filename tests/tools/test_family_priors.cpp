@@ -5,7 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
+#include "brdf/analytic/priors.h"
 #include "family_priors.h"
 
 namespace {
@@ -81,12 +82,27 @@ TEST_CASE("Family priors: means of their members, weights over kept members, pro
       double mean = 0;
       for (int m : f.members) mean += z[static_cast<std::size_t>(m)][static_cast<std::size_t>(k)] / static_cast<double>(f.members.size());
       CHECK(f.mean[static_cast<std::size_t>(k)] == Approx(mean).margin(1e-12));
-      CHECK(f.chol[static_cast<std::size_t>(k * kP + k)] > 0);  // a Cholesky factor: positive diagonal
+      CHECK(f.chol[brdf::analytic::chol_index(k, k)] > 0);  // a Cholesky factor: positive diagonal
     }
   }
   const std::string src = fit_priors::priors_source(fam, "// test\n");
   CHECK(src.find("kFamilies[]") != std::string::npos);
   CHECK(src.find(", 10, 0.33333333333333331,") != std::string::npos);  // 10 of 30 kept materials
+  // L's lower triangle only, one row per line: row r holds r + 1 numbers.
+  const auto at = src.find("},\n     {");
+  REQUIRE(at != std::string::npos);
+  const std::string block = src.substr(at + 9, src.find("}}", at) - at - 9);
+  int rows = 0;
+  std::size_t start = 0;
+  for (std::size_t nl = block.find('\n'); start <= block.size(); nl = block.find('\n', start)) {
+    const std::string row = block.substr(start, nl == std::string::npos ? std::string::npos : nl - start);
+    const auto numbers = std::count(row.begin(), row.end(), ',') + (nl == std::string::npos ? 1 : 0);
+    CHECK(numbers == rows + 1);
+    ++rows;
+    if (nl == std::string::npos) break;
+    start = nl + 1;
+  }
+  CHECK(rows == kP);
 }
 
 TEST_CASE("A mixture over k-means partitions: every partition's families, weights summing to one", "[fit_priors]") {

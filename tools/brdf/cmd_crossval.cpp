@@ -1,7 +1,7 @@
 // k-fold cross-validation over a whole material set: fold f holds out every k-th material (sorted by
 // name, starting at f), trains a model on the rest, and evaluates a direction set and reconstruction
 // on the held-out ones. Nothing is tuned to one fixed split of 10 test materials.
-#include "brdf/output_file.h"
+#include "base/output_file.h"
 #include <unistd.h>
 
 #include <chrono>
@@ -10,7 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "brdf/error.h"
+#include "base/error.h"
 #include "brdf/evaluation.h"
 #include "brdf/material_source.h"
 #include "brdf/training.h"

@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "brdf/error.h"
-#include "brdf/output_file.h"
+#include "base/error.h"
+#include "base/output_file.h"
 #include "commands.h"
-#include "brdf/sphere_mode.h"
 #include "brdf/dirs_file.h"
+#include "brdf/sphere_mode.h"
 
 namespace brdf::cli {
 namespace {

@@ -2,8 +2,8 @@
 #include <memory>
 #include <optional>
 
-#include "brdf/error.h"
-#include "brdf/output_file.h"
+#include "base/error.h"
+#include "base/output_file.h"
 #include "brdf/evaluation.h"
 #include "brdf/material_source.h"
 #include "commands.h"
@@ -36,28 +36,16 @@ struct EvalArgs {
   std::uint64_t seed = 1;
 };
 
-int run_eval(const EvalArgs& a) {
-  const Model model = Model::open(a.model);
-  if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ridge" && a.reconstruction != "ward")
-    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best, ridge or ward");
-  const bool ward = a.reconstruction == "ward";  // the parametric baseline instead of eq. 12
-  const ReconstructionOptions ro = reconstruction_options(ward ? "best" : a.reconstruction, a.components, a.eta);
+// The sample counts: -n, else a file's own, industry's 5, sphere mode's 1, 2, 5, or 1, 2, 5, 10, 20.
+std::vector<int> eval_counts(const EvalArgs& a, int file_n) {
+  if (!a.ns.empty()) return parse_ns(a.ns);
+  if (file_n > 0) return {file_n};
+  if (a.directions == "industry") return {5};
+  if (a.mode == "sphere") return {1, 2, 5};
+  return {1, 2, 5, 10, 20};
+}
 
-  std::vector<int> ns;
-  const int file_n = file_direction_count(a.directions);
-  if (a.mode != "point" && a.mode != "sphere") throw InputError("--mode \"" + a.mode + "\": expected point or sphere");
-  if (!a.ns.empty())
-    ns = parse_ns(a.ns);
-  else if (file_n > 0)
-    ns = {file_n};
-  else if (a.directions == "industry")
-    ns = {5};
-  else if (a.mode == "sphere")
-    ns = {1, 2, 5};
-  else
-    ns = {1, 2, 5, 10, 20};
-
-  std::vector<std::uint8_t> mask;
+DirectionRequest eval_request(const EvalArgs& a, std::vector<std::uint8_t>& mask) {
   DirectionRequest req;
   req.set = a.directions;
   req.restarts = a.restarts;
@@ -71,6 +59,48 @@ int run_eval(const EvalArgs& a) {
     mask = read_mask(a.mask);
     req.mask = &mask;
   }
+  return req;
+}
+
+void eval_sphere(const Model& model, const EvalArgs& a, const std::vector<TestMaterial>& tests, Pipeline pipeline,
+                 const std::vector<int>& ns, const ImageCheck* img, Json& report) {
+  std::printf("%-10s %4s %10s %6s %10s %18s\n", "method", "n", "RMSE", "k", "eta", "image mean/max/>4");
+  const SphereData data = prepare_sphere_data(model, tests);
+  for (const Json& r : evaluate_sphere_sets(model, data, a.directions, a.objective, pipeline, ns, tests, img)) {
+    report["results"].push_back(r);
+    std::printf("%-10s %4d %10.4f %6d %10.4g %18s   theta_d:", a.directions.c_str(), r["n"].get<int>(),
+                r["mean_mapped_rmse"].get<double>(), r["components"].get<int>(), r["eta"].get<double>(),
+                image_column(r).c_str());
+    for (const auto& d : r["directions"]) std::printf(" %g", d["theta_d_deg"].get<double>());
+    std::printf("\n");
+  }
+}
+
+void eval_points(const Model& model, const std::vector<TestMaterial>& tests, const DirectionRequest& req,
+                 const ReconstructionOptions& ro, bool ward, const std::vector<int>& ns, const std::string& method,
+                 const ImageCheck* img, Json& report) {
+  std::printf("%-10s %4s %10s %6s %10s %12s %18s\n", "method", "n", "RMSE", "k", "eta", "kappa", "image mean/max/>4");
+  for (int n : ns) {
+    const Json r = evaluate_point_set(model, tests, req, ro, ward, n, method, img);
+    report["results"].push_back(r);
+    std::printf("%-10s %4d %10.4f %6s %10s %12.4g %18s\n", method.c_str(), n, r["mean_mapped_rmse"].get<double>(),
+                r.contains("components") ? std::to_string(r["components"].get<int>()).c_str() : "-",
+                r.contains("eta") ? std::to_string(r["eta"].get<double>()).substr(0, 8).c_str() : "-",
+                r["condition_number"].get<double>(), image_column(r).c_str());
+  }
+}
+
+int run_eval(const EvalArgs& a) {
+  const Model model = Model::open(a.model);
+  if (a.reconstruction != "paper" && a.reconstruction != "best" && a.reconstruction != "ridge" && a.reconstruction != "ward")
+    throw InputError("--reconstruction \"" + a.reconstruction + "\": expected paper, best, ridge or ward");
+  const bool ward = a.reconstruction == "ward";  // the parametric baseline instead of eq. 12
+  const ReconstructionOptions ro = reconstruction_options(ward ? "best" : a.reconstruction, a.components, a.eta);
+  const int file_n = file_direction_count(a.directions);
+  if (a.mode != "point" && a.mode != "sphere") throw InputError("--mode \"" + a.mode + "\": expected point or sphere");
+  const std::vector<int> ns = eval_counts(a, file_n);
+  std::vector<std::uint8_t> mask;
+  const DirectionRequest req = eval_request(a, mask);
 
   const auto owned = open_test_materials(a.test);
   if (!a.json.empty()) check_output_target(a.json, "REPORT.json");
@@ -101,29 +131,9 @@ int run_eval(const EvalArgs& a) {
   report["mode"] = a.mode;
   if (a.mode == "sphere") {
     if (ward) throw InputError("--reconstruction ward is for point mode");
-    std::printf("%-10s %4s %10s %6s %10s %18s\n", "method", "n", "RMSE", "k", "eta", "image mean/max/>4");
-    const SphereData data = prepare_sphere_data(model, tests);
-    for (const Json& r : evaluate_sphere_sets(model, data, a.directions, a.objective, ro.pipeline, ns, tests, img)) {
-      report["results"].push_back(r);
-      std::printf("%-10s %4d %10.4f %6d %10.4g %18s   theta_d:", a.directions.c_str(), r["n"].get<int>(),
-                  r["mean_mapped_rmse"].get<double>(), r["components"].get<int>(), r["eta"].get<double>(),
-                  image_column(r).c_str());
-      for (const auto& d : r["directions"]) std::printf(" %g", d["theta_d_deg"].get<double>());
-      std::printf("\n");
-    }
-    std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
-    if (!a.json.empty()) write_json(a.json, report);
-    return 0;
-  }
-  std::printf("%-10s %4s %10s %6s %10s %12s %18s\n", "method", "n", "RMSE", "k", "eta", "kappa", "image mean/max/>4");
-  const std::string method = file_n > 0 ? "file" : a.directions;
-  for (int n : ns) {
-    const Json r = evaluate_point_set(model, tests, req, ro, ward, n, method, img);
-    report["results"].push_back(r);
-    std::printf("%-10s %4d %10.4f %6s %10s %12.4g %18s\n", method.c_str(), n, r["mean_mapped_rmse"].get<double>(),
-                r.contains("components") ? std::to_string(r["components"].get<int>()).c_str() : "-",
-                r.contains("eta") ? std::to_string(r["eta"].get<double>()).substr(0, 8).c_str() : "-",
-                r["condition_number"].get<double>(), image_column(r).c_str());
+    eval_sphere(model, a, tests, ro.pipeline, ns, img, report);
+  } else {
+    eval_points(model, tests, req, ro, ward, ns, file_n > 0 ? "file" : a.directions, img, report);
   }
   std::printf("projection onto all %d components: %.4f\n", model.components(), report["projection_bound"].get<double>());
   if (!a.json.empty()) write_json(a.json, report);

@@ -12,7 +12,7 @@
 #include "brdf/model_file.h"
 #include "commands.h"
 #include "test_materials.h"
-#include "brdf/units.h"
+#include "base/units.h"
 
 namespace brdf::cli {
 namespace {

@@ -3,14 +3,14 @@
 #include <memory>
 #include <numbers>
 
-#include "brdf/error.h"
-#include "brdf/output_file.h"
+#include "base/error.h"
+#include "base/output_file.h"
 #include "brdf/merl_binary.h"
 #include "commands.h"
 #include "brdf/dirs_file.h"
 #include "model_paths.h"
 #include "pipeline_args.h"
-#include "brdf/units.h"
+#include "base/units.h"
 #include <optional>
 
 namespace brdf::cli {

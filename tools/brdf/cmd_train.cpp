@@ -8,10 +8,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include "base/checksum.h"
+#include "base/error.h"
+#include "base/output_file.h"
 #include "brdf/analytic/generator.h"
-#include "brdf/checksum.h"
-#include "brdf/error.h"
-#include "brdf/output_file.h"
 #include "brdf/material_source.h"
 #include "brdf/model_file.h"
 #include "brdf/training.h"
@@ -66,15 +66,9 @@ void print_summary(const std::filesystem::path& out, const TrainedModel& tm, std
   std::printf("  checksum      %s\n", hex64(checksum).c_str());
 }
 
-int run_train(const TrainArgs& a) {
-  if (a.materials.empty() && a.builtin == 0)
-    throw InputError("give --materials PATH..., --builtin N, or both (measured materials and N built-in ones)");
-  if (a.builtin < 0 || a.builtin > 10000) throw InputError("--builtin " + std::to_string(a.builtin) + " outside [1, 10000]");
-  if (!a.split.empty() && a.split != "soft-specular")
-    throw InputError("--split \"" + a.split + "\": the only split is \"soft-specular\"");
-
+// The materials of --materials and --builtin, names unique; `source` says where they came from.
+std::vector<std::unique_ptr<Material>> train_materials(const TrainArgs& a, std::string& source) {
   std::vector<std::unique_ptr<Material>> owned;
-  std::string source;
   if (!a.materials.empty()) {
     std::vector<std::filesystem::path> paths(a.materials.begin(), a.materials.end());
     owned = open_materials(paths);
@@ -87,13 +81,16 @@ int run_train(const TrainArgs& a) {
     source += (source.empty() ? "" : " plus ") + std::string("builtin analytic database, ") + std::to_string(a.builtin) +
               " materials, seed " + std::to_string(a.seed);
   }
-  {
-    std::set<std::string> seen;
-    for (const auto& m : owned)
-      if (!seen.insert(m->name()).second)
-        throw InputError("material \"" + m->name() + "\" is given twice (names must be unique in a training set)");
-  }
+  std::set<std::string> seen;
+  for (const auto& m : owned)
+    if (!seen.insert(m->name()).second)
+      throw InputError("material \"" + m->name() + "\" is given twice (names must be unique in a training set)");
+  return owned;
+}
 
+// Training and held-out materials after --exclude and --holdout, each name of which must be given.
+void split_training(const TrainArgs& a, const std::vector<std::unique_ptr<Material>>& owned,
+                    std::vector<const Material*>& training, std::vector<const Material*>& holdout) {
   std::set<std::string> excluded, held;
   for (const auto& n : split_commas(a.exclude)) excluded.insert(n);
   if (!a.holdout.empty())
@@ -104,14 +101,47 @@ int run_train(const TrainArgs& a) {
     if (!names.count(n)) throw InputError("--exclude: material \"" + n + "\" is not among the given materials");
   for (const auto& n : held)
     if (!names.count(n)) throw InputError("--holdout: material \"" + n + "\" is not among the given materials");
-
-  std::vector<const Material*> training, holdout;
   for (const auto& m : owned) {
     if (held.count(m->name()))
       holdout.push_back(m.get());
     else if (!excluded.count(m->name()))
       training.push_back(m.get());
   }
+}
+
+// The Sec. 8 soft and specular models beside `out`, trained on the two parts of the training set.
+void train_split(const TrainArgs& a, TrainedModel& tm, const std::vector<const Material*>& training,
+                 const std::vector<const Material*>& holdout, const TrainOptions& opt, const TrainProgress& progress,
+                 OutputSet& set) {
+  std::vector<const Material*> soft, specular;
+  for (std::size_t t = 0; t < training.size(); ++t)
+    (tm.split_rule.is_specular(tm.peak_ratio[t]) ? specular : soft).push_back(training[t]);
+  std::printf("soft/specular split at peak ratio %.3g: %zu soft, %zu specular\n", a.split_threshold, soft.size(),
+              specular.size());
+  for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}})
+    if (part->size() < 2)
+      throw InputError(std::string("--split: the ") + role + " set has " + std::to_string(part->size()) +
+                       " materials, at least 2 are needed (adjust --split-threshold)");
+  tm = TrainedModel{};  // its memory, before the next training
+  for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}}) {
+    TrainOptions sub = opt;
+    sub.role = role;
+    const TrainedModel stm = train_model(*part, holdout, sub, progress);
+    const auto path = sibling_model(a.out, role);
+    print_summary(path, stm, write_model(set.add(path), stm), holdout.size());
+  }
+}
+
+int run_train(const TrainArgs& a) {
+  if (a.materials.empty() && a.builtin == 0)
+    throw InputError("give --materials PATH..., --builtin N, or both (measured materials and N built-in ones)");
+  if (a.builtin < 0 || a.builtin > 10000) throw InputError("--builtin " + std::to_string(a.builtin) + " outside [1, 10000]");
+  if (!a.split.empty() && a.split != "soft-specular")
+    throw InputError("--split \"" + a.split + "\": the only split is \"soft-specular\"");
+  std::string source;
+  const auto owned = train_materials(a, source);
+  std::vector<const Material*> training, holdout;
+  split_training(a, owned, training, holdout);
   if (!a.exclude.empty()) source += " excluding " + a.exclude;
   if (!a.holdout.empty()) source += " holding out " + a.holdout;
 
@@ -120,7 +150,7 @@ int run_train(const TrainArgs& a) {
   opt.max_components = a.components;
   opt.source = source;
   opt.split_rule.threshold = a.split_threshold;
-  auto progress = [](const std::string& stage) { spdlog::info("{}", stage); };
+  const TrainProgress progress = [](const std::string& stage) { spdlog::info("{}", stage); };
 
   const std::filesystem::path out = a.out;
   check_output_target(out, "model");
@@ -131,25 +161,7 @@ int run_train(const TrainArgs& a) {
   // are written are they renamed into place, so a failure leaves the earlier set whole.
   OutputSet set;
   print_summary(out, tm, write_model(set.add(out), tm), holdout.size());
-  if (a.split == "soft-specular") {
-    std::vector<const Material*> soft, specular;
-    for (std::size_t t = 0; t < training.size(); ++t)
-      (tm.split_rule.is_specular(tm.peak_ratio[t]) ? specular : soft).push_back(training[t]);
-    std::printf("soft/specular split at peak ratio %.3g: %zu soft, %zu specular\n", a.split_threshold, soft.size(),
-                specular.size());
-    for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}})
-      if (part->size() < 2)
-        throw InputError(std::string("--split: the ") + role + " set has " + std::to_string(part->size()) +
-                         " materials, at least 2 are needed (adjust --split-threshold)");
-    tm = TrainedModel{};  // its memory, before the next training
-    for (const auto& [role, part] : {std::pair{"soft", &soft}, std::pair{"specular", &specular}}) {
-      TrainOptions sub = opt;
-      sub.role = role;
-      const TrainedModel stm = train_model(*part, holdout, sub, progress);
-      const auto path = sibling_model(out, role);
-      print_summary(path, stm, write_model(set.add(path), stm), holdout.size());
-    }
-  }
+  if (a.split == "soft-specular") train_split(a, tm, training, holdout, opt, progress, set);
   set.commit();
   return 0;
 }

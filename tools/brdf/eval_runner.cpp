@@ -1,8 +1,9 @@
 #include "eval_runner.h"
 
+#include "base/error.h"
 #include "brdf/direction_sets.h"
-#include "brdf/error.h"
 #include "brdf/dirs_file.h"
+#include "brdf/named_sets.h"
 
 namespace brdf::cli {
 
@@ -116,10 +117,11 @@ std::vector<Json> evaluate_sphere_sets(const Model& model, const SphereData& dat
   std::vector<Json> out;
   for (int n : ns) {
     std::vector<int> slices;
-    if (set == "table2") {
+    const NamedSetInfo* named = named_set(set);
+    if (named && named->set == NamedSet::table2) {
       for (double td : table2_theta_d_rad(n)) slices.push_back(merl::lookup({0, td, 0}).theta_d);
       if (slices.empty()) throw InputError("--directions table2: Table 2 has sets for n = 1, 2, 5, not " + std::to_string(n));
-    } else if (set == "optimized") {
+    } else if (named && named->set == NamedSet::optimized) {
       slices = optimize_slices(model, g, n, objective == "condition" ? SliceObjective::condition_number : SliceObjective::replay,
                                {model.components(), 40.0})
                    .slices;

@@ -3,7 +3,7 @@
 // (ridge: best's held-out k and eta with eq. 12 instead of the kernel prior).
 #include <string>
 
-#include "brdf/error.h"
+#include "base/error.h"
 #include "brdf/reconstruction.h"
 
 namespace brdf::cli {

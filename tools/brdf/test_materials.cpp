@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
+#include "base/error.h"
 #include "brdf/analytic/samples.h"
-#include "brdf/error.h"
 #include "brdf/material_source.h"
 
 namespace brdf::cli {

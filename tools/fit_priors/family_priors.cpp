@@ -8,7 +8,8 @@
 
 #include <Eigen/Dense>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
+#include "brdf/analytic/priors.h"
 
 namespace fit_priors {
 namespace a = brdf::analytic;
@@ -112,9 +113,9 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
     cov.diagonal() += shrink * diag + Eigen::VectorXd::Constant(kP, 1e-6);
     const Eigen::MatrixXd L = cov.llt().matrixL();
     for (int p = 0; p < kP; ++p) f.mean[static_cast<std::size_t>(p)] = fm[p];
-    f.chol.assign(static_cast<std::size_t>(kP * kP), 0.0);
+    f.chol.assign(static_cast<std::size_t>(brdf::analytic::kCholEntries), 0.0);
     for (int r = 0; r < kP; ++r)
-      for (int q = 0; q <= r; ++q) f.chol[static_cast<std::size_t>(r * kP + q)] = L(r, q);
+      for (int q = 0; q <= r; ++q) f.chol[brdf::analytic::chol_index(r, q)] = L(r, q);
     f.name = describe(f.mean);
     out.push_back(std::move(f));
   }
@@ -175,10 +176,12 @@ std::string priors_source(const std::vector<Family>& families, const std::string
       s += b;
     }
     s += "},\n     {";
-    for (int p = 0; p < kP * kP; ++p) {
-      std::snprintf(b, sizeof b, "%s%s%.9g", p ? "," : "", p && p % kP == 0 ? "\n      " : " ", f.chol[static_cast<std::size_t>(p)]);
-      s += b;
-    }
+    for (int r = 0; r < kP; ++r)
+      for (int q = 0; q <= r; ++q) {
+        const char* sep = !r ? "" : !q ? ",\n      " : ", ";  // one row of L per line
+        std::snprintf(b, sizeof b, "%s%.9g", q && !r ? ", " : sep, f.chol[brdf::analytic::chol_index(r, q)]);
+        s += b;
+      }
     s += "}},\n";
   }
   s += "};\n\n}  // namespace\n\nstd::span<const FamilyPrior> fitted_priors() { return kFamilies; }\n\n}  // namespace brdf::analytic\n";

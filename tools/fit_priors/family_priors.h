@@ -2,7 +2,7 @@
 // Families of fitted parameter vectors (k-means on standardised parameters, k-means++ seeding, the
 // least-inertia run of `restarts` seeds derived from `seed`) and their Gaussian priors (mean; covariance shrunk towards its diagonal, Ledoit-Wolf style with
 // a fixed weight, so that a family smaller than the dimension still has a proper covariance), written
-// as the C++ table core/src/analytic/fitted_priors.cpp.
+// as the C++ table core/brdf/generated/fitted_priors.cpp.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,7 +15,7 @@ struct Family {
   std::string name;
   std::vector<int> members;  // indices into the fitted list
   brdf::analytic::TwoLobeParams mean{};
-  std::vector<double> chol;  // kTwoLobeParams^2, lower, row-major
+  std::vector<double> chol;  // the lower triangle, packed by rows (brdf::analytic::chol_index)
 };
 
 // inertia_out: the kept run's sum of squared (standardised) distances to its centres; kept_restart: its index.

@@ -1,6 +1,6 @@
 // fit-priors: development-time fit of measured materials to the built-in database's two-lobe family
 // and of per-family Gaussian priors to the fitted parameters (docs/model.md). Not part of the product:
-// its output, core/src/analytic/fitted_priors.cpp, holds only the families' means and covariances.
+// its output, core/brdf/generated/fitted_priors.cpp, holds only the families' means and covariances.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,9 +9,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "brdf/error.h"
+#include "base/error.h"
+#include "base/output_file.h"
 #include "brdf/material_source.h"
-#include "brdf/output_file.h"
 #include "cli/run_tool.h"
 #include "family_priors.h"
 #include "two_lobe_fit.h"
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   Args a;
   CLI::App app{"fit-priors - fit measured materials to the two-lobe family and its family priors"};
   app.add_option("--materials", a.materials, "NBRDF .json or MERL .binary files, or folders of them")->required();
-  app.add_option("--out", a.out, "The C++ table to write (core/src/analytic/fitted_priors.cpp)")->required();
+  app.add_option("--out", a.out, "The C++ table to write (core/brdf/generated/fitted_priors.cpp)")->required();
   app.add_option("--fits", a.fits, "Also write each material's fitted parameters (JSON)");
   app.add_option("--families", a.families, "Number of families")->capture_default_str()->check(CLI::Range(1, 20));
   app.add_option("--kmeans-restarts", a.kmeans_restarts, "k-means++ seedings; the least inertia is kept")

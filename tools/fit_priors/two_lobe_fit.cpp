@@ -6,8 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "base/rng.h"
 #include "brdf/merl_grid.h"
-#include "brdf/rng.h"
 
 namespace fit_priors {
 namespace a = brdf::analytic;

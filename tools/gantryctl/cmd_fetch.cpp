@@ -2,9 +2,9 @@
 #include <filesystem>
 #include <regex>
 
-#include "brdf/error.h"
-#include "brdf/input_file.h"
-#include "brdf/output_file.h"
+#include "base/error.h"
+#include "base/input_file.h"
+#include "base/output_file.h"
 #include "commands.h"
 
 namespace gantryctl {

@@ -1,6 +1,6 @@
 #include <cstdio>
 
-#include "brdf/input_file.h"
+#include "base/input_file.h"
 #include "commands.h"
 #include "follow.h"
 

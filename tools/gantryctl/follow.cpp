@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <thread>
 
+#include "gantryd/formats/scan_state.h"
+
 namespace gantryctl {
 namespace {
 
@@ -39,12 +41,14 @@ void bar(const nlohmann::json& p, bool tty) {
 }  // namespace
 
 bool terminal(const std::string& s) {
-  return s == "complete" || s == "failed" || s == "aborted" || s == "stopped" || s == "interrupted" || s == "cancelled";
+  const auto st = gantry::daemon::state_from_name(s);
+  return st && gantry::daemon::is_final(*st);
 }
 
 int exit_for_status(const std::string& s) {
-  if (s == "complete") return kOk;
-  if (s == "failed") return kFailure;
+  const auto st = gantry::daemon::state_from_name(s);
+  if (st == gantry::daemon::ScanState::complete) return kOk;
+  if (st == gantry::daemon::ScanState::failed) return kFailure;
   return kStopped;
 }
 

@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "follow.h"
-#include "gantryd/token_file.h"
+#include "gantryd/formats/token_file.h"
 
 namespace gantryctl {
 

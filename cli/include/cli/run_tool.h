@@ -17,7 +17,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "brdf/error.h"
+#include "base/error.h"
 
 namespace cli {
 

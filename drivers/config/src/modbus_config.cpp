@@ -40,6 +40,112 @@ int bit(const ConfigNode& bits, const std::string& name, const Register& r) {
   return static_cast<int>(bits.integer(name, 0, r.words * 16 - 1));
 }
 
+void parse_cia402(const ConfigNode& root, const ConfigNode& regs, RegisterMap& m) {
+  auto& c = m.cia402;
+  for (auto [name, reg, required] : std::initializer_list<std::tuple<const char*, Register*, bool>>{
+           {"controlword", &c.controlword, true},
+           {"statusword", &c.statusword, true},
+           {"modes_of_operation", &c.modes_of_operation, true},
+           {"modes_display", &c.modes_display, true},
+           {"target_position", &c.target_position, true},
+           {"profile_velocity", &c.profile_velocity, true},
+           {"profile_acceleration", &c.profile_acceleration, true},
+           {"profile_deceleration", &c.profile_deceleration, true},
+           {"homing_method", &c.homing_method, true},
+           {"homing_speed", &c.homing_speed, false},
+           {"homing_acceleration", &c.homing_acceleration, false},
+           {"following_error_actual", &c.following_error_actual, false}})
+    *reg = parse_register(regs, name, required);
+  c.position_actual = m.position;
+  if (root.has("direct_data")) root.fail("direct_data", "belongs to protocol direct_data");
+  const ConfigNode p = root.child("cia402");
+  p.only_keys({"mode_profile_position", "mode_homing", "homing_method_negative", "homing_method_positive", "homed_bit"});
+  c.mode_profile_position = static_cast<int>(p.integer("mode_profile_position", 1, -128, 127));
+  c.mode_homing = static_cast<int>(p.integer("mode_homing", 6, -128, 127));
+  c.homing_method_negative = static_cast<int>(p.integer("homing_method_negative", 17, -128, 127));
+  c.homing_method_positive = static_cast<int>(p.integer("homing_method_positive", 18, -128, 127));
+  c.bit_homed = static_cast<int>(p.integer("homed_bit", -1, -1, 15));
+}
+
+// The operation block: its fields in write order, with a position and a trigger, one Modbus write long.
+void parse_block(const ConfigNode& p, DirectDataMap& d) {
+  const ConfigNode block = p.child("block");
+  const std::vector<std::string> fields = {"operation_no", "method", "position", "speed", "acceleration",
+                                           "deceleration", "current", "trigger", "unused"};
+  bool has_position = false, has_trigger = false;
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const auto& e = block.json()[i];
+    if (!e.is_string()) block.at(i).fail("", "must be a field name");
+    const std::string f = e.get<std::string>();
+    bool ok = false;
+    for (const auto& k : fields) ok = ok || k == f;
+    if (!ok) block.at(i).fail("", "unknown field (known: operation_no, method, position, speed, acceleration, deceleration, current, trigger, unused)");
+    has_position = has_position || f == "position";
+    has_trigger = has_trigger || f == "trigger";
+    d.block.push_back(f);
+  }
+  if (!has_position || !has_trigger) p.fail("block", "must hold a position and a trigger");
+  if (d.block.size() * 2 > 123) p.fail("block", "longer than one Modbus write (61 fields)");
+  if (d.block_address + static_cast<int>(d.block.size()) * 2 > 0x10000) p.fail("block_address", "the block runs past 0xFFFF");
+}
+
+// The drive's ranges of the block's fields, [min, max] within 32 bits.
+void parse_ranges(const ConfigNode& p, DirectDataMap& d) {
+  const auto ranges = p.optional_child("ranges");
+  if (!ranges) return;
+  ranges->only_keys({"speed", "acceleration", "deceleration", "current"});
+  for (const auto& [field, _] : ranges->json().items()) {
+    const auto v = ranges->numbers(field, 2);
+    const double lo = v[0], hi = v[1];
+    if (!(lo >= 0 && hi >= lo && hi <= 4294967295.0)) ranges->fail(field, "must be [min, max], 0 <= min <= max <= 4294967295 (a 32-bit field)");
+    d.ranges[field] = {lo, hi};
+  }
+  if (const auto it = d.ranges.find("current");
+      it != d.ranges.end() && (d.operating_current < it->second.first || d.operating_current > it->second.second))
+    p.fail("operating_current", std::to_string(d.operating_current) + " is outside /direct_data/ranges/current");
+}
+
+void parse_direct_data(const ConfigNode& root, const ConfigNode& regs, RegisterMap& m) {
+  auto& d = m.direct;
+  d.input_command = parse_register(regs, "input_command", true);
+  d.output_status = parse_register(regs, "output_status", true);
+  if (root.has("cia402")) root.fail("cia402", "belongs to protocol cia402");
+  const ConfigNode p = root.child("direct_data");
+  p.only_keys({"block_address", "block", "method_absolute", "operating_current", "trigger_value", "ranges", "input_bits", "status_bits"});
+  d.block_address = address(p, "block_address");
+  parse_block(p, d);
+  d.method_absolute = static_cast<std::int32_t>(p.integer("method_absolute", 1, 0, 0x7FFFFFFF));
+  d.operating_current = static_cast<std::int32_t>(p.integer("operating_current", 1000, 0, 0x7FFFFFFF));
+  d.trigger_value = static_cast<std::int32_t>(p.integer("trigger_value", 1, 1, 0x7FFFFFFF));
+  parse_ranges(p, d);
+  const ConfigNode in = p.child("input_bits");
+  in.only_keys({"home", "stop", "alarm_reset"});
+  d.bit_home = bit(in, "home", d.input_command);
+  d.bit_stop = bit(in, "stop", d.input_command);
+  d.bit_alarm_reset = bit(in, "alarm_reset", d.input_command);
+  const ConfigNode out = p.child("status_bits");
+  out.only_keys({"home_end", "ready", "alarm", "move", "in_position"});
+  d.bit_ready = bit(out, "ready", d.output_status);
+  d.bit_alarm = bit(out, "alarm", d.output_status);
+  d.bit_move = bit(out, "move", d.output_status);
+  d.bit_in_position = bit(out, "in_position", d.output_status);
+  d.bit_home_end = out.has("home_end") ? bit(out, "home_end", d.output_status) : -1;
+}
+
+// Alarm codes ("0x.." or decimal) to the drive manual's texts.
+void parse_alarms(const ConfigNode& root, RegisterMap& m) {
+  const auto alarms = root.optional_child("alarms");
+  if (!alarms) return;
+  for (const auto& [code, text] : alarms->json().items()) {
+    char* end = nullptr;
+    const long v = code.size() > 2 && code[0] == '0' && (code[1] == 'x' || code[1] == 'X') ? std::strtol(code.c_str() + 2, &end, 16)
+                                                                                          : std::strtol(code.c_str(), &end, 10);
+    if (code.empty() || !end || *end != '\0' || v < 0 || v > 0xFFFFFFFFL) alarms->fail(code, "alarm codes are \"0x..\" or decimal strings");
+    if (!text.is_string()) alarms->fail(code, "must be the alarm's text");
+    m.alarm_texts[static_cast<std::uint32_t>(v)] = text.get<std::string>();
+  }
+}
+
 }  // namespace
 
 RegisterMap read_register_map(const std::filesystem::path& file) { return parse_register_map(read_json_file(file.string()), file); }
@@ -75,95 +181,9 @@ RegisterMap parse_register_map(const nlohmann::json& j, const std::filesystem::p
   m.product_code = parse_register(regs, "product_code", false);
   m.revision = parse_register(regs, "revision", false);
   m.serial_number = parse_register(regs, "serial_number", false);
-  if (cia) {
-    auto& c = m.cia402;
-    for (auto [name, reg, required] : std::initializer_list<std::tuple<const char*, Register*, bool>>{
-             {"controlword", &c.controlword, true},
-             {"statusword", &c.statusword, true},
-             {"modes_of_operation", &c.modes_of_operation, true},
-             {"modes_display", &c.modes_display, true},
-             {"target_position", &c.target_position, true},
-             {"profile_velocity", &c.profile_velocity, true},
-             {"profile_acceleration", &c.profile_acceleration, true},
-             {"profile_deceleration", &c.profile_deceleration, true},
-             {"homing_method", &c.homing_method, true},
-             {"homing_speed", &c.homing_speed, false},
-             {"homing_acceleration", &c.homing_acceleration, false},
-             {"following_error_actual", &c.following_error_actual, false}})
-      *reg = parse_register(regs, name, required);
-    c.position_actual = m.position;
-    if (root.has("direct_data")) root.fail("direct_data", "belongs to protocol direct_data");
-    const ConfigNode p = root.child("cia402");
-    p.only_keys({"mode_profile_position", "mode_homing", "homing_method_negative", "homing_method_positive", "homed_bit"});
-    c.mode_profile_position = static_cast<int>(p.integer("mode_profile_position", 1, -128, 127));
-    c.mode_homing = static_cast<int>(p.integer("mode_homing", 6, -128, 127));
-    c.homing_method_negative = static_cast<int>(p.integer("homing_method_negative", 17, -128, 127));
-    c.homing_method_positive = static_cast<int>(p.integer("homing_method_positive", 18, -128, 127));
-    c.bit_homed = static_cast<int>(p.integer("homed_bit", -1, -1, 15));
-  } else {
-    auto& d = m.direct;
-    d.input_command = parse_register(regs, "input_command", true);
-    d.output_status = parse_register(regs, "output_status", true);
-    if (root.has("cia402")) root.fail("cia402", "belongs to protocol cia402");
-    const ConfigNode p = root.child("direct_data");
-    p.only_keys({"block_address", "block", "method_absolute", "operating_current", "trigger_value", "ranges", "input_bits", "status_bits"});
-    d.block_address = address(p, "block_address");
-    const ConfigNode block = p.child("block");
-    const std::vector<std::string> fields = {"operation_no", "method", "position", "speed", "acceleration",
-                                             "deceleration", "current", "trigger", "unused"};
-    bool has_position = false, has_trigger = false;
-    for (std::size_t i = 0; i < block.size(); ++i) {
-      const auto& e = block.json()[i];
-      if (!e.is_string()) block.at(i).fail("", "must be a field name");
-      const std::string f = e.get<std::string>();
-      bool ok = false;
-      for (const auto& k : fields) ok = ok || k == f;
-      if (!ok) block.at(i).fail("", "unknown field (known: operation_no, method, position, speed, acceleration, deceleration, current, trigger, unused)");
-      has_position = has_position || f == "position";
-      has_trigger = has_trigger || f == "trigger";
-      d.block.push_back(f);
-    }
-    if (!has_position || !has_trigger) p.fail("block", "must hold a position and a trigger");
-    if (d.block.size() * 2 > 123) p.fail("block", "longer than one Modbus write (61 fields)");
-    if (d.block_address + static_cast<int>(d.block.size()) * 2 > 0x10000) p.fail("block_address", "the block runs past 0xFFFF");
-    d.method_absolute = static_cast<std::int32_t>(p.integer("method_absolute", 1, 0, 0x7FFFFFFF));
-    d.operating_current = static_cast<std::int32_t>(p.integer("operating_current", 1000, 0, 0x7FFFFFFF));
-    d.trigger_value = static_cast<std::int32_t>(p.integer("trigger_value", 1, 1, 0x7FFFFFFF));
-    if (const auto ranges = p.optional_child("ranges")) {
-      ranges->only_keys({"speed", "acceleration", "deceleration", "current"});
-      for (const auto& [field, _] : ranges->json().items()) {
-        const auto v = ranges->numbers(field, 2);
-        const double lo = v[0], hi = v[1];
-        if (!(lo >= 0 && hi >= lo && hi <= 4294967295.0)) ranges->fail(field, "must be [min, max], 0 <= min <= max <= 4294967295 (a 32-bit field)");
-        d.ranges[field] = {lo, hi};
-      }
-      if (const auto it = d.ranges.find("current");
-          it != d.ranges.end() && (d.operating_current < it->second.first || d.operating_current > it->second.second))
-        p.fail("operating_current", std::to_string(d.operating_current) + " is outside /direct_data/ranges/current");
-    }
-    const ConfigNode in = p.child("input_bits");
-    in.only_keys({"home", "stop", "alarm_reset"});
-    d.bit_home = bit(in, "home", d.input_command);
-    d.bit_stop = bit(in, "stop", d.input_command);
-    d.bit_alarm_reset = bit(in, "alarm_reset", d.input_command);
-    const ConfigNode out = p.child("status_bits");
-    out.only_keys({"home_end", "ready", "alarm", "move", "in_position"});
-    d.bit_ready = bit(out, "ready", d.output_status);
-    d.bit_alarm = bit(out, "alarm", d.output_status);
-    d.bit_move = bit(out, "move", d.output_status);
-    d.bit_in_position = bit(out, "in_position", d.output_status);
-    d.bit_home_end = out.has("home_end") ? bit(out, "home_end", d.output_status) : -1;
-  }
-  if (const auto alarms = root.optional_child("alarms")) {
-    for (const auto& [code, text] : alarms->json().items()) {
-      char* end = nullptr;
-      const long v = code.size() > 2 && code[0] == '0' && (code[1] == 'x' || code[1] == 'X') ? std::strtol(code.c_str() + 2, &end, 16)
-                                                                                            : std::strtol(code.c_str(), &end, 10);
-      if (code.empty() || !end || *end != '\0' || v < 0 || v > 0xFFFFFFFFL) alarms->fail(code, "alarm codes are \"0x..\" or decimal strings");
-      if (!text.is_string()) alarms->fail(code, "must be the alarm's text");
-      m.alarm_texts[static_cast<std::uint32_t>(v)] = text.get<std::string>();
-    }
-  }
+  if (cia) parse_cia402(root, regs, m);
+  else parse_direct_data(root, regs, m);
+  parse_alarms(root, m);
   return m;
 }
 

@@ -15,14 +15,24 @@
 #include <string>
 #include <vector>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
 #include "gantry/config.h"
 
 namespace gantry::sim {
 
+// The faults the simulation can inject, with their config names in one table (fault_name, kFaultNames).
+enum class InjectedFault {
+  none,
+  stall, timeout, alarm, disconnect, outage,  // axes (disconnect: every device)
+  dropped_frame, corrupt_frame,               // camera
+  failure, flash,                             // light
+};
+const char* fault_name(InjectedFault f);
+std::optional<InjectedFault> fault_from_name(const std::string& name);
+
 struct FaultSpec {
   std::string device;
-  std::string kind;
+  InjectedFault kind = InjectedFault::none;
   long at = 0;               // 1-based operation count, 0 = not by count
   double probability = 0;    // per operation, when at == 0
   double duration_s = 0;     // outage: [real s]
@@ -33,8 +43,8 @@ class FaultPlan {
   FaultPlan() : rng_(1) {}
   // Reads /simulation/faults (may be absent); validates device names and kinds.
   FaultPlan(const GantryConfig& config, std::uint64_t seed);
-  // Counts one operation of `device` and returns the fault kind that fires on it ("" for none).
-  std::string next(const std::string& device);
+  // Counts one operation of `device` and returns the fault that fires on it (none for none).
+  InjectedFault next(const std::string& device);
   std::optional<FaultSpec> next_fault(const std::string& device);  // the same, with the whole spec
   void add(FaultSpec f);  // for tests building plans in code
   long injected() const { return injected_; }

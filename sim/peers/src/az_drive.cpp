@@ -25,7 +25,7 @@ constexpr std::uint32_t kAlarmDeviation = 0x10, kAlarmHardOvertravel = 0x66, kAl
 
 class AzDrive final : public DrivePeer {
  public:
-  AzDrive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale) : DrivePeer(std::move(axis), scale) {}
+  AzDrive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
   int register_count() const override { return kRegisters; }
 
@@ -80,7 +80,7 @@ class AzDrive final : public DrivePeer {
  private:
   void start(const std::uint16_t* r) {
     if (alarm_ != 0) return;
-    const std::int64_t speed = std::abs(static_cast<std::int64_t>(drivers::as_signed(get32(r, kSpeed))));
+    const std::int64_t speed = std::abs(static_cast<std::int64_t>(signed32(get32(r, kSpeed))));
     const std::int64_t rate = get32(r, kRate), stop_rate = get32(r, kStopRate), current = get32(r, kCurrent);
     if (get32(r, kMethod) != 1 || speed == 0 || speed > kMaxSpeedHz || rate < 1 || rate > kMaxRate || stop_rate < 1 ||
         stop_rate > kMaxRate || current > kMaxCurrent) {
@@ -88,7 +88,7 @@ class AzDrive final : public DrivePeer {
       return;
     }
     set_profile_counts(static_cast<double>(speed), static_cast<double>(std::min(rate, stop_rate)));
-    const double target = scale_.to_units(drivers::as_signed(get32(r, kPosition)));
+    const double target = scale_.to_units(signed32(get32(r, kPosition)));
     const hw::Status s = axis_->start_move(target);
     if (!s) alarm_ = s.fault().kind == hw::FaultKind::invalid_argument ? kAlarmSoftOvertravel : kAlarmOperationData;
   }
@@ -98,7 +98,7 @@ class AzDrive final : public DrivePeer {
 
 }  // namespace
 
-std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale) {
+std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) {
   return std::make_shared<AzDrive>(std::move(axis), scale);
 }
 

@@ -22,7 +22,7 @@ enum class State { switch_on_disabled, ready_to_switch_on, switched_on, operatio
 
 class Cia402Drive final : public DrivePeer {
  public:
-  Cia402Drive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale) : DrivePeer(std::move(axis), scale) {}
+  Cia402Drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
   int register_count() const override { return kRegisters; }
 
@@ -99,7 +99,7 @@ class Cia402Drive final : public DrivePeer {
     // 6081h, 6083h, 6084h: the symmetric motion model speeds up and slows down at the lower rate.
     set_profile_counts(get32(r, kVelocity), std::min(get32(r, kAcceleration), get32(r, kDeceleration)));
     if (cw & 0x20) axis_->stop().ok();
-    const hw::Status s = axis_->start_move(scale_.to_units(drivers::as_signed(get32(r, kTarget))));
+    const hw::Status s = axis_->start_move(scale_.to_units(signed32(get32(r, kTarget))));
     if (!s) return fail(s.fault().kind == hw::FaultKind::invalid_argument ? kErrorLimit : kErrorParameter);
     set_point_ack_ = true;
   }
@@ -163,7 +163,7 @@ class Cia402Drive final : public DrivePeer {
 
 }  // namespace
 
-std::shared_ptr<DrivePeer> make_cia402_drive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale) {
+std::shared_ptr<DrivePeer> make_cia402_drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) {
   return std::make_shared<Cia402Drive>(std::move(axis), scale);
 }
 

@@ -3,18 +3,40 @@
 #include <arv.h>
 
 #include <atomic>
+#include <cstdlib>
+#include <optional>
+#include <utility>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 
-#include "drivers/pixel_unpack.h"
 #include "sim/peers/pty_pair.h"
 #include "sim/sim_camera.h"
 
 namespace gantry::sim::peers {
 namespace {
+
+// The PFNC codes of the formats served, as Aravis names them (arvenums.h, after the GenICam Pixel Format
+// Naming Convention 2.x): the peer's own table, not the driver's.
+constexpr std::pair<hw::PixelFormat, ArvPixelFormat> kPfnc[] = {
+    {hw::PixelFormat::mono8, ARV_PIXEL_FORMAT_MONO_8},         {hw::PixelFormat::mono12, ARV_PIXEL_FORMAT_MONO_12},
+    {hw::PixelFormat::mono16, ARV_PIXEL_FORMAT_MONO_16},       {hw::PixelFormat::bayer_rg8, ARV_PIXEL_FORMAT_BAYER_RG_8},
+    {hw::PixelFormat::bayer_rg12, ARV_PIXEL_FORMAT_BAYER_RG_12}, {hw::PixelFormat::bayer_rg16, ARV_PIXEL_FORMAT_BAYER_RG_16},
+};
+
+ArvPixelFormat pfnc_of(hw::PixelFormat f) {
+  for (const auto& [format, code] : kPfnc)
+    if (format == f) return code;
+  std::abort();  // every hw::PixelFormat is in the table
+}
+
+std::optional<hw::PixelFormat> format_of(ArvPixelFormat code) {
+  for (const auto& [format, c] : kPfnc)
+    if (c == code) return format;
+  return std::nullopt;
+}
 
 // Aravis's fake-camera description with the 12- and 16-bit PFNC formats added to PixelFormat.
 std::string genicam_with_more_formats() {
@@ -29,7 +51,7 @@ std::string genicam_with_more_formats() {
   std::string entries;
   for (const auto f : {hw::PixelFormat::mono12, hw::PixelFormat::bayer_rg12, hw::PixelFormat::bayer_rg16})
     entries += std::string("<EnumEntry Name=\"") + hw::pixel_format_name(f) + "\" NameSpace=\"Standard\"><Value>" +
-               std::to_string(drivers::pfnc_code(f)) + "</Value></EnumEntry>\n\t\t";
+               std::to_string(pfnc_of(f)) + "</Value></EnumEntry>\n\t\t";
   s.insert(at, entries);
   return s;
 }
@@ -48,7 +70,7 @@ struct GigeCameraPeer::Impl {
 
   static void fill(ArvBuffer* buffer, void* data, guint32 exposure_us, guint32 gain, ArvPixelFormat pixel_format) {
     auto* self = static_cast<Impl*>(data);
-    const auto format = drivers::from_pfnc_code(pixel_format);
+    const auto format = format_of(pixel_format);
     const hw::Region r{arv_buffer_get_image_x(buffer), arv_buffer_get_image_y(buffer), arv_buffer_get_image_width(buffer),
                        arv_buffer_get_image_height(buffer)};
     auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
@@ -66,6 +88,7 @@ struct GigeCameraPeer::Impl {
                    "and drops its controller after its 3 s heartbeat timeout\n",
                    self->address.c_str(), id, r.width, r.height, fill_s);
     }
+    // PFNC: Mono12/16 and BayerRG12/16 (unpacked) are 16-bit little-endian containers, 8-bit ones one byte.
     const bool wide = hw::pixel_format_bits(*format) > 8;
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
       if (wide) {
@@ -108,7 +131,7 @@ void GigeCameraPeer::start() {
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT, static_cast<guint32>(c.height_px));
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, static_cast<guint32>(std::min(c.width_px, 512)));
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT, static_cast<guint32>(std::min(c.height_px, 512)));
-  arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_PIXEL_FORMAT, drivers::pfnc_code(pixel_format_of(c)));
+  arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_PIXEL_FORMAT, pfnc_of(pixel_format_of(c)));
   arv_fake_camera_set_trigger_frequency(fake, 1000.0);
   arv_fake_camera_set_fill_pattern(fake, &Impl::fill, impl_.get());
 }

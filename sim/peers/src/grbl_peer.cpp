@@ -147,34 +147,42 @@ struct GrblPeer::Impl {
     }
   }
 
-  // One command line; false when it must wait (homing blocks the protocol until done).
+  // One command line, upper-cased (GRBL's protocol.c): homing, the other $ commands, or G-code.
   void command(std::string line) {
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.empty()) return reply_ok();
     for (auto& c : line) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    if (line.rfind("$H", 0) == 0) {
-      if (settings[22] == 0) return send("error:5\r\n");  // homing not enabled
-      homing_axes.clear();
-      if (line.size() == 2) {
-        for (auto& a : axes) homing_axes.push_back(a.letter);
-      } else {
-        // system.c: "$HX" exists only with HOMING_SINGLE_AXIS_COMMANDS, one letter of X, Y, Z.
-        if (!options.single_axis_homing || line.size() != 3 || !axis(line[2])) return send("error:3\r\n");
-        homing_axes.push_back(line[2]);
-      }
-      for (char l : homing_axes) {
-        GrblPeerAxis* a = axis(l);
-        const int i = letter_index(l);
-        const double c = a->scale.counts_per_unit;
-        a->motor->set_profile(settings[110 + i] / 60 / c, settings[120 + i] / c, settings[25] / 60 / c);
-        a->motor->reset_alarm().ok();
-        a->motor->start_homing().ok();
-      }
-      homing = true;
-      state = State::home;
-      alarm = 0;
-      return;  // "ok" when the homing cycle ends
+    if (line.rfind("$H", 0) == 0) return home(line);
+    if (line[0] == '$') return system_command(line);
+    gcode(line);
+  }
+
+  // $H, $HX: "ok" only when the homing cycle ends (homing blocks the protocol until done).
+  void home(const std::string& line) {
+    if (settings[22] == 0) return send("error:5\r\n");  // homing not enabled
+    homing_axes.clear();
+    if (line.size() == 2) {
+      for (auto& a : axes) homing_axes.push_back(a.letter);
+    } else {
+      // system.c: "$HX" exists only with HOMING_SINGLE_AXIS_COMMANDS, one letter of X, Y, Z.
+      if (!options.single_axis_homing || line.size() != 3 || !axis(line[2])) return send("error:3\r\n");
+      homing_axes.push_back(line[2]);
     }
+    for (char l : homing_axes) {
+      GrblPeerAxis* a = axis(l);
+      const int i = letter_index(l);
+      const double c = a->scale.counts_per_unit;
+      a->motor->set_profile(settings[110 + i] / 60 / c, settings[120 + i] / c, settings[25] / 60 / c);
+      a->motor->reset_alarm().ok();
+      a->motor->start_homing().ok();
+    }
+    homing = true;
+    state = State::home;
+    alarm = 0;
+  }
+
+  // $X, $I, $$, $N=V (system.c, settings.c).
+  void system_command(const std::string& line) {
     if (line == "$X") {
       if (state == State::alarm) send("[MSG:Caution: Unlocked]\r\n");
       for (auto& a : axes) a.motor->reset_alarm().ok();
@@ -197,7 +205,7 @@ struct GrblPeer::Impl {
       }
       return reply_ok();
     }
-    if (line[0] == '$' && line.find('=') != std::string::npos) {  // $N=V (settings.c: a known N, V >= 0)
+    if (line.find('=') != std::string::npos) {  // $N=V (settings.c: a known N, V >= 0)
       char* end = nullptr;
       const long n = std::strtol(line.c_str() + 1, &end, 10);
       if (end == line.c_str() + 1 || *end != '=') return send("error:3\r\n");
@@ -209,9 +217,12 @@ struct GrblPeer::Impl {
       settings[static_cast<int>(n)] = v;
       return reply_ok();
     }
-    if (line[0] == '$') return send("error:3\r\n");
+    send("error:3\r\n");  // no such $ command
+  }
+
+  // G90 / G91 / G53 / G0 / G1 / F and axis words (gcode.c), queued for the planner.
+  void gcode(const std::string& line) {
     if (state == State::alarm) return send("error:9\r\n");
-    // G-code: G90 / G91 / G53 / G0 / G1 / F, axis words.
     Block b;
     bool machine = false, abs = absolute, rapid_mode = rapid;
     double feed = feed_mm_min;

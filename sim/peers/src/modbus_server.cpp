@@ -13,7 +13,7 @@
 
 #include <modbus/modbus.h>
 
-#include "brdf/rng.h"
+#include "base/rng.h"
 
 namespace gantry::sim::peers {
 namespace {

@@ -14,8 +14,8 @@
 #include <CLI/CLI.hpp>
 
 #include "brdf/analytic/generator.h"
-#include "drivers/registers.h"
 #include "gantry/config.h"
+#include "gantry/hw/count_scale.h"
 #include "sim/peers/drive_peers.h"
 #include "sim/peers/modbus_server.h"
 #include "sim/sim_axis.h"
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     auto world = std::make_shared<gantry::sim::SimWorld>(
         g, std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(0, 1)));
     auto motor = std::make_shared<gantry::sim::SimAxis>(world, g.axis(axis));
-    gantry::drivers::CountScale scale;
+    gantry::hw::CountScale scale;
     scale.counts_per_unit = counts_per_unit;
     auto drive = family == "az" ? gantry::sim::peers::make_az_drive(motor, scale) : gantry::sim::peers::make_cia402_drive(motor, scale);
     std::unique_ptr<gantry::sim::peers::ModbusServer> server;

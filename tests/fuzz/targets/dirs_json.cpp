@@ -1,5 +1,5 @@
+#include "base/error.h"
 #include "brdf/dirs_file.h"
-#include "brdf/error.h"
 #include "fuzz_target.h"
 
 FUZZ_TARGET(dirs_json) {

@@ -1,6 +1,6 @@
 // A gantry description: parsed, then kinematics and constraints (footprints, resolution) built on it.
-#include "brdf/error.h"
-#include "brdf/input_file.h"
+#include "base/error.h"
+#include "base/input_file.h"
 #include "fuzz_target.h"
 #include "gantry/config.h"
 #include "gantry/constraints.h"

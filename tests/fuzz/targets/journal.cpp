@@ -1,10 +1,10 @@
 // A scan's journal (journal.jsonl) read back on resume, against the default simulated gantry's axes.
 #include <filesystem>
 
-#include "brdf/error.h"
+#include "base/error.h"
 #include "fuzz_target.h"
 #include "gantry/config.h"
-#include "gantryd/journal.h"
+#include "gantryd/formats/journal.h"
 
 FUZZ_TARGET(journal) {
   static const gantry::GantryConfig g =

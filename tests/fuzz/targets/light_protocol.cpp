@@ -1,5 +1,5 @@
-#include "brdf/error.h"
-#include "brdf/input_file.h"
+#include "base/error.h"
+#include "base/input_file.h"
 #include "drivers/config/light_config.h"
 #include "fuzz_target.h"
 

@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "base/error.h"
 #include "brdf/dirs_file.h"
-#include "brdf/error.h"
 #include "brdf/merl_grid.h"
 #include "fuzz_target.h"
 

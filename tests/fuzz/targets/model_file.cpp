@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "brdf/error.h"
+#include "base/error.h"
 #include "brdf/model_file.h"
 #include "fuzz_target.h"
 

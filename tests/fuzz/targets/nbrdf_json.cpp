@@ -1,4 +1,4 @@
-#include "brdf/error.h"
+#include "base/error.h"
 #include "brdf/nbrdf.h"
 #include "fuzz_target.h"
 

@@ -1,10 +1,10 @@
-// The files of an earlier scan that gantryd reads back (gantryd/scan_folder.h): a reference scan's
+// The files of an earlier scan that gantryd reads back (gantryd/formats/scan_folder.h): a reference scan's
 // report.json, a scan's plan.json on resume and a dry-run folder's run.json. Each reader gets the same
 // document; each either accepts it or refuses it with an InputError.
-#include "brdf/error.h"
-#include "brdf/input_file.h"
+#include "base/error.h"
+#include "base/input_file.h"
 #include "fuzz_target.h"
-#include "gantryd/scan_folder.h"
+#include "gantryd/formats/scan_folder.h"
 
 FUZZ_TARGET(scan_folder) {
   nlohmann::json doc;

@@ -1,9 +1,9 @@
 // A scan request (the service's POST /api/v1/scans body, a scan folder's request.json), QC fields and
 // tolerances (a --tolerances file) included.
-#include "brdf/error.h"
-#include "brdf/input_file.h"
+#include "base/error.h"
+#include "base/input_file.h"
 #include "fuzz_target.h"
-#include "gantryd/scan_request.h"
+#include "gantryd/formats/scan_request.h"
 
 FUZZ_TARGET(scan_request) {
   try {

@@ -1,7 +1,7 @@
 #pragma once
 // The JSON side of the Aravis camera: /camera/backend parameters.
+#include "base/config_node.h"
 #include "drivers/aravis_camera.h"
-#include "gantry/config_reader.h"
 
 namespace gantry::drivers::config {
 

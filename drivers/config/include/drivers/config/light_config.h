@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <memory>
 
+#include "base/config_node.h"
 #include "drivers/serial_light.h"
-#include "gantry/config_reader.h"
 
 namespace gantry::drivers::config {
 

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <memory>
 
+#include "base/config_node.h"
 #include "drivers/modbus_axis.h"
 #include "drivers/register_map.h"
-#include "gantry/config_reader.h"
 
 namespace gantry::drivers::config {
 

@@ -1,9 +1,9 @@
 #pragma once
 // The JSON side of the serial drivers: a serial line ({"device", "baud", "parity", "data_bits",
 // "stop_bits", "backend"}), a GRBL controller (/controllers/NAME) and a GRBL axis's backend.
+#include "base/config_node.h"
 #include "drivers/grbl.h"
 #include "drivers/serial_link.h"
-#include "gantry/config_reader.h"
 
 namespace gantry::drivers::config {
 

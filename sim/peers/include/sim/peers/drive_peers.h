@@ -12,10 +12,10 @@
 #include <memory>
 #include <mutex>
 
-#include "drivers/registers.h"
 #include "gantry/hw/axis.h"
-#include "sim/sim_axis.h"
+#include "gantry/hw/count_scale.h"
 #include "sim/peers/modbus_server.h"
+#include "sim/sim_axis.h"
 
 namespace gantry::sim::peers {
 
@@ -26,7 +26,7 @@ class DrivePeer : public RegisterDevice {
 
  protected:
   // Connects the axis; counts convert by `scale`, whose home position is the axis's.
-  DrivePeer(std::shared_ptr<SimAxis> axis, drivers::CountScale scale) : axis_(std::move(axis)), scale_(scale) {
+  DrivePeer(std::shared_ptr<SimAxis> axis, hw::CountScale scale) : axis_(std::move(axis)), scale_(scale) {
     scale_.home_position = axis_->spec().home_position;
     axis_->connect().ok();
   }
@@ -36,11 +36,11 @@ class DrivePeer : public RegisterDevice {
     axis_->set_profile(velocity_cps / c, acceleration_cps2 / c, homing_velocity_cps / c);
   }
   std::shared_ptr<SimAxis> axis_;
-  drivers::CountScale scale_;
+  hw::CountScale scale_;
   std::mutex mutex_;
 };
 
-std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale);
-std::shared_ptr<DrivePeer> make_cia402_drive(std::shared_ptr<SimAxis> axis, drivers::CountScale scale);
+std::shared_ptr<DrivePeer> make_az_drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale);
+std::shared_ptr<DrivePeer> make_cia402_drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale);
 
 }  // namespace gantry::sim::peers

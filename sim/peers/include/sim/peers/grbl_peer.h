@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/registers.h"
 #include "gantry/hw/axis.h"
+#include "gantry/hw/count_scale.h"
 #include "sim/sim_axis.h"
 
 namespace gantry::sim::peers {
@@ -27,7 +27,7 @@ struct GrblPeerAxis {
   std::shared_ptr<SimAxis> motor;
   // Machine units per axis unit and sign, as the driver's config says; home_counts is not taken
   // from it but from where a stock build's homing lands (homed_machine_position).
-  drivers::CountScale scale;
+  hw::CountScale scale;
 };
 
 // The build and the settings the controller starts with. Settings not given: $110+i, $120+i and

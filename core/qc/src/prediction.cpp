@@ -1,0 +1,142 @@
+#include "qc/prediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "base/error.h"
+#include "base/rng.h"
+#include "brdf/instrument_geometry.h"
+#include "brdf/mapping.h"
+#include "brdf/model_lookup.h"
+
+namespace brdf::qc {
+
+Predictor::Predictor(const Model& model, const Design& design) : model_(&model), design_(&design) {
+  const auto& dirs = design.directions();
+  const Eigen::Index m = static_cast<Eigen::Index>(dirs.size()), K = model.components();
+  g_.setZero(m, K);
+  mean_.setZero(m);
+  ref_.setZero(m);
+  cw_.setOnes(m);
+  valid_.assign(dirs.size(), false);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto blend = blend_rows(model, dirs[static_cast<std::size_t>(i)]);
+    if (!blend) {
+      if (static_cast<std::size_t>(i) < kAspecularDeg.size())
+        throw InputError("model " + model.path().string() + ": no cell near the colour geometry at aspecular " +
+                         std::to_string(static_cast<int>(kAspecularDeg[static_cast<std::size_t>(i)])) + " deg");
+      continue;
+    }
+    const ModelPoint p = model_point(model, *blend, static_cast<int>(K));
+    g_.row(i) = p.q.transpose();
+    mean_(i) = p.mean;
+    ref_(i) = p.reference;
+    cw_(i) = p.cos_weight;
+    valid_[static_cast<std::size_t>(i)] = true;
+  }
+  // The prior from the training materials, component by component.
+  const auto u = model.u();
+  const Eigen::Index materials = model.observations() / 3;
+  prior_mean_.setZero(3 * K);
+  prior_precision_.setZero(3 * K, 3 * K);
+  for (Eigen::Index j = 0; j < K; ++j) {
+    Eigen::MatrixXd x(materials, 3);
+    for (Eigen::Index t = 0; t < materials; ++t)
+      for (int c = 0; c < 3; ++c) x(t, c) = u(3 * t + c, j);
+    const Eigen::RowVector3d mean = x.colwise().mean();
+    const Eigen::MatrixXd centred = x.rowwise() - mean;
+    Eigen::Matrix3d cov = centred.transpose() * centred / static_cast<double>(materials);
+    cov += 0.01 * cov.trace() / 3 * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d inv = cov.inverse();
+    for (int c = 0; c < 3; ++c) {
+      prior_mean_(c * K + j) = mean(c);
+      for (int d = 0; d < 3; ++d) prior_precision_(c * K + j, d * K + j) = inv(c, d);
+    }
+  }
+}
+
+Figures Predictor::figures(const Eigen::MatrixXd& coef) const {
+  const Eigen::Index k = coef.rows();
+  const Eigen::MatrixXd x = g_.leftCols(k) * coef;
+  const double eps = model_->mapping().eps;
+  std::vector<Rgb> f(valid_.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    for (int c = 0; c < 3; ++c)
+      f[i][c] = valid_[i] ? unmap_log_relative(x(r, c) + mean_(r), ref_(r), cw_(r), eps) : std::nan("");
+  }
+  return design_->figures(f);
+}
+
+Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOptions& o) {
+  const Model& model = p.model();
+  const Eigen::Index K = model.components(), n = static_cast<Eigen::Index>(r.rows().size());
+  Eigen::MatrixXd a(n, K);
+  for (Eigen::Index i = 0; i < n; ++i)
+    a.row(i) = model_point(model, r.rows()[static_cast<std::size_t>(i)], static_cast<int>(K)).q.transpose();
+  const double sr2 = o.model_residual * o.model_residual;
+  Eigen::MatrixXd pm = p.prior_precision();
+  Eigen::VectorXd b = pm * p.prior_mean();
+  Eigen::MatrixXd noise_sd = Eigen::MatrixXd::Zero(n, 3), d_inv(n, 3);
+  if (r.sample_variance()) noise_sd = r.sample_variance()->cwiseSqrt();
+  for (int ch = 0; ch < 3; ++ch) {
+    d_inv.col(ch) = (noise_sd.col(ch).array().square() + sr2).inverse().matrix();
+    pm.block(ch * K, ch * K, K, K) += a.transpose() * d_inv.col(ch).asDiagonal() * a;
+    b.segment(ch * K, K) += a.transpose() * (d_inv.col(ch).asDiagonal() * r.targets().col(ch));
+  }
+  const Eigen::LLT<Eigen::MatrixXd> precision(pm);
+  const Eigen::VectorXd mean = precision.solve(b);
+  // Lambda's square root per component: its 3 x 3 block across the channels, L_j L_j^T = Lambda_j.
+  std::vector<Eigen::Matrix3d> prior_root(static_cast<std::size_t>(K));
+  for (Eigen::Index j = 0; j < K; ++j) {
+    Eigen::Matrix3d block;
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d) block(c, d) = p.prior_precision()(c * K + j, d * K + j);
+    prior_root[static_cast<std::size_t>(j)] = block.llt().matrixL();
+  }
+  // Each kept row's index among the samples given to reconstruct() (the outliers it left out skipped).
+  std::vector<std::uint64_t> sample_index;
+  for (std::uint64_t i = 0; sample_index.size() < static_cast<std::size_t>(n); ++i)
+    if (std::none_of(r.rejected().begin(), r.rejected().end(), [&](const OutlierScore& x) { return static_cast<std::uint64_t>(x.index) == i; }))
+      sample_index.push_back(i);
+  Ensemble e;
+  e.estimate = p.figures(r);
+  e.members.reserve(static_cast<std::size_t>(o.members));
+  Rng prior_rng(o.seed), noise_rng(o.seed ^ (0xD1B54A32D192ED03ull * (o.noise_stream + 1)));
+  Eigen::VectorXd w(3 * K);
+  for (int m = 0; m < o.members; ++m) {
+    // u = u_post + P^-1 w,  w = A^T D^-1 (s o z_noise + s_r z_model) + L_Lambda z_prior (per channel):
+    // Cov(w) = A^T D^-1 (s^2 + s_r^2) D^-1 A + Lambda = P, so Cov(u) = P^-1, the posterior covariance.
+    for (Eigen::Index j = 0; j < K; ++j) {
+      Eigen::Vector3d z;
+      for (int c = 0; c < 3; ++c) z(c) = standard_normal(prior_rng);
+      const Eigen::Vector3d lz = prior_root[static_cast<std::size_t>(j)] * z;
+      for (int c = 0; c < 3; ++c) w(c * K + j) = lz(c);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // What the model misses at a direction is the material's: keyed by the sample's place in the plan,
+      // so two scans of one material along one plan share it there (a model cell would not do: the
+      // measured directions of two scans differ by the gantry's pose noise, across cell boundaries).
+      Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (sample_index[static_cast<std::size_t>(i)] + 1)) ^
+                    (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
+      for (int c = 0; c < 3; ++c) {
+        const double noise = o.draw_noise ? noise_sd(i, c) * standard_normal(noise_rng) : 0.0;
+        const double v = d_inv(i, c) * (noise + o.model_residual * standard_normal(model_rng));
+        w.segment(c * K, K) += v * a.row(i).transpose();
+      }
+    }
+    const Eigen::VectorXd draw = mean + precision.solve(w);
+    e.members.push_back(p.figures(Eigen::Map<const Eigen::MatrixXd>(draw.data(), K, 3)));
+  }
+  return e;
+}
+
+Ensemble exact_ensemble(const Figures& f, std::size_t members) {
+  return {f, std::vector<Figures>(members, f)};
+}
+
+}  // namespace brdf::qc

@@ -1,0 +1,137 @@
+// `gantryd budget`: scan time against expected error for n = 1..N (scan_budget.h), as a table, JSON
+// and a PNG plot; `--check` measures whole simulated scans at a few n beside the expectation.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "base/output_file.h"
+#include "brdf/dirs_file.h"
+#include "commands.h"
+#include "gantryd/engine/dry_run.h"
+#include "gantryd/engine/scan_budget.h"
+#include "gantryd/engine/scan_job.h"
+#include "gantryd/engine/truth_material.h"
+
+namespace gantry::daemon::cli {
+
+namespace {
+
+struct BudgetArgs {
+  std::string config, model, json, png, check;
+  BudgetOptions o;
+  int check_materials = 4;
+};
+
+// --check "5,10,20": whole numbers in [1, n_max].
+std::vector<int> parse_check(const std::string& text, int n_max) {
+  std::vector<int> check;
+  std::stringstream ss(text);
+  for (std::string t; std::getline(ss, t, ',');) {
+    char* end = nullptr;
+    const long n = std::strtol(t.c_str(), &end, 10);
+    if (t.empty() || *end || n < 1 || n > n_max)
+      throw brdf::InputError("--check \"" + t + "\": not a whole number in [1, --n-max " + std::to_string(n_max) + "]");
+    check.push_back(static_cast<int>(n));
+  }
+  return check;
+}
+
+// One row of the check: whole simulated scans of the first materials at n beside the expectation over
+// the same materials (those whose scans completed).
+nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, int n, const std::filesystem::path& scratch) {
+  BudgetOptions eo = a.o;
+  eo.materials = a.check_materials;
+  eo.n_max = n;
+  const Budget e = compute_budget(session.gantry(), session.model(), eo);
+  double sum = 0, time = 0, expected = 0;
+  int ok = 0;
+  std::string failed;
+  std::vector<int> completed;
+  for (int m = 0; m < a.check_materials; ++m) {
+    ScanRequest r;
+    r.name = "budget check";
+    r.samples = n;
+    r.restarts = a.o.restarts;
+    r.seed = a.o.seed;
+    r.render = false;
+    r.material = "analytic:" + std::to_string(kBudgetFirstMaterial + m);
+    std::filesystem::remove_all(scratch);
+    std::filesystem::create_directories(scratch);
+    JobControl c;
+    ScanJobOptions jo;
+    jo.scan_id = "budget-check";
+    jo.folder = scratch;
+    const ScanReport rep = run_scan_job(session, r, c, jo);
+    if (rep.status != ScanState::complete) {
+      failed += " " + r.material + " (" + rep.error.value_or("?") + ")";
+      continue;
+    }
+    ++ok;
+    completed.push_back(m);
+    sum += rep.mapped_rmse.value_or(0);
+    time += rep.json["plan"]["planned_time_s"].get<double>();
+  }
+  for (const int m : completed) expected += e.per_material.at(static_cast<std::size_t>(m)) / ok;
+  const double measured = ok ? sum / ok : 0;
+  std::printf("| %d | %.4f | %.4f | %.0f s | %d of %d%s%s |\n", n, expected, measured, ok ? time / ok : 0, ok, a.check_materials,
+              failed.empty() ? "" : "; failed:", failed.c_str());
+  return {{"n", n}, {"expected_mapped_rmse", expected}, {"measured_mapped_rmse", measured}, {"scans_complete", ok},
+          {"materials", a.check_materials}, {"failed", failed}};
+}
+
+int run_budget(const BudgetArgs& a) {
+  const std::vector<int> check = a.check.empty() ? std::vector<int>{} : parse_check(a.check, a.o.n_max);
+  const std::filesystem::path model = a.model.empty() ? default_model_path() : std::filesystem::path(a.model);
+  ScanSession session(a.config, model);
+  for (const auto& p : {a.json, a.png})
+    if (!p.empty()) brdf::check_output_target(p, "budget output");
+  const Budget b = compute_budget(session.gantry(), session.model(), a.o);
+  nlohmann::json out = to_json(b);
+  std::printf("%s on %s, model %s: planned scan time and expected mapped RMSE over %d held-out materials (analytic:%d..)\n\n%s",
+              session.gantry().config.name.c_str(), a.config.c_str(), b.model_checksum.c_str(), a.o.materials,
+              kBudgetFirstMaterial, budget_table(b).c_str());
+  if (!check.empty()) {
+    if (!session.simulated()) throw brdf::InputError("--check needs a simulated gantry");
+    std::printf("\n| n | expected (same materials, noise-free) | measured dry runs | planned scan time | scans complete |\n|---|---|---|---|---|\n");
+    const std::filesystem::path scratch = std::filesystem::temp_directory_path() / ("gantry-budget-" + std::to_string(::getpid()));
+    nlohmann::json rows = nlohmann::json::array();
+    for (const int n : check) rows.push_back(check_row(session, a, n, scratch));
+    std::filesystem::remove_all(scratch);
+    out["check"] = rows;
+  }
+  if (!a.json.empty()) brdf::write_json(a.json, out);
+  if (!a.png.empty()) {
+    std::string why;
+    if (!budget_plot(b, a.png, &why)) {
+      std::fprintf(stderr, "gantryd budget: no plot: %s\n", why.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Action add_budget(CLI::App& app) {
+  auto a = std::make_shared<BudgetArgs>();
+  app.add_option("--config", a->config, "Gantry description (JSON)")->required();
+  app.add_option("--model", a->model, "Model (default: the built-in model)");
+  app.add_option("--n-max", a->o.n_max, "Largest n")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--materials", a->o.materials, "Held-out analytic materials the error is averaged over")->capture_default_str()->check(CLI::Range(1, 200));
+  app.add_option("--restarts", a->o.restarts, "Optimiser restarts per n")->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--seed", a->o.seed, "Optimiser seed")->capture_default_str();
+  app.add_option("--json", a->json, "Write the table as JSON");
+  app.add_option("--png", a->png, "Write the plot (gnuplot)");
+  app.add_option("--check", a->check, "Comma-separated n: simulated scans (simulated gantry) of the first materials at these n");
+  app.add_option("--check-materials", a->check_materials, "Materials per checked n")->capture_default_str()->check(CLI::Range(1, 200));
+  return [a]() -> int { return run_budget(*a); };
+}
+
+}  // namespace gantry::daemon::cli

@@ -1,0 +1,159 @@
+// `gantryd qc-study`: the early-stop statistics of QC jobs on simulated parts (docs/qc.md). For each
+// reference material a reference scan; for each part a QC job with early stop and the same part
+// measured in full (every planned sample, a fresh simulation of the part), both against that
+// reference. Reports how many samples pass and fail verdicts take, and how often the early verdict
+// differs from the full scan's and from the truth's (the simulated part's own figures).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "base/error.h"
+#include "base/input_file.h"
+#include "base/output_file.h"
+#include "brdf/dirs_file.h"
+#include "commands.h"
+#include "gantryd/engine/dry_run.h"
+#include "gantryd/engine/scan_job.h"
+
+namespace gantry::daemon::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The variations of a production part, from the same material to clearly different ones.
+const std::vector<std::string> kVariations = {"", "", ",tint=1.03/1/1", ",tint=1.1/1/1", ",tint=1/1/0.9", ",roughness=1.3",
+                                              ",roughness=2"};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+struct StudyArgs {
+  std::string config, model, out;
+  std::vector<int> references{1001, 1002, 1006, 1007};
+  int samples = 20;
+  std::uint64_t seed = 11;
+};
+
+// The study's scans, each in its own folder under `out`, every one required to complete.
+class Study {
+ public:
+  Study(const StudyArgs& a, ScanSession& session) : a_(a), out_(a.out), session_(session), sim_seed_(a.seed) {}
+
+  ScanReport run(const std::string& id, ScanRequest r) {
+    const fs::path folder = out_ / id;
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    r.name = id;
+    r.render = false;
+    ScanJobOptions o;
+    o.scan_id = id;
+    o.folder = folder;
+    const ScanReport rep = run_scan_job(session_, r, control_, o);
+    if (rep.status != ScanState::complete) throw brdf::InputError("scan " + id + ": " + state_name(rep.status) + ": " + rep.error.value_or(""));
+    return rep;
+  }
+
+  // A part of reference material `ref` with variation `v`: a QC job with early stop and the same part
+  // measured in full, each a fresh simulation.
+  void part(int ref, const std::string& v, int k) {
+    const std::string ref_spec = "analytic:" + std::to_string(ref);
+    const std::string spec = ref_spec + v;
+    ScanRequest q;
+    q.samples = a_.samples;
+    q.material = spec;
+    q.qc = QcRequest{};
+    q.qc->reference = (out_ / ("ref-" + std::to_string(ref))).string();
+    const std::string id = "part-" + std::to_string(ref) + "-" + std::to_string(k);
+    q.sim_seed = sim_seed_++;
+    const ScanReport early = run(id + "-early", q);
+    q.qc->early_stop = false;
+    q.sim_seed = sim_seed_++;
+    const ScanReport full = run(id + "-full", q);
+    const nlohmann::json& eq = early.json["qc"];
+    const nlohmann::json& fq = full.json["qc"];
+    const std::string ev = eq["verdict"], fv = fq["verdict"], tv = fq["truth"].value("verdict", std::string("unknown"));
+    const int n = eq["samples_used"];
+    if (ev == "pass") pass_n_.push_back(n);
+    if (ev == "fail") fail_n_.push_back(n);
+    if (ev != "undecided") ++early_decided_;
+    if (ev != "undecided" && fv != "undecided" && ev != fv) ++early_vs_full_;
+    if (ev != "undecided" && ev != tv) ++early_vs_truth_;
+    if (fv != "undecided" && fv != tv) ++full_vs_truth_;
+    std::printf("%-34s %-10s %3d %-10s %-10s\n", spec.c_str(), ev.c_str(), n, fv.c_str(), tv.c_str());
+    std::fflush(stdout);
+    parts_.push_back({{"part", spec}, {"reference", ref_spec}, {"early", ev}, {"early_samples", n}, {"full", fv},
+                      {"truth", tv}, {"early_scan", id + "-early"}, {"full_scan", id + "-full"}});
+  }
+
+  void write() const {
+    const nlohmann::json summary = {{"parts", parts_.size()},
+                                    {"early_decided", early_decided_},
+                                    {"pass_verdicts", pass_n_.size()},
+                                    {"pass_median_samples", median(pass_n_)},
+                                    {"fail_verdicts", fail_n_.size()},
+                                    {"fail_median_samples", median(fail_n_)},
+                                    {"early_disagrees_with_full", early_vs_full_},
+                                    {"early_disagrees_with_truth", early_vs_truth_},
+                                    {"full_disagrees_with_truth", full_vs_truth_},
+                                    {"samples_planned", a_.samples}};
+    brdf::write_json(out_ / "study.json", {{"summary", summary}, {"parts", parts_}});
+    std::printf("%zu parts: %d decided within the plan; pass after median %.1f samples (%zu), fail after median %.1f (%zu) of %d; "
+                "early vs full disagree %d, early vs truth %d, full vs truth %d -> %s\n",
+                parts_.size(), early_decided_, median(pass_n_), pass_n_.size(), median(fail_n_), fail_n_.size(), a_.samples,
+                early_vs_full_, early_vs_truth_, full_vs_truth_, (out_ / "study.json").c_str());
+  }
+
+ private:
+  const StudyArgs& a_;
+  const fs::path out_;
+  ScanSession& session_;
+  JobControl control_;
+  std::uint64_t sim_seed_;
+  nlohmann::json parts_ = nlohmann::json::array();
+  std::vector<double> pass_n_, fail_n_;
+  int early_vs_full_ = 0, early_vs_truth_ = 0, full_vs_truth_ = 0, early_decided_ = 0;
+};
+
+int run_study(const StudyArgs& a) {
+  const fs::path out = a.out;
+  if (fs::exists(out) && !fs::is_directory(out)) throw brdf::InputError("--out " + a.out + ": exists and is not a folder");
+  fs::create_directories(out);
+  const fs::path model = a.model.empty() ? default_model_path() : fs::path(a.model);
+  ScanSession session(a.config, model);
+  if (!session.simulated()) throw brdf::InputError("--config " + a.config + ": qc-study needs the simulated gantry");
+  Study study(a, session);
+  std::printf("%-34s %-10s %3s %-10s %-10s\n", "part", "early", "n", "full", "truth");
+  for (int ref : a.references) {
+    ScanRequest rr;
+    rr.samples = a.samples;
+    rr.material = "analytic:" + std::to_string(ref);
+    study.run("ref-" + std::to_string(ref), rr);
+    int k = 0;
+    for (const std::string& v : kVariations) study.part(ref, v, k++);
+  }
+  study.write();
+  return 0;
+}
+
+}  // namespace
+
+Action add_qc_study(CLI::App& app) {
+  auto a = std::make_shared<StudyArgs>();
+  app.add_option("--config", a->config, "Gantry description (JSON); every backend must be \"sim\"")->required();
+  app.add_option("--model", a->model, "Model (default: the built-in model)");
+  app.add_option("--out", a->out, "Folder for the scans and study.json")->required();
+  app.add_option("--references", a->references, "Indices of the analytic reference materials")->capture_default_str();
+  app.add_option("--samples", a->samples, "Samples a full scan measures")->capture_default_str()->check(CLI::Range(2, 200));
+  app.add_option("--seed", a->seed, "First simulation seed of the parts")->capture_default_str();
+  return [a] { return run_study(*a); };
+}
+
+}  // namespace gantry::daemon::cli

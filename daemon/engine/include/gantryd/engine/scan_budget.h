@@ -1,0 +1,55 @@
+#pragma once
+// Run time against error, in the technician's units: for a gantry and a model, for n = 1..n_max
+// samples, the planned scan time (moves, settle, exposures: Plan::planned_time_s, home to home) and the
+// expected reconstruction error. The expected error is the mean mapped RMSE (reference-facts.md) of
+// reconstructions from noise-free samples, at the optimised directions this gantry reaches, of
+// `materials` analytic materials outside the built-in model's training set (analytic:2000.. with seed
+// 1; the built-in model trains on indices 0..99). The measurement noise adds little at the default
+// exposure (the dry runs' noise-free column), which `check` measures: whole simulated scans at a few n.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brdf/model_file.h"
+#include "gantryd/engine/gantry_model.h"
+
+namespace gantry::daemon {
+
+struct BudgetOptions {
+  int n_max = 40;        // [1, 200]
+  int materials = 12;    // [1, 200]
+  int restarts = 10;     // optimiser restarts per n
+  std::uint64_t seed = 1;
+  std::function<bool()> cancelled;  // asked before each n and inside its planning; true ends the computation (brdf::Cancelled)
+};
+
+struct BudgetRow {
+  int n = 0;
+  double planned_time_s = 0;
+  double expected_mapped_rmse = 0;  // mean over the materials
+  double worst_mapped_rmse = 0;     // largest over the materials
+  double condition_number = 0;
+  int unreachable = 0;
+};
+
+struct Budget {
+  BudgetOptions options;
+  std::vector<BudgetRow> rows;
+  std::string model_checksum, config_hash;
+  std::vector<double> per_material;  // the last row's error per material (the checks compare with it)
+  double fixed_time_s = 0;  // once per switch-on: light warm-up (dark frames, homing and calibration come on top)
+};
+
+constexpr int kBudgetFirstMaterial = 2000;
+
+Budget compute_budget(const GantryModel& g, const brdf::Model& model, const BudgetOptions& o);
+nlohmann::json to_json(const Budget& b);
+// The table as text (markdown), one row per n.
+std::string budget_table(const Budget& b);
+// Time and error against n as a PNG (gnuplot); false, with the reason in *why, when it cannot be drawn.
+bool budget_plot(const Budget& b, const std::filesystem::path& png, std::string* why);
+
+}  // namespace gantry::daemon

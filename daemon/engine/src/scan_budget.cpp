@@ -1,0 +1,113 @@
+#include "gantryd/engine/scan_budget.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "base/error.h"
+#include "brdf/analytic/generator.h"
+#include "brdf/direction_source.h"
+#include "brdf/evaluation.h"
+#include "brdf/merl_grid.h"
+#include "brdf/named_sets.h"
+#include "brdf/reconstruction.h"
+#include "gantry/reachability.h"
+#include "gantryd/engine/plot.h"
+
+namespace gantry::daemon {
+
+Budget compute_budget(const GantryModel& g, const brdf::Model& model, const BudgetOptions& o) {
+  Budget b;
+  b.options = o;
+  b.model_checksum = model.checksum_hex();
+  b.config_hash = g.config.hash;
+  b.fixed_time_s = g.config.light.warmup_s;
+  const std::vector<std::uint8_t> mask = reachable_mask(*g.planner, o.cancelled);
+  std::vector<std::unique_ptr<brdf::analytic::AnalyticMaterial>> mats;
+  std::vector<const brdf::Material*> ptrs;
+  for (int i = 0; i < o.materials; ++i) {
+    mats.push_back(std::make_unique<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(kBudgetFirstMaterial + i, 1)));
+    ptrs.push_back(mats.back().get());
+  }
+  const auto tests = brdf::prepare_test_materials(model, ptrs);
+  for (int n = 1; n <= o.n_max; ++n) {
+    brdf::throw_if_cancelled(o.cancelled, "the budget");
+    brdf::DirectionRequest req;
+    req.set = brdf::set_name(brdf::NamedSet::optimized);
+    req.seed = o.seed;
+    req.restarts = o.restarts;
+    req.mask = &mask;
+    req.cancelled = o.cancelled;
+    const brdf::DirectionDraw draw = brdf::resolve_directions(model, req, n).front();
+    std::vector<brdf::HalfDiff> dirs;
+    for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
+    const Plan plan = g.planner->plan(dirs, g.kinematics->home());
+    BudgetRow row;
+    row.n = n;
+    row.planned_time_s = plan.planned_time_s;
+    row.condition_number = draw.condition_number;
+    row.unreachable = static_cast<int>(plan.unreachable.size());
+    double sum = 0;
+    b.per_material.assign(mats.size(), 0.0);
+    for (std::size_t m = 0; m < mats.size(); ++m) {
+      std::vector<brdf::Sample> samples;
+      for (const auto& p : plan.poses) samples.push_back({p.direction, mats[m]->eval(p.direction), std::nullopt});
+      if (samples.empty()) continue;
+      const brdf::Reconstruction rec = brdf::reconstruct(model, samples, brdf::ReconstructionOptions{});
+      const double e = brdf::mapped_rmse(model, tests[m], rec.coefficients()).mean();
+      sum += e;
+      b.per_material[m] = e;
+      row.worst_mapped_rmse = std::max(row.worst_mapped_rmse, e);
+    }
+    row.expected_mapped_rmse = sum / static_cast<double>(mats.size());
+    b.rows.push_back(row);
+  }
+  return b;
+}
+
+nlohmann::json to_json(const Budget& b) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : b.rows)
+    rows.push_back({{"n", r.n}, {"planned_time_s", r.planned_time_s}, {"expected_mapped_rmse", r.expected_mapped_rmse},
+                    {"worst_mapped_rmse", r.worst_mapped_rmse}, {"condition_number", r.condition_number}, {"unreachable", r.unreachable}});
+  return {{"rows", rows},
+          {"model_checksum", b.model_checksum},
+          {"config_hash", b.config_hash},
+          {"fixed_time_s", b.fixed_time_s},
+          {"materials", {{"first", "analytic:" + std::to_string(kBudgetFirstMaterial)}, {"count", b.options.materials}}},
+          {"restarts", b.options.restarts},
+          {"seed", b.options.seed}};
+}
+
+std::string budget_table(const Budget& b) {
+  std::string t = "| n | planned scan time | expected mapped RMSE | worst | time per sample |\n|---|---|---|---|---|\n";
+  for (const auto& r : b.rows) {
+    char line[160];
+    std::snprintf(line, sizeof line, "| %d | %d min %02d s | %.4f | %.4f | %.1f s |\n", r.n, static_cast<int>(r.planned_time_s) / 60,
+                  static_cast<int>(r.planned_time_s) % 60, r.expected_mapped_rmse, r.worst_mapped_rmse, r.planned_time_s / r.n);
+    t += line;
+  }
+  return t;
+}
+
+bool budget_plot(const Budget& b, const std::filesystem::path& png, std::string* why) {
+  std::string dat = "# n planned_time_min expected_rmse worst_rmse\n";
+  for (const auto& r : b.rows) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%d %.4f %.6f %.6f\n", r.n, r.planned_time_s / 60, r.expected_mapped_rmse, r.worst_mapped_rmse);
+    dat += line;
+  }
+  PlotFiles f;
+  f.data.push_back({"budget.dat", dat});
+  f.script =
+      "set title 'Scan time against expected error'\n"
+      "set xlabel 'samples n'\nset ylabel 'expected mapped RMSE'\nset y2label 'planned scan time [min]'\n"
+      "set ytics nomirror\nset y2tics\nset grid\nset key top center\n"
+      "plot 'budget.dat' using 1:3 with linespoints lw 2 title 'expected error (mean)', "
+      "'' using 1:4 with lines dt 2 title 'worst material', "
+      "'' using 1:2 axes x1y2 with linespoints lw 2 title 'planned scan time'\n";
+  return run_gnuplot(f, png, why);
+}
+
+}  // namespace gantry::daemon

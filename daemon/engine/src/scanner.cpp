@@ -1,0 +1,288 @@
+#include "gantryd/engine/scanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <spdlog/spdlog.h>
+
+#include "gantry/motion.h"
+
+namespace gantry::daemon {
+namespace {
+
+std::vector<hw::Axis*> raw(const std::vector<std::unique_ptr<hw::Axis>>& v) {
+  std::vector<hw::Axis*> r;
+  for (const auto& a : v) r.push_back(a.get());
+  return r;
+}
+
+}  // namespace
+
+brdf::HalfDiff measured_direction(const Kinematics& k, const AxisValues& axes) {
+  const ArmDirections a = k.forward(axes);
+  return brdf::from_light_view(a.light, a.camera).hd;
+}
+
+Scanner::Scanner(const PosePlanner& planner, Devices& devices)
+    : planner_(planner),
+      k_(planner.constraints().kinematics()),
+      g_(k_.config()),
+      d_(devices),
+      motion_(planner.constraints(), raw(devices.axes), *devices.clock),
+      measurer_(k_.config(), k_, *devices.camera, *devices.clock) {}
+
+hw::Result<hw::LightState> Scanner::light_state() {
+  auto st = d_.light->state();
+  if (!st && st.fault().kind == hw::FaultKind::disconnected) {
+    if (auto s = d_.light->connect(); !s) return s.fault();
+    st = d_.light->state();
+  }
+  if (st && !st->lamp_ok) return hw::Fault{hw::FaultKind::alarm, "light", "lamp failure: " + st->fault_text};
+  return st;
+}
+
+hw::Status Scanner::connect() {
+  if (auto s = motion_.connect(); !s) return s;
+  if (auto s = d_.light->connect(); !s) return s;
+  return measurer_.configure();
+}
+
+hw::Status Scanner::prepare(ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  if (auto s = connect(); !s) return s;
+  double t = clock.now_s();
+  if (auto s = motion_.home(&r.motion); !s) return s;
+  r.homing_s = clock.now_s() - t;
+  if (!measurer_.has_dark()) {
+    t = clock.now_s();
+    auto st = light_state();
+    if (!st) return st.status();
+    if (st->on) {
+      if (auto s = d_.light->set_on(false); !s) return s;
+      calibration_.reset();
+    }
+    if (auto s = measurer_.measure_dark(); !s) return s;
+    r.dark_s = clock.now_s() - t;
+  }
+  auto st = light_state();
+  if (!st) return st.status();
+  if (!st->on) {
+    if (auto s = d_.light->set_on(true); !s) return s;
+    st = light_state();
+    if (!st) return st.status();
+  }
+  if (st->on_time_s < g_.light.warmup_s) {
+    r.warmup_s = g_.light.warmup_s - st->on_time_s;
+    clock.wait_s(r.warmup_s);
+  }
+  return {};
+}
+
+hw::Status Scanner::ensure_calibration(ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  auto st = light_state();
+  if (!st) return st.status();
+  const double on_since = clock.now_s() - st->on_time_s;
+  // The same switch-on when the on-times agree to within what controllers report (0.1 s steps,
+  // read a moment apart); a new switch-on restarts the on-time from 0.
+  constexpr double kSameSwitchOn_s = 1.0;
+  if (calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
+      std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s)
+    return {};
+  if (on_stage_) on_stage_("calibrating");
+  const double t0 = clock.now_s();
+  // The calibration geometry, rotated about the normal to the quickest reachable pose.
+  const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
+                        direction_from_angles(g_.tile.camera_zenith_rad, std::numbers::pi)};
+  auto cands = planner_.candidates_for(a, true);
+  if (cands.empty())
+    return hw::Fault{hw::FaultKind::invalid_argument, "planner",
+                     "the white-tile calibration geometry (/white_tile light_zenith_deg, camera_zenith_deg) is unreachable"};
+  auto here = motion_.positions();
+  if (!here) return here.status();
+  const int tile = g_.axis_index(g_.tile.axis);
+  const PoseCandidate* best = nullptr;
+  double best_t = std::numeric_limits<double>::infinity();
+  // The quickest pose whose direct path is clear; if none is, the quickest (the controller then
+  // moves one arm first, or refuses).
+  constexpr double kPathPenalty_s = 1e6;
+  for (auto& c : cands) {
+    c.axes[tile] = g_.tile.in_position;
+    const bool clear = planner_.constraints().check_path(here.value(), c.axes).ok;
+    const double t = move_time_s(g_, here.value(), c.axes) + (clear ? 0 : kPathPenalty_s);
+    if (t < best_t) {
+      best_t = t;
+      best = &c;
+    }
+  }
+  if (auto s = motion_.move_to(best->axes, &r.motion); !s) return s;
+  auto back = motion_.positions();
+  if (!back) return back.status();
+  auto sig = measurer_.measure(back.value());
+  if (!sig) return sig.status();
+  r.exposure_s += sig->exposure_time_s;
+  const ArmDirections reached = k_.forward(back.value());
+  auto cal = calibrate(sig.value(), g_.tile, zenith_rad(reached.light), zenith_rad(reached.camera));
+  if (!cal) return cal.status();
+  Calibration c = cal.value();
+  c.time_s = clock.now_s();
+  c.light_on_since_s = on_since;
+  calibration_ = c;
+  r.calibration = c;
+  ++r.calibrations_done;
+  // Slide the tile out again before the sample is measured (from the planned pose: read-back values
+  // may sit a positioning error outside a soft limit).
+  AxisValues out = best->axes;
+  out[tile] = g_.tile.out_position;
+  if (auto s = motion_.move_to(out, &r.motion); !s) return s;
+  r.calibration_s += clock.now_s() - t0;
+  return {};
+}
+
+hw::Result<ScanSample> Scanner::measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r) {
+  hw::Clock& clock = *d_.clock;
+  if (auto st = light_state(); !st) return st.fault();
+  const double t0 = clock.now_s();
+  std::vector<AxisValues> waypoints = motion_.trail();
+  for (const PlannedPose& q : plan.poses) waypoints.push_back(q.pose.axes);
+  const hw::Status moved = motion_.move_via(p.pose.axes, waypoints, &r.motion);
+  if (!moved) return moved.fault();
+  ScanSample smp;
+  smp.move_time_s = clock.now_s() - t0;
+  r.move_s += smp.move_time_s;
+  auto back = motion_.positions();
+  if (!back) return back.fault();
+  auto sig = measurer_.measure(back.value());
+  if (!sig) return sig.fault();
+  r.exposure_s += sig->exposure_time_s;
+  const ArmDirections reached = k_.forward(back.value());
+  smp.index = p.index;
+  smp.planned = p.direction;
+  smp.measured = brdf::from_light_view(reached.light, reached.camera).hd;
+  smp.planned_axes = p.pose.axes;
+  smp.read_back = back.value();
+  smp.swapped = p.pose.swapped;
+  smp.signal = sig.value();
+  smp.value = to_reflectance(smp.signal, *calibration_, zenith_rad(reached.light));
+  return smp;
+}
+
+void Scanner::stage(const char* name) const {
+  if (on_stage_) on_stage_(name);
+}
+
+std::optional<Scanner::StepError> Scanner::measure_poses(const Plan& plan, const ScanHooks& hooks, ScanResult& r, int& done) {
+  const int total = static_cast<int>(plan.poses.size());
+  for (const PlannedPose& p : plan.poses) {
+    if (hooks.done.count(p.index)) continue;
+    if (hooks.enough && hooks.enough()) {
+      r.ended_early = true;
+      break;
+    }
+    if (hooks.before_pose && !hooks.before_pose(done, total, p))
+      return StepError{hw::Fault{hw::FaultKind::stopped, "scan", "stopped before sample " + std::to_string(done + 1) + " of " +
+                                                                     std::to_string(total)},
+                       "scan"};
+    if (auto s = ensure_calibration(r); !s) return StepError{s, "white-tile calibration"};
+    stage("measuring");
+    // Through the plan's poses when the direct move is refused: after a resume the gantry starts from
+    // home or the white tile, not from the tour's previous pose.
+    auto smp = measure_pose(p, plan, r);
+    // A sample the measurement cannot use (too few unsaturated region-of-interest pixels even at the
+    // shortest exposure: stray light, a glint) is measured once more before the scan gives up on it.
+    if (!smp && smp.status().fault().device == "measurement" && smp.status().fault().kind == hw::FaultKind::failed) {
+      spdlog::warn("sample {}: {}; measuring it once more", p.index, smp.status().fault().describe());
+      ++r.measurements_retried;
+      smp = measure_pose(p, plan, r);
+    }
+    if (!smp) return StepError{smp.status(), "sample " + std::to_string(r.samples.size())};
+    r.samples.push_back(smp.value());
+    ++done;
+    if (hooks.on_sample) hooks.on_sample(r.samples.back());
+  }
+  return std::nullopt;
+}
+
+std::optional<Scanner::StepError> Scanner::measure_again(const Plan& plan, const ScanHooks& hooks, ScanResult& r, int done) {
+  const int total = static_cast<int>(plan.poses.size());
+  const std::vector<int> again = hooks.remeasure();
+  std::set<int> measured_again;
+  for (const PlannedPose& p : plan.poses) {
+    if (std::find(again.begin(), again.end(), p.index) == again.end() || !measured_again.insert(p.index).second) continue;
+    if (hooks.before_pose && !hooks.before_pose(done, total, p))
+      return StepError{hw::Fault{hw::FaultKind::stopped, "scan", "stopped before measuring sample " + std::to_string(p.index) +
+                                                                     " once more"},
+                       "scan"};
+    if (auto s = ensure_calibration(r); !s) return StepError{s, "white-tile calibration"};
+    stage("measuring");
+    auto smp = measure_pose(p, plan, r);
+    if (!smp) return StepError{smp.status(), "measuring sample " + std::to_string(p.index) + " once more"};
+    ScanSample second = std::move(smp).value();
+    second.attempt = 2;
+    r.samples.push_back(std::move(second));
+    if (hooks.on_sample) hooks.on_sample(r.samples.back());
+  }
+  return std::nullopt;
+}
+
+ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
+  ScanResult r;
+  hw::Clock& clock = *d_.clock;
+  const double start = clock.now_s();
+  const int homing_runs = motion_.homing_runs();
+  motion_.set_stop_request(hooks.stop_requested);
+  motion_.restart_trail();
+  on_stage_ = hooks.on_stage;
+  auto finish = [&] {
+    motion_.set_stop_request({});
+    on_stage_ = {};
+    r.total_s = clock.now_s() - start;
+    r.homing_runs = motion_.homing_runs() - homing_runs;
+    r.frames_retried = measurer_.frames_retried();
+    return r;
+  };
+  auto fail = [&](const StepError& e) {
+    r.stopped = e.status.fault().kind == hw::FaultKind::stopped;
+    r.error = e.what + ": " + e.status.fault().describe();
+    motion_.set_stop_request({});
+    on_stage_ = {};
+    // Every axis that still answers is stopped; one that does not is named beside the error.
+    if (const auto stopped = motion_.stop_all(); !stopped) *r.error += "; stopping the axes: " + stopped.fault().describe();
+    return finish();
+  };
+  stage("preparing");
+  if (auto s = prepare(r); !s) return fail({s, "preparing the scan"});
+  int done = 0;
+  for (const PlannedPose& p : plan.poses)
+    if (hooks.done.count(p.index)) ++done;
+  if (auto e = measure_poses(plan, hooks, r, done)) return fail(*e);
+  if (!r.ended_early && hooks.remeasure)
+    if (auto e = measure_again(plan, hooks, r, done)) return fail(*e);
+  stage("parking");
+  if (auto s = park_along(plan); !s) return fail({s, "returning home"});
+  return finish();
+}
+
+hw::Status Scanner::park(std::function<bool()> stop_requested) {
+  // Inside a scan (no argument) the scan's own stop request stays.
+  const bool own = static_cast<bool>(stop_requested);
+  if (own) motion_.set_stop_request(std::move(stop_requested));
+  hw::Status s = motion_.connect();
+  if (s) s = motion_.home();
+  if (s) s = motion_.move_to(k_.home());
+  if (own) motion_.set_stop_request({});
+  return s;
+}
+
+hw::Status Scanner::park_along(const Plan& plan) {
+  std::vector<AxisValues> waypoints = motion_.trail();
+  for (const PlannedPose& p : plan.poses) waypoints.push_back(p.pose.axes);
+  hw::Status s = motion_.connect();
+  if (s) s = motion_.home();
+  if (s) s = motion_.move_via(k_.home(), waypoints);
+  return s;
+}
+
+}  // namespace gantry::daemon

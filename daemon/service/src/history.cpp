@@ -1,0 +1,262 @@
+#include "gantryd/service/history.h"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <ctime>
+#include <regex>
+#include <stdexcept>
+
+namespace gantry::daemon {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS scans (
+  id TEXT PRIMARY KEY,
+  operator TEXT NOT NULL DEFAULT '',
+  name TEXT NOT NULL,
+  material TEXT NOT NULL DEFAULT '',
+  n INTEGER NOT NULL,
+  samples_done INTEGER NOT NULL DEFAULT 0,
+  queued_at TEXT NOT NULL,
+  started_at TEXT NOT NULL DEFAULT '',
+  ended_at TEXT NOT NULL DEFAULT '',
+  status TEXT NOT NULL,
+  model_checksum TEXT NOT NULL DEFAULT '',
+  config_hash TEXT NOT NULL DEFAULT '',
+  mapped_rmse REAL,
+  mapped_rmse_noise_free REAL,
+  scan_time_s REAL,
+  error TEXT NOT NULL DEFAULT '',
+  qc_verdict TEXT NOT NULL DEFAULT '',
+  qc_figures TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX IF NOT EXISTS scans_name ON scans(name);
+CREATE INDEX IF NOT EXISTS scans_queued ON scans(queued_at);
+CREATE INDEX IF NOT EXISTS scans_status ON scans(status);
+)sql";
+
+constexpr const char* kColumns =
+    "id, operator, name, material, n, samples_done, queued_at, started_at, ended_at, status, model_checksum, "
+    "config_hash, mapped_rmse, mapped_rmse_noise_free, scan_time_s, error, qc_verdict, qc_figures";
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::filesystem::path& file) : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Statement() { sqlite3_finalize(s_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  void text(int i, const std::string& v) {
+    if (sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT) != SQLITE_OK) fail("bind");
+  }
+  void integer(int i, long long v) {
+    if (sqlite3_bind_int64(s_, i, v) != SQLITE_OK) fail("bind");
+  }
+  void real(int i, const std::optional<double>& v) {
+    const int rc = v ? sqlite3_bind_double(s_, i, *v) : sqlite3_bind_null(s_, i);
+    if (rc != SQLITE_OK) fail("bind");
+  }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+  }
+  std::string col_text(int i) const {
+    const auto* p = sqlite3_column_text(s_, i);
+    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s_, i))) : std::string();
+  }
+  long long col_int(int i) const { return sqlite3_column_int64(s_, i); }
+  std::optional<double> col_real(int i) const {
+    if (sqlite3_column_type(s_, i) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(s_, i);
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw std::runtime_error(file_.string() + ": history " + what + ": " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+  std::filesystem::path file_;
+};
+
+HistoryRecord row(const Statement& s) {
+  HistoryRecord r;
+  r.id = s.col_text(0);
+  r.operator_name = s.col_text(1);
+  r.name = s.col_text(2);
+  r.material = s.col_text(3);
+  r.n = static_cast<int>(s.col_int(4));
+  r.samples_done = static_cast<int>(s.col_int(5));
+  r.queued_at = s.col_text(6);
+  r.started_at = s.col_text(7);
+  r.ended_at = s.col_text(8);
+  const std::string status = s.col_text(9);
+  if (const auto st = state_from_name(status); st && *st != ScanState::paused) {
+    r.status = *st;
+  } else {  // an edited database: reported, never passed on as a state
+    r.status = ScanState::failed;
+    r.error = "the history database holds the status \"" + status.substr(0, 32) + "\", which is no scan state (" +
+              state_names() + ")";
+  }
+  r.model_checksum = s.col_text(10);
+  r.config_hash = s.col_text(11);
+  r.mapped_rmse = s.col_real(12);
+  r.mapped_rmse_noise_free = s.col_real(13);
+  r.scan_time_s = s.col_real(14);
+  if (r.error.empty()) r.error = s.col_text(15);
+  r.qc_verdict = s.col_text(16);
+  r.qc_figures = s.col_text(17);
+  return r;
+}
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json opt(const std::string& v) { return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+// The QC figures as stored; a value the database holds that is not JSON (an edited file) is reported
+// as such rather than passed on: a discarded value would serialise as "<discarded>", not as JSON.
+nlohmann::json stored_qc(const std::string& text) {
+  if (text.empty()) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) return {{"error", "the history database holds QC figures that are not JSON"}};
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const HistoryRecord& r) {
+  return {{"scan", r.id},
+          {"operator", r.operator_name},
+          {"name", r.name},
+          {"material", r.material},
+          {"n", r.n},
+          {"samples_done", r.samples_done},
+          {"queued_at", r.queued_at},
+          {"started_at", opt(r.started_at)},
+          {"ended_at", opt(r.ended_at)},
+          {"status", state_name(r.status)},
+          {"model_checksum", r.model_checksum},
+          {"config_hash", r.config_hash},
+          {"mapped_rmse", opt(r.mapped_rmse)},
+          {"mapped_rmse_noise_free", opt(r.mapped_rmse_noise_free)},
+          {"scan_time_s", opt(r.scan_time_s)},
+          {"error", opt(r.error)},
+          {"qc_verdict", opt(r.qc_verdict)},
+          {"qc", stored_qc(r.qc_figures)}};
+}
+
+History::History(const std::filesystem::path& file) : file_(file) {
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw std::runtime_error(file.string() + ": cannot open the history: " + why);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  char* err = nullptr;
+  const std::string setup = std::string("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;") + kSchema;
+  if (sqlite3_exec(db_, setup.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string why = err ? err : "?";
+    sqlite3_free(err);
+    sqlite3_close(db_);
+    throw std::runtime_error(file.string() + ": cannot set up the history: " + why);
+  }
+  // A history from before QC figures were kept gains their column.
+  if (sqlite3_exec(db_, "ALTER TABLE scans ADD COLUMN qc_figures TEXT NOT NULL DEFAULT ''", nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string why = err ? err : "?";
+    sqlite3_free(err);
+    if (why.find("duplicate column") == std::string::npos) {
+      sqlite3_close(db_);
+      throw std::runtime_error(file.string() + ": cannot add the qc_figures column to the history: " + why);
+    }
+  }
+}
+
+History::~History() { sqlite3_close(db_); }
+
+void History::put(const HistoryRecord& r) {
+  std::lock_guard lock(m_);
+  Statement s(db_, std::string("INSERT OR REPLACE INTO scans (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", file_);
+  s.text(1, r.id);
+  s.text(2, r.operator_name);
+  s.text(3, r.name);
+  s.text(4, r.material);
+  s.integer(5, r.n);
+  s.integer(6, r.samples_done);
+  s.text(7, r.queued_at);
+  s.text(8, r.started_at);
+  s.text(9, r.ended_at);
+  s.text(10, state_name(r.status));
+  s.text(11, r.model_checksum);
+  s.text(12, r.config_hash);
+  s.real(13, r.mapped_rmse);
+  s.real(14, r.mapped_rmse_noise_free);
+  s.real(15, r.scan_time_s);
+  s.text(16, r.error);
+  s.text(17, r.qc_verdict);
+  s.text(18, r.qc_figures);
+  s.step();
+}
+
+std::optional<HistoryRecord> History::get(const std::string& id) {
+  std::lock_guard lock(m_);
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM scans WHERE id = ?", file_);
+  s.text(1, id);
+  if (!s.step()) return std::nullopt;
+  return row(s);
+}
+
+std::vector<HistoryRecord> History::query(const HistoryQuery& q) {
+  std::lock_guard lock(m_);
+  std::string sql = std::string("SELECT ") + kColumns + " FROM scans WHERE 1";
+  std::vector<std::string> args;
+  if (q.name) sql += " AND name = ?", args.push_back(*q.name);
+  if (q.status) sql += " AND status = ?", args.push_back(state_name(*q.status));
+  if (q.since) sql += " AND queued_at >= ?", args.push_back(*q.since);
+  if (q.until) sql += " AND queued_at < ?", args.push_back(*q.until);
+  if (q.qc_verdict) sql += " AND qc_verdict = ?", args.push_back(*q.qc_verdict);
+  sql += " ORDER BY queued_at DESC, id DESC LIMIT ?";
+  Statement s(db_, sql, file_);
+  int i = 1;
+  for (const auto& a : args) s.text(i++, a);
+  s.integer(i, q.limit);
+  std::vector<HistoryRecord> out;
+  while (s.step()) out.push_back(row(s));
+  return out;
+}
+
+std::vector<HistoryRecord> History::with_status(const std::vector<ScanState>& statuses) {
+  std::vector<HistoryRecord> out;
+  for (const auto& st : statuses) {
+    HistoryQuery q;
+    q.status = st;
+    q.limit = 10000;
+    for (auto& r : query(q)) out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string utc_now_iso() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+bool valid_iso_time(const std::string& s) {
+  static const std::regex re(R"((\d{4})-(\d{2})-(\d{2})(T(\d{2}):(\d{2}):(\d{2})Z)?)");
+  std::smatch m;
+  if (s.size() > 20 || !std::regex_match(s, m, re)) return false;
+  auto num = [&](int i) { return std::stoi(m[i].str()); };
+  const int y = num(1), mo = num(2), d = num(3);
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (mo < 1 || mo > 12 || d < 1 || d > kDays[mo - 1] + (mo == 2 && leap ? 1 : 0)) return false;
+  return !m[4].matched || (num(5) < 24 && num(6) < 60 && num(7) < 60);
+}
+
+}  // namespace gantry::daemon
