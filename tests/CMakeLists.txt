@@ -15,6 +15,7 @@ target_link_libraries(catch_main PUBLIC Catch2::Catch2)
 target_include_directories(catch_main PUBLIC support)
 
 # One folder per library.
+add_subdirectory(base)
 add_subdirectory(brdf)
 add_subdirectory(qc)
 add_subdirectory(gantry)

@@ -9,6 +9,9 @@ namespace brdf {
 
 class Checksum64 {
  public:
+  // One section; a tail that is not a multiple of 8 bytes is zero-padded, so the value depends on how
+  // the data is cut into sections (the same sections give the same value; cuts at multiples of 8 give
+  // the one-shot value).
   void update(const void* data, std::size_t bytes);
   std::uint64_t value() const;
 
