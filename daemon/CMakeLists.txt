@@ -30,6 +30,7 @@ add_library(gantry_engine STATIC
   engine/src/measurement.cpp
   engine/src/scanner.cpp
   engine/src/scan_plan.cpp
+  engine/src/stage_timer.cpp
   engine/src/truth_material.cpp
   engine/src/job_control.cpp
   engine/src/scan_job.cpp

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "base/input_file.h"
 #include "gantryd/engine/scan_job.h"
 #include "gantryd/formats/journal.h"
 #include "catch_names.h"
@@ -157,6 +158,26 @@ TEST_CASE("scan job: directions for the same request come from the cache, skippe
   CHECK(b.json["skipped"]["homing_runs"] == 0);
   CHECK(b.json["skipped"]["calibrations"] == 0);
   CHECK(b.json["times"]["dark_frames_s"] == 0);
+}
+
+TEST_CASE("scan job: report.json says where the computing time went, stage by stage", "[job]") {
+  auto s = session();
+  const auto r = request(5);
+  const auto a = run_until(*s, r, scratch("stages-a"), -1, d::StopKind::none);
+  const auto b = run_until(*s, r, scratch("stages-b"), -1, d::StopKind::none);
+  REQUIRE(a.status == d::ScanState::complete);
+  REQUIRE(b.status == d::ScanState::complete);
+  const nlohmann::json read_back = brdf::read_json_input(test::scratch_path("gantry-job", "stages-a") / "report.json", "report");
+  CHECK(read_back["compute_s"] == a.json["compute_s"]);
+  const nlohmann::json& ca = a.json["compute_s"];
+  for (const char* stage : {"plan.directions", "plan.tour", "measure", "reconstruct", "write.reconstruction_binary", "truth.errors"}) {
+    CAPTURE(stage);
+    REQUIRE(ca.contains(stage));
+    CHECK(ca[stage].get<double>() >= 0);
+  }
+  // The second scan's plan came from the cache: no planning stage ran.
+  for (const auto& [stage, seconds] : b.json["compute_s"].items()) CHECK(stage.rfind("plan.", 0) != 0);
+  CHECK(b.json["compute_s"].contains("measure"));
 }
 
 TEST_CASE("scan job: bad requests are refused before anything moves or is written", "[job]") {

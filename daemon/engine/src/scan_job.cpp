@@ -39,7 +39,7 @@ class ScanJob {
  public:
   ScanJob(ScanSession& session, const ScanRequest& request, JobControl& control, const ScanJobOptions& o)
       : session_(session), request_(request), control_(control), o_(o), cfg_(session.gantry().config), model_(session.model()),
-        dev_(session.devices()), journal_path_(o.folder / "journal.jsonl") {
+        dev_(session.devices()), journal_path_(o.folder / "journal.jsonl"), timer_("scan " + o.scan_id) {
     progress_.scan = o.scan_id;
     out_.scan = o.scan_id;
     ro_.pipeline = request.reconstruction;
@@ -60,7 +60,7 @@ class ScanJob {
     emit("planning");
     plan_from_cache_ = session_.plan_cached(request_);
     try {
-      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); });
+      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); }, &timer_);
     } catch (const brdf::Cancelled&) {
       return end_stopped({{"name", request_.name}, {"request", to_json(request_)}}, "planning");
     }
@@ -104,6 +104,7 @@ class ScanJob {
     } unhook{session_.scanner().measurer(), journal_};
     unhook.measurer.set_frame_sink([&](const hw::Frame& f) { keep_frame(f); });
     t_start_ = dev_.clock->now_s();
+    const auto t = timed(&timer_, "measure");
     const ScanResult scan = session_.scanner().run(sp_->plan, hooks());
     out_.scan_time_s = scan.total_s;
     out_.samples_done = static_cast<int>(measured_.size());
@@ -152,6 +153,7 @@ class ScanJob {
     out_.json["status"] = state_name(out_.status);
     out_.json["error"] = *out_.error;
     if (qc_) out_.json["qc"] = qc_->report(out_.samples_total);
+    out_.json["compute_s"] = timer_.json();
     brdf::write_json(o_.folder / "report.json", out_.json);
     emit(state_name(out_.status));
     return out_;
@@ -161,7 +163,10 @@ class ScanJob {
   std::optional<ScanReport> reconstruct() {
     if (control_.stop_requested()) return end_stopped(out_.json, "reconstructing");
     emit("reconstructing");
-    rec_.emplace(brdf::reconstruct(model_, brdf_samples(final_samples_), ro_));
+    {
+      const auto t = timed(&timer_, "reconstruct");
+      rec_.emplace(brdf::reconstruct(model_, brdf_samples(final_samples_), ro_));
+    }
     nlohmann::json& rep = out_.json;
     nlohmann::json again = nlohmann::json::array(), left_out = nlohmann::json::array();
     for (const auto& m : remeasured_) again.push_back(m.index);
@@ -181,7 +186,10 @@ class ScanJob {
   ScanReport results() {
     if (control_.stop_requested()) return end_stopped(out_.json, "reconstructing");
     emit("writing");
-    brdf::write_merl_binary(o_.folder / "reconstruction.binary", rec_->to_merl_table());
+    {
+      const auto t = timed(&timer_, "write.reconstruction_binary");
+      brdf::write_merl_binary(o_.folder / "reconstruction.binary", rec_->to_merl_table());
+    }
     out_.json["reconstruction"] = {{"file", "reconstruction.binary"}, {"components", rec_->settings().components},
                                    {"eta", rec_->settings().eta}, {"kernel_width", rec_->settings().kernel_width}};
     const brdf::RenderOptions ropt{request_.render_size_px, 2.0};
@@ -191,9 +199,13 @@ class ScanJob {
     if (control_.stop_requested()) return end_stopped(out_.json, "writing");
     if (request_.render) renderings(rm, ropt, rec_image, truth_image);
     if (control_.stop_requested()) return end_stopped(out_.json, "writing");
-    if (qc_) qc_verdict();
+    if (qc_) {
+      const auto t = timed(&timer_, "qc");
+      qc_verdict();
+    }
     out_.status = ScanState::complete;
     out_.json["status"] = state_name(ScanState::complete);
+    out_.json["compute_s"] = timer_.json();
     brdf::write_json(o_.folder / "report.json", out_.json);
     progress_.done = out_.samples_done;
     progress_.left_s = 0;
@@ -389,6 +401,7 @@ class ScanJob {
   // same directions; the rendered-image error (the paper's Fig. 2 spheres) and its floor.
   void truth_errors(const brdf::ReconstructedMaterial& rm, const brdf::RenderOptions& ropt, std::optional<brdf::Image>* rec_image,
                     std::optional<brdf::Image>* truth_image) {
+    std::optional<StageTimer::Scope> stage(std::in_place, &timer_, "truth.errors");
     const brdf::Material* tm = truth_.get();
     const brdf::TestMaterial test = brdf::prepare_test_materials(model_, std::span<const brdf::Material* const>(&tm, 1)).front();
     std::vector<brdf::Sample> ideal;
@@ -403,10 +416,12 @@ class ScanJob {
          {"mapped_rmse_noise_free", e0.mean()},
          {"mapped_rmse_rgb", {e[0], e[1], e[2]}},
          {"mapped_rmse_noise_free_rgb", {e0[0], e0[1], e0[2]}}};
+    stage.emplace(&timer_, "truth.renderings");
     *rec_image = brdf::render_sphere(rm, ropt);
     *truth_image = brdf::render_sphere(*truth_, ropt);
     const brdf::ImageDifference d = brdf::image_difference(**rec_image, **truth_image);
     out_.image_max_levels = d.max_levels;
+    stage.emplace(&timer_, "truth.floor");
     // The floor: the truth's projection onto all the model's components rendered the same way, the best
     // any reconstruction with this model can look (the model's span and the MERL grid near the horizon).
     const brdf::Reconstruction projected = brdf::projection_reconstruction(model_, test);
@@ -419,6 +434,7 @@ class ScanJob {
 
   void renderings(const brdf::ReconstructedMaterial& rm, const brdf::RenderOptions& ropt, const std::optional<brdf::Image>& rec_image,
                   const std::optional<brdf::Image>& truth_image) {
+    std::optional<StageTimer::Scope> stage(std::in_place, &timer_, "renderings.png");
     const auto b = rec_image ? *rec_image : brdf::render_sphere(rm, ropt);
     brdf::write_png(o_.folder / "reconstruction.png", b);
     nlohmann::json files = {"reconstruction.png"};
@@ -429,6 +445,7 @@ class ScanJob {
       files.push_back("truth.png");
       files.push_back("comparison.png");
     }
+    stage.emplace(&timer_, "renderings.inplane_plot");
     std::string why;
     if (inplane_plot(rm, truth_.get(), o_.folder / "inplane.png", &why)) files.push_back("inplane.png");
     else out_.json["renderings_skipped"] = "inplane.png: " + why;
@@ -468,6 +485,7 @@ class ScanJob {
   int frame_no_ = 0, frame_sample_ = -1;
   const char* frame_kind_ = "sample";  // "tile" while calibrating
   std::optional<brdf::Reconstruction> rec_;
+  StageTimer timer_;
 };
 
 }  // namespace

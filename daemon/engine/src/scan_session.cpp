@@ -42,7 +42,7 @@ ScanSession::ScanSession(const std::filesystem::path& config_file, const std::fi
 
 ScanSession::~ScanSession() = default;
 
-const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled) {
+const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled, StageTimer* timer) {
   std::lock_guard lock(plans_mutex_);
   const std::string key = cacheable(r) ? plan_key(r) : std::string();
   if (!key.empty())
@@ -52,7 +52,7 @@ const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> ca
   req.seed = r.seed;
   req.restarts = r.restarts;
   req.cancelled = std::move(cancelled);
-  auto p = std::make_unique<ScanPlan>(plan_scan(*gantry_, model_, req, r.samples));
+  auto p = std::make_unique<ScanPlan>(plan_scan(*gantry_, model_, req, r.samples, timer));
   const std::string k = key.empty() ? "file|" + plan_key(r) : key;
   auto& slot = plans_[k];
   slot = std::move(p);

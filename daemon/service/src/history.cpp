@@ -6,6 +6,9 @@
 #include <ctime>
 #include <regex>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 namespace gantry::daemon {
 namespace {
@@ -36,9 +39,44 @@ CREATE INDEX IF NOT EXISTS scans_queued ON scans(queued_at);
 CREATE INDEX IF NOT EXISTS scans_status ON scans(status);
 )sql";
 
-constexpr const char* kColumns =
-    "id, operator, name, material, n, samples_done, queued_at, started_at, ended_at, status, model_checksum, "
-    "config_hash, mapped_rmse, mapped_rmse_noise_free, scan_time_s, error, qc_verdict, qc_figures";
+// The columns of `scans` and the record's member each holds, in one order for every statement.
+using Field = std::variant<std::string HistoryRecord::*, int HistoryRecord::*, std::optional<double> HistoryRecord::*,
+                           ScanState HistoryRecord::*>;
+struct Column {
+  const char* name;
+  Field field;
+};
+const Column kTable[] = {
+    {"id", &HistoryRecord::id},
+    {"operator", &HistoryRecord::operator_name},
+    {"name", &HistoryRecord::name},
+    {"material", &HistoryRecord::material},
+    {"n", &HistoryRecord::n},
+    {"samples_done", &HistoryRecord::samples_done},
+    {"queued_at", &HistoryRecord::queued_at},
+    {"started_at", &HistoryRecord::started_at},
+    {"ended_at", &HistoryRecord::ended_at},
+    {"status", &HistoryRecord::status},
+    {"model_checksum", &HistoryRecord::model_checksum},
+    {"config_hash", &HistoryRecord::config_hash},
+    {"mapped_rmse", &HistoryRecord::mapped_rmse},
+    {"mapped_rmse_noise_free", &HistoryRecord::mapped_rmse_noise_free},
+    {"scan_time_s", &HistoryRecord::scan_time_s},
+    {"error", &HistoryRecord::error},
+    {"qc_verdict", &HistoryRecord::qc_verdict},
+    {"qc_figures", &HistoryRecord::qc_figures},
+};
+
+// "id, operator, ..." (separator ", ") or "?,?,..." (separator ",").
+std::string column_list(bool placeholders) {
+  std::string out;
+  for (const Column& c : kTable) {
+    if (!out.empty()) out.append(placeholders ? "," : ", ");
+    out.append(placeholders ? "?" : c.name);
+  }
+  return out;
+}
+const std::string kColumns = column_list(false);
 
 class Statement {
  public:
@@ -83,18 +121,22 @@ class Statement {
   std::filesystem::path file_;
 };
 
+template <class T>
+using Value = std::remove_cvref_t<decltype(std::declval<HistoryRecord>().*std::declval<T>())>;
+
 HistoryRecord row(const Statement& s) {
   HistoryRecord r;
-  r.id = s.col_text(0);
-  r.operator_name = s.col_text(1);
-  r.name = s.col_text(2);
-  r.material = s.col_text(3);
-  r.n = static_cast<int>(s.col_int(4));
-  r.samples_done = static_cast<int>(s.col_int(5));
-  r.queued_at = s.col_text(6);
-  r.started_at = s.col_text(7);
-  r.ended_at = s.col_text(8);
-  const std::string status = s.col_text(9);
+  std::string status;
+  for (int i = 0; i < static_cast<int>(std::size(kTable)); ++i)
+    std::visit(
+        [&](auto m) {
+          using T = Value<decltype(m)>;
+          if constexpr (std::is_same_v<T, std::string>) r.*m = s.col_text(i);
+          else if constexpr (std::is_same_v<T, int>) r.*m = static_cast<int>(s.col_int(i));
+          else if constexpr (std::is_same_v<T, std::optional<double>>) r.*m = s.col_real(i);
+          else status = s.col_text(i);
+        },
+        kTable[i].field);
   if (const auto st = state_from_name(status); st && *st != ScanState::paused) {
     r.status = *st;
   } else {  // an edited database: reported, never passed on as a state
@@ -102,14 +144,6 @@ HistoryRecord row(const Statement& s) {
     r.error = "the history database holds the status \"" + status.substr(0, 32) + "\", which is no scan state (" +
               state_names() + ")";
   }
-  r.model_checksum = s.col_text(10);
-  r.config_hash = s.col_text(11);
-  r.mapped_rmse = s.col_real(12);
-  r.mapped_rmse_noise_free = s.col_real(13);
-  r.scan_time_s = s.col_real(14);
-  if (r.error.empty()) r.error = s.col_text(15);
-  r.qc_verdict = s.col_text(16);
-  r.qc_figures = s.col_text(17);
   return r;
 }
 
@@ -178,31 +212,23 @@ History::~History() { sqlite3_close(db_); }
 
 void History::put(const HistoryRecord& r) {
   std::lock_guard lock(m_);
-  Statement s(db_, std::string("INSERT OR REPLACE INTO scans (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", file_);
-  s.text(1, r.id);
-  s.text(2, r.operator_name);
-  s.text(3, r.name);
-  s.text(4, r.material);
-  s.integer(5, r.n);
-  s.integer(6, r.samples_done);
-  s.text(7, r.queued_at);
-  s.text(8, r.started_at);
-  s.text(9, r.ended_at);
-  s.text(10, state_name(r.status));
-  s.text(11, r.model_checksum);
-  s.text(12, r.config_hash);
-  s.real(13, r.mapped_rmse);
-  s.real(14, r.mapped_rmse_noise_free);
-  s.real(15, r.scan_time_s);
-  s.text(16, r.error);
-  s.text(17, r.qc_verdict);
-  s.text(18, r.qc_figures);
+  Statement s(db_, "INSERT OR REPLACE INTO scans (" + kColumns + ") VALUES (" + column_list(true) + ")", file_);
+  for (int i = 0; i < static_cast<int>(std::size(kTable)); ++i)
+    std::visit(
+        [&](auto m) {
+          using T = Value<decltype(m)>;
+          if constexpr (std::is_same_v<T, std::string>) s.text(i + 1, r.*m);
+          else if constexpr (std::is_same_v<T, int>) s.integer(i + 1, r.*m);
+          else if constexpr (std::is_same_v<T, std::optional<double>>) s.real(i + 1, r.*m);
+          else s.text(i + 1, state_name(r.*m));
+        },
+        kTable[i].field);
   s.step();
 }
 
 std::optional<HistoryRecord> History::get(const std::string& id) {
   std::lock_guard lock(m_);
-  Statement s(db_, std::string("SELECT ") + kColumns + " FROM scans WHERE id = ?", file_);
+  Statement s(db_, "SELECT " + kColumns + " FROM scans WHERE id = ?", file_);
   s.text(1, id);
   if (!s.step()) return std::nullopt;
   return row(s);
@@ -210,7 +236,7 @@ std::optional<HistoryRecord> History::get(const std::string& id) {
 
 std::vector<HistoryRecord> History::query(const HistoryQuery& q) {
   std::lock_guard lock(m_);
-  std::string sql = std::string("SELECT ") + kColumns + " FROM scans WHERE 1";
+  std::string sql = "SELECT " + kColumns + " FROM scans WHERE 1";
   std::vector<std::string> args;
   if (q.name) sql += " AND name = ?", args.push_back(*q.name);
   if (q.status) sql += " AND status = ?", args.push_back(state_name(*q.status));

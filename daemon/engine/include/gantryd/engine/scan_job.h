@@ -36,6 +36,7 @@
 #include "gantryd/engine/qc_job.h"
 #include "gantryd/engine/scan_plan.h"
 #include "gantryd/engine/scanner.h"
+#include "gantryd/engine/stage_timer.h"
 #include "gantryd/formats/plan_json.h"
 #include "gantryd/formats/scan_request.h"
 #include "gantryd/formats/scan_state.h"
@@ -79,7 +80,8 @@ class ScanSession {
 
   // The plan of a request: named sets are computed once per (set, n, seed, restarts) and cached.
   // `cancelled` is asked while the mask and the directions are computed (brdf::Cancelled).
-  const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {});
+  // `timer` (may be null) gets the planning stages when the plan is computed, not when cached.
+  const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {}, StageTimer* timer = nullptr);
   // Whether plan(r) would come from the cache.
   bool plan_cached(const ScanRequest& r) const;
   // Stops every axis at once (the emergency stop; safe from any thread).

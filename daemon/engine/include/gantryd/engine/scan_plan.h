@@ -9,6 +9,7 @@
 #include "brdf/model_file.h"
 #include "gantry/pose_planner.h"
 #include "gantryd/engine/gantry_model.h"
+#include "gantryd/engine/stage_timer.h"
 
 namespace gantry::daemon {
 
@@ -21,6 +22,8 @@ struct ScanPlan {
   std::vector<std::uint8_t> mask;          // empty if not needed
   nlohmann::json json;                     // PLAN.json, with the direction set
 };
-ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n);
+// `timer` (may be null) gets plan.mask, plan.directions and plan.tour.
+ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n,
+                   StageTimer* timer = nullptr);
 
 }  // namespace gantry::daemon
