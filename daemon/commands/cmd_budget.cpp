@@ -51,9 +51,8 @@ nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, int n, const
   eo.n_max = n;
   const Budget e = compute_budget(session.gantry(), session.model(), eo);
   double sum = 0, time = 0, expected = 0;
-  int ok = 0;
   std::string failed;
-  std::vector<int> completed;
+  std::vector<int> completed;  // the materials whose scans completed
   for (int m = 0; m < a.check_materials; ++m) {
     ScanRequest r;
     r.name = "budget check";
@@ -73,11 +72,11 @@ nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, int n, const
       failed += " " + r.material + " (" + rep.error.value_or("?") + ")";
       continue;
     }
-    ++ok;
     completed.push_back(m);
     sum += rep.mapped_rmse.value_or(0);
     time += rep.json["plan"]["planned_time_s"].get<double>();
   }
+  const int ok = static_cast<int>(completed.size());
   for (const int m : completed) expected += e.per_material.at(static_cast<std::size_t>(m)) / ok;
   const double measured = ok ? sum / ok : 0;
   std::printf("| %d | %.4f | %.4f | %.0f s | %d of %d%s%s |\n", n, expected, measured, ok ? time / ok : 0, ok, a.check_materials,

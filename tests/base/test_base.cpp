@@ -59,7 +59,8 @@ TEST_CASE("Request fields are read as the API documents them: FIELD: VALUE and t
   CHECK_THROWS_WITH(brdf::field_seed(json(-1), "seed"), Contains("seed: -1 outside [0, "));
   CHECK_THROWS_WITH(brdf::field_flag(json(1), "render"), "render: 1 is not true or false");
   CHECK_THROWS_WITH(brdf::field_real(json(3.0), "qc/coverage", 0.5, 0.999), "qc/coverage: 3.0 outside [0.5, 0.999]");
-  CHECK_THROWS_WITH(brdf::only_fields(json::parse(R"({"name": 1, "nmae": 2})"), "(body)", {"name"}), "nmae: unknown field");
+  CHECK_THROWS_WITH(brdf::only_fields(json::parse(R"({"name": 1, "nmae": 2})"), "", {"name"}), "nmae: unknown field");
+  CHECK_THROWS_WITH(brdf::only_fields(json(3), "", {"name"}), "(body): 3 is not a JSON object");
   CHECK_THROWS_WITH(brdf::only_fields(json::parse(R"({"x": 1})"), "qc", {"reference"}), "qc/x: unknown field");
   CHECK_THROWS_WITH(brdf::only_fields(json(3), "qc", {"reference"}), "qc: 3 is not a JSON object");
   try {

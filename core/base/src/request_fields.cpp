@@ -65,10 +65,10 @@ double field_real(const nlohmann::json& v, const std::string& field, double lo, 
 }
 
 void only_fields(const nlohmann::json& j, const std::string& field, const std::vector<std::string>& known, const std::string& hint) {
-  if (!j.is_object()) throw FieldError(field, json_excerpt(j) + " is not a JSON object");
+  if (!j.is_object()) throw FieldError(field.empty() ? "(body)" : field, json_excerpt(j) + " is not a JSON object");
   for (const auto& [k, v] : j.items())
     if (std::find(known.begin(), known.end(), k) == known.end())
-      throw FieldError(field == "(body)" ? k : field + "/" + k.substr(0, 64), "unknown field" + hint);
+      throw FieldError(field.empty() ? k : field + "/" + k.substr(0, 64), "unknown field" + hint);
 }
 
 }  // namespace brdf

@@ -247,7 +247,6 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
     r.stopped = e.status.fault().kind == hw::FaultKind::stopped;
     r.error = e.what + ": " + e.status.fault().describe();
     motion_.set_stop_request({});
-    on_stage_ = {};
     // Every axis that still answers is stopped; one that does not is named beside the error.
     if (const auto stopped = motion_.stop_all(); !stopped) *r.error += "; stopping the axes: " + stopped.fault().describe();
     return finish();

@@ -129,8 +129,8 @@ nlohmann::json to_json(const ScanRequest& r) {
 }
 
 ScanRequest scan_request_from_json(const nlohmann::json& j) {
-  only_fields(j, "(body)", {"name", "operator", "samples", "material", "directions", "seed", "restarts", "sim_seed",
-                            "reconstruction", "render", "render_size_px", "raw_frames", "qc"});
+  only_fields(j, "", {"name", "operator", "samples", "material", "directions", "seed", "restarts", "sim_seed",
+                      "reconstruction", "render", "render_size_px", "raw_frames", "qc"});
   ScanRequest r;
   if (!j.contains("name")) throw RequestError("name", "missing (the sample's name)");
   r.name = field_text(j["name"], "name");

@@ -29,8 +29,8 @@ std::uint64_t field_seed(const nlohmann::json& v, const std::string& field);
 std::string field_text(const nlohmann::json& v, const std::string& field);
 bool field_flag(const nlohmann::json& v, const std::string& field);
 double field_real(const nlohmann::json& v, const std::string& field, double lo, double hi);
-// `j` must be an object of fields named in `known` ("PREFIX/KEY: unknown field" otherwise; `hint`
-// appended to the message).
+// `j`, the object at `field` ("" for the request's root, named "(body)"), must hold only the fields
+// named in `known`: "FIELD/KEY: unknown field" otherwise (at the root "KEY: ..."), `hint` appended.
 void only_fields(const nlohmann::json& j, const std::string& field, const std::vector<std::string>& known,
                  const std::string& hint = "");
 // Checks of values already read: text of at most `max_chars` UTF-8 characters without control
