@@ -8,3 +8,6 @@ target_compile_definitions(bench_estimation PRIVATE GANTRY_BUILD_DIR="${CMAKE_BI
 add_executable(bench_protocols bench_protocols.cpp)
 target_link_libraries(bench_protocols PRIVATE gantry_daemon)
 target_compile_definitions(bench_protocols PRIVATE GANTRY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(bench_reconstruct bench_reconstruct.cpp)
+target_link_libraries(bench_reconstruct PRIVATE brdf_core)
+target_compile_definitions(bench_reconstruct PRIVATE GANTRY_BUILD_DIR="${CMAKE_BINARY_DIR}")

@@ -12,6 +12,7 @@ add_library(gantry_formats STATIC
   formats/src/scan_folder.cpp
   formats/src/token_file.cpp
   formats/src/scan_state.cpp
+  formats/src/plan_cache_file.cpp
 )
 target_include_directories(gantry_formats PUBLIC formats/include)
 target_link_libraries(gantry_formats PUBLIC gantry_core brdf_qc)
@@ -30,6 +31,7 @@ add_library(gantry_engine STATIC
   engine/src/measurement.cpp
   engine/src/scanner.cpp
   engine/src/scan_plan.cpp
+  engine/src/plan_cache.cpp
   engine/src/stage_timer.cpp
   engine/src/truth_material.cpp
   engine/src/job_control.cpp
@@ -69,5 +71,5 @@ target_link_libraries(gantry_daemon INTERFACE gantry_service gantry_engine gantr
 
 add_executable(gantryd commands/main.cpp commands/cmd_plan.cpp commands/cmd_reachable.cpp commands/cmd_dry_run.cpp
                commands/cmd_check.cpp commands/cmd_serve.cpp commands/cmd_soak.cpp commands/cmd_budget.cpp
-               commands/cmd_qc_study.cpp)
+               commands/cmd_qc_study.cpp commands/plan_cache_options.cpp)
 target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD PkgConfig::HTTPLIB)

@@ -18,6 +18,8 @@ struct DryRunArgs {
   std::string qc_reference, qc_tolerances;
   int qc_min_samples = 3, qc_confirm = 2;
   bool no_early_stop = false;
+  std::string plan_cache;
+  bool no_plan_cache = false;
 };
 
 // The run's options from the flags; InputError naming the flag.
@@ -29,6 +31,7 @@ DryRunOptions dry_run_options(const DryRunArgs& a) {
     throw brdf::InputError("--reconstruction \"" + a.pipeline + "\": not paper or best");
   o.request.reconstruction = a.pipeline == "paper" ? brdf::Pipeline::paper : brdf::Pipeline::best;
   o.request.render = !a.no_render;
+  o.plan_cache = plan_cache_folder(a.plan_cache, a.no_plan_cache);
   if (a.qc_reference.empty() && (!a.qc_tolerances.empty() || a.no_early_stop))
     throw brdf::InputError("--qc-tolerances and --no-early-stop need --qc-reference");
   if (!a.qc_reference.empty()) {
@@ -107,6 +110,7 @@ Action add_dry_run(CLI::App& app) {
   app.add_option("--sim-seed", a->sim_seed, "Simulation noise seed (default: /simulation/seed)");
   app.add_option("--reconstruction", a->pipeline, "paper | best")->capture_default_str();
   app.add_flag("--no-render", a->no_render, "Skip the sphere renderings");
+  add_plan_cache_options(app, a->plan_cache, a->no_plan_cache);
   app.add_option("--qc-reference", a->qc_reference,
                  "A QC job: the golden reference, a scan folder (its samples.json) or a material as --material; "
                  "exit 0 pass, 3 fail, 4 could not decide (docs/qc.md)");

@@ -21,6 +21,8 @@ Action add_plan(CLI::App& app) {
     int n = 0;
     std::uint64_t seed = 1;
     int restarts = 50;
+    std::string plan_cache;
+    bool no_plan_cache = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->config, "Gantry description (JSON)")->required();
@@ -30,6 +32,7 @@ Action add_plan(CLI::App& app) {
   app.add_option("--seed", a->seed, "Optimiser / random seed")->capture_default_str();
   app.add_option("--restarts", a->restarts, "Optimiser restarts")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--json", a->json, "PLAN.json to write")->required();
+  add_plan_cache_options(app, a->plan_cache, a->no_plan_cache);
   return [a, n_opt] {
     const auto g = GantryModel::load(a->config);
     const GantryConfig& cfg = g.config;
@@ -46,13 +49,17 @@ Action add_plan(CLI::App& app) {
     req.set = a->set;
     req.seed = a->seed;
     req.restarts = a->restarts;
-    const ScanPlan s = plan_scan(g, model, req, n);
+    const auto cache_folder = plan_cache_folder(a->plan_cache, a->no_plan_cache);
+    const std::optional<PlanCache> cache = cache_folder ? std::optional<PlanCache>(*cache_folder) : std::nullopt;
+    bool from_cache = false;
+    const ScanPlan s = plan_scan_cached(g, model, cache ? &*cache : nullptr, req, n, nullptr, &from_cache);
     const Plan& plan = s.plan;
     brdf::write_json(a->json, s.json);
-    std::printf("%s: %zu poses, %zu unreachable; planned %.1f s, table order %.1f s (%.0f %% faster)\n",
+    std::printf("%s: %zu poses, %zu unreachable; planned %.1f s, table order %.1f s (%.0f %% faster)%s\n",
                 cfg.name.c_str(), plan.poses.size(), plan.unreachable.size(), plan.planned_time_s,
                 plan.table_order_time_s,
-                plan.table_order_time_s > 0 ? 100 * (1 - plan.planned_time_s / plan.table_order_time_s) : 0.0);
+                plan.table_order_time_s > 0 ? 100 * (1 - plan.planned_time_s / plan.table_order_time_s) : 0.0,
+                from_cache ? "; from the plan cache" : "");
     for (const auto& u : plan.unreachable)
       std::printf("  unreachable: direction %d (%.2f, %.2f, %.2f deg): %s\n", u.index, brdf::rad_to_deg(u.direction.theta_h_rad),
                   brdf::rad_to_deg(u.direction.theta_d_rad), brdf::rad_to_deg(u.direction.phi_d_rad), u.reason.c_str());

@@ -1,6 +1,9 @@
 #pragma once
 // gantryd subcommands (docs/cli.md). Each registers its options and returns the action to run.
+#include <filesystem>
 #include <functional>
+#include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -22,5 +25,10 @@ Action add_serve(CLI::App& app);
 Action add_soak(CLI::App& app);
 Action add_budget(CLI::App& app);
 Action add_qc_study(CLI::App& app);
+
+// --plan-cache DIR and --no-plan-cache (docs/cli.md, "The plan cache"), and the folder they name: DIR,
+// else the user's cache folder; none with --no-plan-cache (InputError if both are given).
+void add_plan_cache_options(CLI::App& app, std::string& folder, bool& off);
+std::optional<std::filesystem::path> plan_cache_folder(const std::string& folder, bool off);
 
 }  // namespace gantry::daemon::cli

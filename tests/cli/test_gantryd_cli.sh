@@ -7,6 +7,8 @@ src="$2"
 cfg="$src/config/sim.json"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# The plan cache of these runs is their own, not the user's.
+export XDG_CACHE_HOME="$tmp/cache"
 source "$(dirname "$0")/lib.sh"
 # check PYTHON-EXPRESSION FILE: a JSON property that must hold.
 check() {
@@ -85,8 +87,31 @@ expect 0 "2 unreachable" -- "$bin" plan --config "$tmp/wide.json" --directions t
 check "len(j['unreachable']) == 2 and all('below the minimum 13.00 deg' in u['reason'] for u in j['unreachable'])" "$tmp/wide-plan.json"
 check "all(u['nearest_reachable']['theta_d_deg'] >= 6.5 and u['condition_number_substituted'] > 0 for u in j['unreachable'])" "$tmp/wide-plan.json"
 
+# The plan cache (docs/cli.md): the same inputs a second time are read, not planned, and give the same
+# PLAN.json; another seed is another entry; a damaged entry is planned again and replaced.
+plan6=("$bin" plan --config "$cfg" --directions optimized -n 6 --restarts 2 --plan-cache "$tmp/pc")
+expect 0 "6 poses, 0 unreachable; planned [0-9.]+ s, table order [0-9.]+ s \([0-9]+ % faster\)$" -- "${plan6[@]}" --json "$tmp/c1.json"
+expect 0 "6 poses.*; from the plan cache$" -- "${plan6[@]}" --json "$tmp/c2.json"
+cmp -s "$tmp/c1.json" "$tmp/c2.json" && echo "ok:   a cached plan is the same PLAN.json" || { echo "FAIL: cached PLAN.json differs"; fails=$((fails + 1)); }
+expect 0 "faster\)$" -- "${plan6[@]}" --seed 9 --json "$tmp/c3.json"
+[ "$(ls "$tmp/pc" | wc -l)" -eq 2 ] && echo "ok:   two entries" || { echo "FAIL: plan cache holds $(ls "$tmp/pc")"; fails=$((fails + 1)); }
+for f in "$tmp"/pc/*.json; do printf 'x' >> "$f"; done
+expect 0 "plan cache: .*pc/[0-9a-f]{16}.json.*planning again" -- "${plan6[@]}" --json "$tmp/c4.json"
+cmp -s "$tmp/c1.json" "$tmp/c4.json" && echo "ok:   planned again, the same" || { echo "FAIL: replanned PLAN.json differs"; fails=$((fails + 1)); }
+expect 0 "from the plan cache$" -- "${plan6[@]}" --json "$tmp/c5.json"
+expect 0 "faster\)$" -- "$bin" plan --config "$cfg" --directions optimized -n 6 --restarts 2 --no-plan-cache --json "$tmp/c6.json"
+expect 2 "--plan-cache $tmp/pc and --no-plan-cache: give one of them" -- "${plan6[@]}" --no-plan-cache --json "$tmp/c6.json"
+expect 2 "plan cache $tmp/dry/pc: inside the output folder" -- "$bin" dry-run --config "$cfg" --samples 4 --restarts 2 --out "$tmp/dry" --plan-cache "$tmp/dry/pc"
+
 # dry-run with the default analytic material and the built-in model.
 expect 0 "sample-orange-lacquer.*mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 10 --restarts 4 --out "$tmp/dry"
+check "j['skipped']['plan_source'] == 'computed' and 'plan.directions' in j['compute_s']" "$tmp/dry/report.json"
+# Again: the plan from the user's plan cache ($XDG_CACHE_HOME/gantryd/plans), the same files.
+expect 0 "sample-orange-lacquer.*mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 10 --restarts 4 --out "$tmp/dry-again"
+check "j['skipped']['plan_source'] == 'disk' and not any(s.startswith('plan.') and s != 'plan.cache' for s in j['compute_s'])" "$tmp/dry-again/report.json"
+for f in samples.json plan.json reconstruction.binary; do
+  cmp -s "$tmp/dry/$f" "$tmp/dry-again/$f" && echo "ok:   cached plan, same $f" || { echo "FAIL: $f differs with the cached plan"; fails=$((fails + 1)); }
+done
 check "j['status'] == 'complete' and len(j['samples']) == 10" "$tmp/dry/report.json"
 check "j['truth']['mapped_rmse'] <= 1.25 * j['truth']['mapped_rmse_noise_free'] + 0.01" "$tmp/dry/report.json"
 check "j['material']['spec'] == 'sample:orange-lacquer' and len(j['config']['hash']) == 16 and len(j['model']['checksum']) == 16" "$tmp/dry/report.json"

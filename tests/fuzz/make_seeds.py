@@ -101,4 +101,21 @@ put("scan_folder", "report-real", json.dumps({"seeds": {}, "material": {"name": 
 put("scan_folder", "report-bad-material", json.dumps({"seeds": {"simulation": 7}, "material": "sample:orange-lacquer"}))
 put("scan_folder", "plan", json.dumps({"poses": [{"index": 0, "axes": {"light": 10.0}}], "unreachable": []}))
 put("scan_folder", "run", json.dumps({"run": "dry-run-1", "files": ["report.json", "samples.json", "../x"]}))
+# Plan cache entries: a body of three cells on the default gantry's five axes, whole and broken (the
+# checksum is not computed here: the target reads the body alone too).
+import math
+def cell_start(i, j, k):
+    return [(i / 90.0) ** 2 * math.pi / 2, j * math.pi / 180, k * math.pi / 180]
+cells = [(13, 4, 36), (40, 20, 90), (70, 60, 120)]
+body = {"cells": [k + 180 * (j + 90 * i) for i, j, k in cells], "condition_number": 2.5,
+        "poses": [{"index": n, "direction": cell_start(*c), "axes": [10.0 * n, 20.0, 0.0, 5.0, 0.0],
+                   "light": [0.0, 0.5, 0.8], "camera": [0.1, -0.5, 0.8], "swapped": n == 1, "rotation_rad": 0.25,
+                   "move_time_s": 1.5} for n, c in enumerate(cells)],
+        "unreachable": [], "unresolved": [{"index": 2, "direction": cell_start(*cells[2]), "reason": "finer than the resolution"}],
+        "planned_time_s": 30.0, "table_order_time_s": 40.0, "reachable_cells": 900000, "plan_json": {"poses": []}}
+key = {"program": "program", "model_checksum": "model", "config_hash": "0", "set": "optimized", "n": 4, "seed": 1, "restarts": 2}
+put("plan_cache", "entry", json.dumps({"format": "gantryd-plan-cache 1", "key": key, "checksum": "0" * 16, "plan": body}))
+put("plan_cache", "body", json.dumps(body))
+put("plan_cache", "torn", json.dumps(body)[:200])
+put("plan_cache", "bad-index", json.dumps(dict(body, poses=[dict(body["poses"][0], index=3)])))
 print("seeds written to", corpus)

@@ -9,6 +9,7 @@ time and can be interrupted), on a port it chooses itself, and is killed when it
 import json
 import os
 import re
+import shutil
 import signal
 import socket
 import subprocess
@@ -519,6 +520,11 @@ def run_tests(tests):
         except Exception as e:  # a test that throws is a failure, not a crash of the suite
             check(False, "%s raised %r" % (t.__name__, e))
     print("%d failure(s)" % len(failures))
+    # The daemons' data folders hold whole scans (hundreds of MB): removed unless asked to keep them.
+    if os.environ.get("GANTRY_KEEP_TEST_FILES") == "1":
+        print("kept " + TMP)
+    else:
+        shutil.rmtree(TMP, ignore_errors=True)
     return 1 if failures else 0
 
 

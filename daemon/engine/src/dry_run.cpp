@@ -137,6 +137,12 @@ DryRunResult dry_run(const DryRunOptions& o) {
                                     {"--qc-reference", o.request.qc ? o.request.qc->reference : std::string()}})
     if (!value.empty() && fs::exists(value) && brdf::path_within(value, o.out))
       throw brdf::InputError("out " + o.out.string() + ": holds " + flag + " " + value + ", an input of this run; choose another folder");
+  if (o.plan_cache) {
+    if (brdf::path_within(*o.plan_cache, o.out))
+      throw brdf::InputError("plan cache " + o.plan_cache->string() + ": inside the output folder " + o.out.string() +
+                             ", which holds only the run's files; choose another folder");
+    session.set_plan_cache(PlanCache(*o.plan_cache));
+  }
   RunFolder folder(o.out);
   const std::string run = new_run_id();
   spdlog::info("dry run {}: {} n = {} on {}", run, o.request.directions, o.request.samples, session.gantry().config.name);

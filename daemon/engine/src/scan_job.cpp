@@ -58,9 +58,8 @@ class ScanJob {
                                           request_.reconstruction, truth_.get());
     out_.material_name = truth_ ? truth_->name() : request_.name;
     emit("planning");
-    plan_from_cache_ = session_.plan_cached(request_);
     try {
-      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); }, &timer_);
+      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); }, &timer_, &plan_source_);
     } catch (const brdf::Cancelled&) {
       return end_stopped({{"name", request_.name}, {"request", to_json(request_)}}, "planning");
     }
@@ -124,8 +123,8 @@ class ScanJob {
       rep["material"] = {{"spec", request_.material.empty() ? std::string(kDefaultMaterial) : request_.material}, {"name", truth_->name()}};
     rep["seeds"] = {{"directions", request_.seed}};
     if (dev_.sim_world) rep["seeds"]["simulation"] = dev_.sim_world->settings().seed;
-    rep["directions"] = {{"set", request_.directions}, {"n", request_.samples}, {"condition_number", sp_->draw.condition_number}};
-    if (!sp_->mask.empty()) rep["directions"]["reachable_cells"] = std::count(sp_->mask.begin(), sp_->mask.end(), 1);
+    rep["directions"] = {{"set", request_.directions}, {"n", request_.samples}, {"condition_number", sp_->condition_number}};
+    if (sp_->reachable_cells) rep["directions"]["reachable_cells"] = *sp_->reachable_cells;
     const Plan& plan = sp_->plan;
     rep["plan"] = {{"planned_time_s", plan.planned_time_s}, {"table_order_time_s", plan.table_order_time_s},
                    {"unreachable", plan.unreachable.size()}};
@@ -140,7 +139,8 @@ class ScanJob {
                     {"calibration_s", scan.calibration_s}, {"move_s", scan.move_s}, {"exposure_s", scan.exposure_s},
                     {"total_s", scan.total_s}};
     rep["skipped"] = {{"homing_runs", scan.homing_runs}, {"calibrations", scan.calibrations_done},
-                      {"axes_moved", scan.motion.axes_moved}, {"plan_from_cache", plan_from_cache_}};
+                      {"axes_moved", scan.motion.axes_moved}, {"plan_from_cache", plan_source_ != ScanSession::PlanSource::computed},
+                      {"plan_source", plan_source_name(plan_source_)}};
     rep["faults"] = faults_json(scan);
     brdf::write_json(o_.folder / "samples.json", samples_file(final_samples_));
   }
@@ -476,7 +476,7 @@ class ScanJob {
   std::shared_ptr<const brdf::Material> truth_;
   std::unique_ptr<QcEvaluator> qc_;
   const ScanPlan* sp_ = nullptr;
-  bool plan_from_cache_ = false;
+  ScanSession::PlanSource plan_source_ = ScanSession::PlanSource::computed;
   std::vector<ScanSample> resumed_, remeasured_, measured_, final_samples_;
   std::map<int, std::array<double, 3>> first_rgb_;
   std::set<int> done_;

@@ -1,5 +1,9 @@
 #include "gantryd/engine/scan_plan.h"
 
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
 #include "brdf/named_sets.h"
 #include "gantry/reachability.h"
 #include "gantryd/formats/plan_json.h"
@@ -8,26 +12,53 @@ namespace gantry::daemon {
 
 ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n, StageTimer* timer) {
   ScanPlan s;
+  std::vector<std::uint8_t> mask;
   if (const brdf::NamedSetInfo* set = brdf::named_set(req.set); set && set->set == brdf::NamedSet::optimized) {
     const auto t = timed(timer, "plan.mask");
-    s.mask = reachable_mask(*g.planner, req.cancelled);
-    req.mask = &s.mask;
+    mask = reachable_mask(*g.planner, req.cancelled);
+    req.mask = &mask;
   }
   {
     const auto t = timed(timer, "plan.directions");
-    s.draw = brdf::resolve_directions(model, req, n).front();
+    brdf::DirectionDraw draw = brdf::resolve_directions(model, req, n).front();
+    s.cells = std::move(draw.cells);
+    s.condition_number = draw.condition_number;
   }
-  for (const auto& c : s.draw.cells) s.directions.push_back(brdf::merl::cell_angles(c));
+  for (const auto& c : s.cells) s.directions.push_back(brdf::merl::cell_angles(c));
   {
     const auto t = timed(timer, "plan.tour");
     s.plan = g.planner->plan(s.directions, g.kinematics->home());
   }
-  if (!s.plan.unreachable.empty() && s.mask.empty()) {
+  if (!s.plan.unreachable.empty() && mask.empty()) {
     const auto t = timed(timer, "plan.mask");  // for the unreachable directions' substitutes
-    s.mask = reachable_mask(*g.planner);
+    mask = reachable_mask(*g.planner);
   }
-  s.json = plan_json(g.config, s.plan, model, s.directions, s.mask);
-  s.json["directions"] = {{"set", req.set}, {"n", n}, {"condition_number", s.draw.condition_number}};
+  if (!mask.empty()) s.reachable_cells = std::count(mask.begin(), mask.end(), 1);
+  s.json = plan_json(g.config, s.plan, model, s.directions, mask);
+  s.json["directions"] = {{"set", req.set}, {"n", n}, {"condition_number", s.condition_number}};
+  return s;
+}
+
+bool plan_keepable(const std::string& set) {
+  const brdf::NamedSetInfo* info = brdf::named_set(set);
+  return info && info->point;
+}
+
+ScanPlan plan_scan_cached(const GantryModel& g, const brdf::Model& model, const PlanCache* cache,
+                          brdf::DirectionRequest req, int n, StageTimer* timer, bool* from_cache) {
+  if (from_cache) *from_cache = false;
+  if (!cache || !plan_keepable(req.set) || program_identity().empty()) return plan_scan(g, model, std::move(req), n, timer);
+  const PlanCacheKey key{program_identity(), model.checksum_hex(), g.config.hash, req.set, n, req.seed, req.restarts};
+  {
+    const auto t = timed(timer, "plan.cache");
+    if (auto hit = cache->load(key, g.config)) {
+      spdlog::info("plan of {} x {} from the plan cache ({})", req.set, n, cache->file_of(key).string());
+      if (from_cache) *from_cache = true;
+      return std::move(*hit);
+    }
+  }
+  ScanPlan s = plan_scan(g, model, std::move(req), n, timer);
+  cache->store(key, s);
   return s;
 }
 

@@ -13,11 +13,6 @@ std::string plan_key(const ScanRequest& r) {
   return r.directions + "|" + std::to_string(r.samples) + "|" + std::to_string(r.seed) + "|" + std::to_string(r.restarts);
 }
 
-bool cacheable(const ScanRequest& r) {
-  const brdf::NamedSetInfo* set = brdf::named_set(r.directions);  // a file may change between requests
-  return set && set->point;
-}
-
 std::unique_ptr<GantryModel> load_gantry(const std::filesystem::path& file, std::optional<std::uint64_t> sim_seed) {
   GantryConfig loaded = load_gantry_config(file.string());
   if (sim_seed) loaded.raw["simulation"]["seed"] = *sim_seed;
@@ -42,26 +37,36 @@ ScanSession::ScanSession(const std::filesystem::path& config_file, const std::fi
 
 ScanSession::~ScanSession() = default;
 
-const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled, StageTimer* timer) {
+const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled, StageTimer* timer,
+                                  PlanSource* source) {
   std::lock_guard lock(plans_mutex_);
-  const std::string key = cacheable(r) ? plan_key(r) : std::string();
-  if (!key.empty())
-    if (auto it = plans_.find(key); it != plans_.end()) return *it->second;
+  const bool keep = plan_keepable(r.directions);
+  const std::string key = keep ? plan_key(r) : "file|" + plan_key(r);
+  if (auto it = plans_.find(key); keep && it != plans_.end()) {
+    if (source) *source = PlanSource::memory;
+    return *it->second;
+  }
   brdf::DirectionRequest req;
   req.set = r.directions;
   req.seed = r.seed;
   req.restarts = r.restarts;
   req.cancelled = std::move(cancelled);
-  auto p = std::make_unique<ScanPlan>(plan_scan(*gantry_, model_, req, r.samples, timer));
-  const std::string k = key.empty() ? "file|" + plan_key(r) : key;
-  auto& slot = plans_[k];
+  bool from_disk = false;
+  auto p = std::make_unique<ScanPlan>(
+      plan_scan_cached(*gantry_, model_, disk_plans_ ? &*disk_plans_ : nullptr, std::move(req), r.samples, timer, &from_disk));
+  if (source) *source = from_disk ? PlanSource::disk : PlanSource::computed;
+  auto& slot = plans_[key];
   slot = std::move(p);
   return *slot;
 }
 
-bool ScanSession::plan_cached(const ScanRequest& r) const {
-  std::lock_guard lock(plans_mutex_);
-  return cacheable(r) && plans_.count(plan_key(r));
+std::string_view plan_source_name(ScanSession::PlanSource s) {
+  switch (s) {
+    case ScanSession::PlanSource::computed: return "computed";
+    case ScanSession::PlanSource::memory: return "memory";
+    case ScanSession::PlanSource::disk: return "disk";
+  }
+  std::abort();
 }
 
 hw::Status ScanSession::stop_all_axes() { return scanner_->stop_all(); }

@@ -26,6 +26,8 @@ struct DryRunOptions {
   std::filesystem::path model;
   std::filesystem::path out;
   ScanRequest request;  // name defaults to "dry run"; material empty: the default analytic material
+  // The plan cache's folder (plan_cache.h), never inside `out`; none: every run plans.
+  std::optional<std::filesystem::path> plan_cache;
   // Test hooks: the simulated world's own geometry (a miswired gantry) and a wrapper of the axes
   // the controller sees (a unit bug).
   std::function<std::unique_ptr<Geometry>()> sim_physics;

@@ -34,6 +34,7 @@
 #include "gantryd/engine/gantry_model.h"
 #include "gantryd/engine/job_control.h"
 #include "gantryd/engine/qc_job.h"
+#include "gantryd/engine/plan_cache.h"
 #include "gantryd/engine/scan_plan.h"
 #include "gantryd/engine/scanner.h"
 #include "gantryd/engine/stage_timer.h"
@@ -78,12 +79,18 @@ class ScanSession {
   // RequestError("material") when a request names a material and this gantry measures the real sample.
   void check_material_allowed(const ScanRequest& r) const;
 
-  // The plan of a request: named sets are computed once per (set, n, seed, restarts) and cached.
+  // Where a plan came from: computed now, this session's memory, or the plan cache on disk.
+  enum class PlanSource { computed, memory, disk };
+  // The plan of a request: named sets are computed once per (set, n, seed, restarts) and kept, in
+  // memory and, with set_plan_cache(), on disk for other processes (files are planned every time).
   // `cancelled` is asked while the mask and the directions are computed (brdf::Cancelled).
-  // `timer` (may be null) gets the planning stages when the plan is computed, not when cached.
-  const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {}, StageTimer* timer = nullptr);
-  // Whether plan(r) would come from the cache.
-  bool plan_cached(const ScanRequest& r) const;
+  // `timer` (may be null) gets the planning stages when the plan is computed, plan.cache when the disk
+  // cache is looked at; `source` (may be null) where the plan came from.
+  const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {}, StageTimer* timer = nullptr,
+                       PlanSource* source = nullptr);
+  // Plans of named sets are also looked up in and written to `cache` (none by default).
+  void set_plan_cache(std::optional<PlanCache> cache) { disk_plans_ = std::move(cache); }
+  const std::optional<PlanCache>& plan_cache() const { return disk_plans_; }
   // Stops every axis at once (the emergency stop; safe from any thread).
   hw::Status stop_all_axes();
   // Resolves a request's material spec to a file or analytic material (the service restricts names).
@@ -105,12 +112,16 @@ class ScanSession {
   std::unique_ptr<Scanner> scanner_;
   mutable std::mutex plans_mutex_;
   std::map<std::string, std::unique_ptr<ScanPlan>> plans_;
+  std::optional<PlanCache> disk_plans_;
   MaterialResolver resolve_material_;
   ReferenceResolver resolve_reference_;
   std::mutex qc_mutex_;
   std::unique_ptr<brdf::qc::Design> qc_design_;
   std::unique_ptr<brdf::qc::Predictor> qc_predictor_;
 };
+
+// "computed", "memory" or "disk" (report.json /skipped/plan_source).
+std::string_view plan_source_name(ScanSession::PlanSource s);
 
 // What a scan ended as: complete, failed, aborted, stopped (emergency stop) or interrupted (shutdown).
 struct ScanReport {
