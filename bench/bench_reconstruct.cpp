@@ -35,7 +35,7 @@ std::vector<brdf::Sample> samples_of(const brdf::Model& model, const brdf::Mater
     brdf::Rgb sigma{};
     for (int c = 0; c < 3; ++c) {
       sigma[c] = std::max(0.03 * truth[c], 1e-4);
-      s.rgb[c] = std::max(0.0, truth[c] + sigma[c] * rng.normal());
+      s.rgb[c] = std::max(0.0, truth[c] + sigma[c] * brdf::standard_normal(rng));
     }
     if (out.size() % 100 == 99)
       for (int c = 0; c < 3; ++c) s.rgb[c] *= 3;
