@@ -1,6 +1,7 @@
 // The kernel-density prior's posterior (kernel_prior.h) against closed forms, and its use by `best`.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -27,7 +28,8 @@ Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, std::uint64_t seed
 }  // namespace
 
 TEST_CASE("One kernel at the origin of width 1 is eq. 12 on all components", "[kernel]") {
-  const Eigen::Index n = 6, K = 9, m = 40;
+  // 6 samples of 9 components factorise M itself, 20 go through Woodbury's K x K form (kernel_prior.cpp).
+  const Eigen::Index n = GENERATE(6, 20), K = 9, m = 40;
   const Eigen::MatrixXd a = random_matrix(n, K, 1);
   const Eigen::VectorXd y = random_matrix(n, 1, 2).col(0);
   const double eta = 3.0;
@@ -42,7 +44,7 @@ TEST_CASE("One kernel at the origin of width 1 is eq. 12 on all components", "[k
   CHECK((p.cov - cov).norm() < 1e-10 * cov.norm());
   // Weights: with sample weights w, eq. 12 of the weighted normal equations.
   Eigen::VectorXd w(n);
-  w << 0.5, 1.5, 1.0, 2.0, 0.25, 0.75;
+  for (Eigen::Index i = 0; i < n; ++i) w(i) = std::array{0.5, 1.5, 1.0, 2.0, 0.25, 0.75}[static_cast<std::size_t>(i % 6)];
   const brdf::KernelPosterior pw = brdf::kernel_posterior(a, u, y, w, 1.0, eta, false).at(0);
   const Eigen::MatrixXd wn = a.transpose() * w.asDiagonal() * a + eta * Eigen::MatrixXd::Identity(K, K);
   const Eigen::VectorXd wridge = wn.ldlt().solve(a.transpose() * w.asDiagonal() * y);
@@ -66,7 +68,7 @@ TEST_CASE("One kernel at the origin of width 1 is eq. 12 on all components", "[k
 }
 
 TEST_CASE("Samples of one training material pick out its kernel", "[kernel]") {
-  const Eigen::Index n = 8, K = 5, m = 30;
+  const Eigen::Index n = GENERATE(5, 8), K = 5, m = 30;
   const Eigen::MatrixXd a = random_matrix(n, K, 3);
   const Eigen::MatrixXd u = 4.0 * random_matrix(m, K, 4);  // well separated centres
   const Eigen::VectorXd target = u.row(17).transpose();

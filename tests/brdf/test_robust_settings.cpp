@@ -1,6 +1,7 @@
 // Cross-validated (k, eta), the outlier check and the rendered-image error.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -28,8 +29,9 @@ TEST_CASE("Cross-validation errors equal the explicit held-out reconstruction in
   const auto folds = brdf::cv_folds(model);
   REQUIRE(folds->folds.size() == 10);  // 10 materials, one held out per fold
   REQUIRE(brdf::cv_folds(model).get() == folds.get());  // cached
-  const auto rows = rows_of(samples_of(small().mats[0], 8, 5));
-  const int k = 6;
+  // 8 samples for k = 6 are solved through A_k^T A_k, 5 through A_k A_k^T (settings_cv.cpp).
+  const auto [n, k] = GENERATE(std::pair<std::size_t, int>{8, 6}, std::pair<std::size_t, int>{5, 6});
+  const auto rows = rows_of(samples_of(small().mats[0], n, 5));
   const double eta = 0.5;
   // Fold 3 by hand: V = Q S^-1 over every cell, the fold basis V W L', the held-out volumes V d_h.
   const brdf::CvFold& f = folds->folds[3];
@@ -141,6 +143,40 @@ TEST_CASE("A sample far off the rest is left out and named, clean samples are ke
   for (int i = 0; i < 10; ++i)
     for (double& v : many[static_cast<std::size_t>(i)].rgb) v *= 1e6;
   CHECK(brdf::reconstruct(model, many, {}).rejected().size() <= 4);
+}
+
+TEST_CASE("With more samples than components the outlier check still finds the bad ones, and only those", "[outliers]") {
+  const auto& model = small().model;
+  const std::size_t n = static_cast<std::size_t>(3 * model.components());
+  auto s = samples_of(small().mats[3], n, 13);
+  REQUIRE(s.size() > static_cast<std::size_t>(model.components()));  // the Woodbury form of outliers.cpp
+  const brdf::Reconstruction clean = brdf::reconstruct(model, s, {});
+  CHECK(clean.rejected().empty());
+  // Three samples made bad: the three brightest (see above), one a zero and two far too bright.
+  std::vector<std::size_t> order(s.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto fcw = [&](std::size_t i) {
+    const auto c = brdf::normal_cosines(s[i].direction);
+    return s[i].rgb[1] * c.cos_light * c.cos_view;
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return fcw(a) > fcw(b); });
+  auto bad = s;
+  const double factors[] = {0.0, 1e6, 50.0};
+  for (std::size_t b = 0; b < 3; ++b)
+    for (double& v : bad[order[b]].rgb) v *= factors[b];
+  const brdf::Reconstruction r = brdf::reconstruct(model, bad, {});
+  std::vector<int> out;
+  for (const auto& x : r.rejected()) out.push_back(x.index);
+  std::sort(out.begin(), out.end());
+  std::vector<int> want = {static_cast<int>(order[0]), static_cast<int>(order[1]), static_cast<int>(order[2])};
+  std::sort(want.begin(), want.end());
+  CHECK(out == want);
+  CHECK(r.rows().size() == n - 3);
+  // However many disagree, at most floor((n - 1) / 4) are left out.
+  auto many = s;
+  for (std::size_t i = 0; i < n / 2; ++i)
+    for (double& v : many[i].rgb) v *= 1e6;
+  CHECK(brdf::reconstruct(model, many, {}).rejected().size() <= (n - 1) / 4);
 }
 
 TEST_CASE("Image difference: identical renderings are 0, a changed pixel counts on the disc only", "[render]") {

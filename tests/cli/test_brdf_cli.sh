@@ -91,8 +91,14 @@ expect 2 "--exposure: value nan is not a finite number above 0" -- "$bin" render
 expect 2 "--random-draws: Value 0 not in range" -- "$bin" eval --model "$tmp/b7.model" --test "$tmp/none.binary" --directions random --random-draws 0
 
 # A samples file beyond the reconstruction's size limit is refused before any work.
-python3 -c 'import json; print(json.dumps({"samples": [{"theta_h_deg": 10, "theta_d_deg": 10, "phi_d_deg": 90, "rgb": [1, 1, 1]}] * 1001}))' >"$tmp/many.json"
-expect 2 "many.json: /samples: 1001 samples, at most 1000" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/many.json" --out "$tmp/x.binary"
+python3 -c 'import json; print(json.dumps({"samples": [{"theta_h_deg": 10, "theta_d_deg": 10, "phi_d_deg": 90, "rgb": [1, 1, 1]}] * 20001}))' >"$tmp/many.json"
+expect 2 "many.json: /samples: 20001 samples, at most 20000" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/many.json" --out "$tmp/x.binary"
+# An image-based scan's thousands of samples reconstruct (the cost grows with the count, docs/estimation.md).
+python3 -c '
+import json, math
+s = [{"theta_h_deg": 0.5 + (i % 60), "theta_d_deg": 1 + (i // 60) % 60, "phi_d_deg": 90, "rgb": [0.3, 0.3, 0.3], "sigma": [0.01, 0.01, 0.01]} for i in range(3000)]
+print(json.dumps({"samples": s}))' >"$tmp/thousands.json"
+expect 0 "" -- "$bin" reconstruct --model "$tmp/b7.model" --samples "$tmp/thousands.json" --out "$tmp/thousands.binary"
 
 # Sec. 8 models: a set from one training reconstructs; a sibling from another training is refused,
 # naming the files (peak ratios of the 8 materials: 1, 1.71, 3.18, 4.05, 36.1, 155, 692, 8.85e4).

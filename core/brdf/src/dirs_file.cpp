@@ -84,7 +84,7 @@ std::vector<Sample> parse_samples(const std::string& text, const std::filesystem
   if (n == 0) root.fail("samples", "must be a non-empty array");
   if (n > kMaxReconstructionSamples)
     throw InputError(path.string() + ": /samples: " + std::to_string(n) + " samples, at most " +
-                     std::to_string(kMaxReconstructionSamples) + " (reconstruction time grows with the cube of the count)");
+                     std::to_string(kMaxReconstructionSamples));
   std::vector<Sample> out;
   for (std::size_t i = 0; i < n; ++i) {
     const gantry::ConfigNode e = list.at(i);

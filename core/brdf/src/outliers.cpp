@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <Eigen/Cholesky>
 
@@ -49,6 +50,45 @@ std::vector<double> robust_scores(const Eigen::MatrixXd& prior, const Eigen::Mat
   return score;
 }
 
+// More samples than components: C = A A^T / m + D through Woodbury's identity (Higham 2002, Sec. 13.1),
+//   C^-1 = D^-1 - D^-1 A G^-1 A^T D^-1,   G = m I + A^T D^-1 A   (K x K),
+// so alpha = C^-1 y and (C^-1)_ii cost O(n K^2), not O(n^3). Sample i's scale is the median |z| of the
+// others without deleting i from their fits: with n > K samples one sample moves another's
+// leave-one-out residual by about its leverage, K / n of it, and the exact deletion would cost O(n^2).
+std::vector<double> robust_scores_many(const Eigen::MatrixXd& a, double m, const Eigen::MatrixXd& y, const Eigen::MatrixXd& s2,
+                                       const std::vector<Eigen::Index>& keep) {
+  const Eigen::Index n = static_cast<Eigen::Index>(keep.size());
+  const Eigen::MatrixXd ak = a(keep, Eigen::all);
+  std::vector<double> score(keep.size(), 0.0);
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd d_inv(n), yc(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      d_inv(i) = 1.0 / s2(keep[i], c);
+      yc(i) = y(keep[i], c);
+    }
+    const Eigen::MatrixXd dia = d_inv.asDiagonal() * ak;  // D^-1 A
+    Eigen::MatrixXd g = ak.transpose() * dia;
+    g.diagonal().array() += m;
+    const Eigen::LLT<Eigen::MatrixXd> llt(g);
+    const Eigen::VectorXd dy = d_inv.cwiseProduct(yc);
+    const Eigen::VectorXd alpha = dy - dia * llt.solve(ak.transpose() * dy);
+    const Eigen::MatrixXd gia = llt.solve(dia.transpose());  // G^-1 A^T D^-1, K x n
+    const Eigen::VectorXd p_ii = d_inv - dia.cwiseProduct(gia.transpose()).rowwise().sum();
+    std::vector<double> z(keep.size());
+    for (Eigen::Index i = 0; i < n; ++i) z[static_cast<std::size_t>(i)] = std::abs(alpha(i)) / std::sqrt(p_ii(i));
+    // The others' median: the sorted z without one copy of z_i.
+    std::vector<double> sorted = z;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t mid = (sorted.size() - 1) / 2;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const std::size_t at = static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), z[i]) - sorted.begin());
+      const double others = at > mid ? sorted[mid] : sorted[mid + 1];
+      score[i] = std::max(score[i], z[i] / std::max(1.0, 1.4826 * others));
+    }
+  }
+  return score;
+}
+
 }  // namespace
 
 OutlierCheck find_outliers(const Model& model, std::span<const RowBlend> rows, const Eigen::MatrixXd& y,
@@ -60,21 +100,31 @@ OutlierCheck find_outliers(const Model& model, std::span<const RowBlend> rows, c
   const int K = model.components();
   Eigen::MatrixXd a(n, K);
   for (Eigen::Index i = 0; i < n; ++i) a.row(i) = model_point(model, rows[static_cast<std::size_t>(i)], K).q;
-  const Eigen::MatrixXd prior = a * a.transpose() / static_cast<double>(model.observations());
+  const Eigen::MatrixXd prior = n > K ? Eigen::MatrixXd() : Eigen::MatrixXd(a * a.transpose() / static_cast<double>(model.observations()));
   Eigen::MatrixXd s2 = Eigen::MatrixXd::Constant(n, 3, o.floor_sigma * o.floor_sigma);
   if (weights) s2 += weights->cwiseInverse();
 
   std::vector<Eigen::Index> keep(rows.size());
   for (Eigen::Index i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = i;
   const int max_out = static_cast<int>((n - 1) / 4);
+  // Up to K samples, the exact check on C (n x n), the worst sample left out per round; beyond, the
+  // Woodbury form, and every sample above the threshold left out in one round (worst first, within
+  // the limit): with one sample's influence on the others about K / n, one does not mask another.
+  const bool many = n > K;
   for (;;) {
-    const std::vector<double> sc = robust_scores(prior, y, s2, keep);
+    const std::vector<double> sc = many ? robust_scores_many(a, static_cast<double>(model.observations()), y, s2, keep)
+                                        : robust_scores(prior, y, s2, keep);
     for (std::size_t i = 0; i < keep.size(); ++i) out.scores[static_cast<std::size_t>(keep[i])] = sc[i];
-    const auto worst = std::max_element(sc.begin(), sc.end());
-    if (*worst <= o.threshold || static_cast<int>(out.rejected.size()) >= max_out) break;
-    const std::size_t w = static_cast<std::size_t>(worst - sc.begin());
-    out.rejected.push_back({static_cast<int>(keep[w]), *worst});
-    keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(w));
+    std::vector<std::size_t> above;
+    for (std::size_t i = 0; i < sc.size(); ++i)
+      if (sc[i] > o.threshold) above.push_back(i);
+    const int room = max_out - static_cast<int>(out.rejected.size());
+    if (above.empty() || room <= 0) break;
+    std::stable_sort(above.begin(), above.end(), [&](std::size_t x, std::size_t y2) { return sc[x] > sc[y2]; });
+    above.resize(many ? std::min<std::size_t>(above.size(), static_cast<std::size_t>(room)) : 1);
+    for (const std::size_t w : above) out.rejected.push_back({static_cast<int>(keep[w]), sc[w]});
+    std::sort(above.begin(), above.end(), std::greater<>());
+    for (const std::size_t w : above) keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(w));
   }
   return out;
 }

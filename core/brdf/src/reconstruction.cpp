@@ -190,7 +190,8 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
       r.residuals_.col(c) = a * r.coef_.col(c) - y.col(c);
       const Eigen::MatrixXd m_inv = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
       if (!weights) {
-        const double dof = (a * m_inv * a.transpose()).trace();
+        // trace(A M^-1 A^T) = trace(M^-1 A^T A): the k x k form beyond k samples.
+        const double dof = n > k ? (m_inv * (a.transpose() * a)).trace() : (a * m_inv * a.transpose()).trace();
         const double resid = r.residuals_.col(c).squaredNorm();
         unit_var = n - dof > 0.5 ? resid / (n - dof) : 0.0;
         unit_var = std::max(unit_var, tail_var);

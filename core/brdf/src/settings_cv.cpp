@@ -82,12 +82,21 @@ std::vector<std::vector<double>> cv_errors(const Model& model, const CvFolds& fo
     for (std::size_t a = 0; a < ks.size(); ++a) {
       const Eigen::Index k = std::clamp<Eigen::Index>(ks[a], 1, kf);
       const Eigen::MatrixXd ak = a_f.leftCols(k);
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(ak * ak.transpose());
-      const Eigen::MatrixXd b = es.eigenvectors().transpose() * y;  // n x h
-      const Eigen::MatrixXd fk = ak.transpose() * es.eigenvectors();  // k x n
-      const Eigen::VectorXd h = (l.head(k).asDiagonal() * fk).colwise().squaredNorm().transpose();  // n
+      // The ridge solve (A_k^T A_k + eta I)^-1 A_k^T y = F diag(1 / (lambda + eta)) B for every eta from
+      // one eigendecomposition: of A_k A_k^T (n x n; F = A_k^T E, B = E^T y) up to k samples, of A_k^T A_k
+      // (k x k; F = V, B = V^T A_k^T y, the push-through identity) beyond, so the cost grows with n.
+      // h_i = |L_k F_i|^2 (lambda_i with F = V) gives the noise term sum_i h_i / (lambda_i + eta)^2.
+      const bool by_components = n > k;
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(by_components ? Eigen::MatrixXd(ak.transpose() * ak)
+                                                                      : Eigen::MatrixXd(ak * ak.transpose()));
+      const Eigen::VectorXd lambda = es.eigenvalues().array().max(0.0);
+      const Eigen::MatrixXd b = by_components ? Eigen::MatrixXd(es.eigenvectors().transpose() * (ak.transpose() * y))
+                                              : Eigen::MatrixXd(es.eigenvectors().transpose() * y);  // r x h
+      const Eigen::MatrixXd fk = by_components ? es.eigenvectors() : Eigen::MatrixXd(ak.transpose() * es.eigenvectors());  // k x r
+      Eigen::VectorXd h = (l.head(k).asDiagonal() * fk).colwise().squaredNorm().transpose();  // r
+      if (by_components) h.array() *= lambda.array();
       for (std::size_t e = 0; e < etas.size(); ++e) {
-        const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + etas[e]).inverse();
+        const Eigen::VectorXd inv = (lambda.array() + etas[e]).inverse();
         const Eigen::MatrixXd lc = l.head(k).asDiagonal() * (fk * (inv.asDiagonal() * b));  // k x h: L'_k c
         const double noise = noise_sigma * noise_sigma * (h.array() * inv.array().square()).sum();
         const Eigen::RowVectorXd err =

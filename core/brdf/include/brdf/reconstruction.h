@@ -148,9 +148,11 @@ Reconstruction reconstruct_rows(const Model& model, std::span<const RowBlend> ro
 // and no uncertainty.
 Reconstruction reconstruction_from_coefficients(const Model& model, const RidgeSettings& s, const Eigen::MatrixXd& coef);
 
-// The most samples one reconstruction takes (samples files too): its time grows about with the cube of
-// the count (the outlier check refits per sample), about 10 s at the limit (docs/benchmarks.md).
-inline constexpr std::size_t kMaxReconstructionSamples = 1000;
+// The most samples one reconstruction takes (samples files too). Beyond the model's component count
+// the solves go through K x K systems (Woodbury's identity in the outlier check and the kernel prior,
+// A^T A in the cross-validation), so the time grows with the count: 2,000 samples in about 2 s, the
+// limit in about 20 s (bench_reconstruct, docs/benchmarks.md); the memory is n x K doubles a few times.
+inline constexpr std::size_t kMaxReconstructionSamples = 20000;
 
 // From measured samples at any directions. Throws InputError naming the sample for a direction below
 // the horizon or outside the model, a non-finite or negative value, or a non-positive sigma, and for
