@@ -102,22 +102,6 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-# The training runs alone, after every other target: beside a compile job under `make -j2` it took
-# 53 s instead of 32 s (docs/benchmarks.md), and the issue's 60 s are for the training itself.
-function(gantry_collect_targets dir out)
-  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
-  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
-  foreach(sub IN LISTS subdirs)
-    gantry_collect_targets(${sub} sub_targets)
-    list(APPEND targets ${sub_targets})
-  endforeach()
-  set(${out} ${targets} PARENT_SCOPE)
-endfunction()
-gantry_collect_targets(${CMAKE_SOURCE_DIR} gantry_all_targets)
-foreach(t IN LISTS gantry_all_targets)
-  get_target_property(t_type ${t} TYPE)
-  get_target_property(t_excluded ${t} EXCLUDE_FROM_ALL)
-  if(NOT t STREQUAL default_model AND NOT t_type STREQUAL INTERFACE_LIBRARY AND NOT t_excluded)
-    add_dependencies(default_model ${t})
-  endif()
-endforeach()
+# The training depends on the brdf tool alone, so that `scripts/main` builds only what the main job
+# needs (gantryd and this model, not the tests). Under `make -j2` it may run beside a compile job
+# (53 s instead of 32 s alone, docs/benchmarks.md); the build's wall time is the same.

@@ -17,7 +17,8 @@ namespace gantry::daemon::cli {
 
 Action add_serve(CLI::App& app) {
   struct Args {
-    std::string config, model, data = "gantry-data", listen = "127.0.0.1:8750", token_file, materials, lock_dir = "/run/lock";
+    std::string config, model, data = "gantry-data", listen = "127.0.0.1:8750", token_file, materials, lock_dir = "/run/lock",
+                plan_cache;
     bool home = false;
   };
   auto a = std::make_shared<Args>();
@@ -29,6 +30,7 @@ Action add_serve(CLI::App& app) {
   app.add_option("--materials", a->materials, "Folder of materials a simulated scan may name (MERL .binary, NBRDF .json)");
   app.add_option("--lock-dir", a->lock_dir, "Folder of the gantry's lock (gantryd-NAME.lock): one daemon per gantry")->capture_default_str();
   app.add_flag("--home", a->home, "Home the axes at start");
+  app.add_option("--plan-cache", a->plan_cache, "Folder of the plan cache (default: DATA/cache/plans)");
   return [a]() -> int {
     if (a->config.empty()) throw brdf::InputError("--config FILE is required (or a subcommand; --help lists them)");
     // SIGTERM and SIGINT are taken by this thread only (sigtimedwait); blocked before any thread starts.
@@ -46,6 +48,7 @@ Action add_serve(CLI::App& app) {
     if (!a->materials.empty()) so.materials = a->materials;
     so.home_on_start = a->home;
     so.lock_dir = a->lock_dir;
+    if (!a->plan_cache.empty()) so.plan_cache = a->plan_cache;
     std::filesystem::create_directories(*so.lock_dir);
     ApiOptions ao;
     std::tie(ao.host, ao.port) = parse_listen(a->listen);

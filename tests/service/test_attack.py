@@ -288,10 +288,12 @@ def journal_indices(data, sid):
 def test_kill_at_every_stage():
     data = os.path.join(TMP, "kills")
     cfg = rig.fast_config(lamp_drift=0)  # a lamp without drift: a resumed scan measures as the uninterrupted one
-    d = Daemon(data, config=cfg)
+    # A plan cache of its own: planning is the first stage to kill in, so no other test's plan may be there.
+    own = ["--plan-cache", os.path.join(TMP, "kills-plans")]
+    d = Daemon(data, config=cfg, extra=own)
     try:
         hit, rmse = [], {}
-        # Planning first: a fresh daemon has no plan cached (later scans of the same request reuse it).
+        # Planning first: a fresh cache has no plan (later scans of the same request reuse it).
         for stage in ("planning", "queued", "preparing", "measuring", "parking", "reconstructing", "writing", "complete"):
             sid = rig.submit(d, material="blue-acrylic", name="kill-" + stage)
             seen = stage == "queued" or rig.wait_for(
@@ -302,7 +304,7 @@ def test_kill_at_every_stage():
             if seen:
                 hit.append(stage)
             before = journal_indices(data, sid)
-            d = Daemon(data, config=cfg)
+            d = Daemon(data, config=cfg, extra=own)
             st = rig.scan_state(d, sid)
             files = call(d, "GET", "/api/v1/scans/%s/files" % sid)[1].get("files", [])
             check(not any(f.startswith(".") or ".tmp." in f for f in files), "killed at %s: no temporary file listed (%s)" % (stage, files))

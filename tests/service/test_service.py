@@ -53,6 +53,9 @@ class Daemon:
         args = [GANTRYD, "--config", config or fast_config(), "--model", MODEL, "--data", data, "--materials", MATERIALS]
         if "--listen" not in extra:
             args += ["--listen", "127.0.0.1:0"]
+        # One plan cache for every daemon of the run: a plan is computed once (docs/cli.md).
+        if "--plan-cache" not in extra:
+            args += ["--plan-cache", os.path.join(TMP, "plans")]
         if "--lock-dir" not in extra:
             args += ["--lock-dir", os.path.join(data, "..", "locks-" + os.path.basename(data.rstrip("/")))]
         args += list(extra)

@@ -55,6 +55,8 @@ struct ServiceOptions {
   // Where the gantry's own lock lives (one daemon per gantry, whatever its data folder); none: not
   // taken (a service inside another command that owns its simulated gantry).
   std::optional<std::filesystem::path> lock_dir;
+  // The plan cache's folder (docs/cli.md, "The plan cache"); none: DATA/cache/plans.
+  std::optional<std::filesystem::path> plan_cache;
 };
 
 class Service {
