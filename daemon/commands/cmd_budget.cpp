@@ -24,7 +24,8 @@ namespace gantry::daemon::cli {
 namespace {
 
 struct BudgetArgs {
-  std::string config, model, json, png, check;
+  std::string config, model, json, png, check, plan_cache;
+  bool no_plan_cache = false;
   BudgetOptions o;
   int check_materials = 4;
 };
@@ -49,6 +50,7 @@ nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, int n, const
   BudgetOptions eo = a.o;
   eo.materials = a.check_materials;
   eo.n_max = n;
+  if (session.plan_cache()) eo.plans = &*session.plan_cache();
   const Budget e = compute_budget(session.gantry(), session.model(), eo);
   double sum = 0, time = 0, expected = 0;
   std::string failed;
@@ -91,11 +93,23 @@ int run_budget(const BudgetArgs& a) {
   ScanSession session(a.config, model);
   for (const auto& p : {a.json, a.png})
     if (!p.empty()) brdf::check_output_target(p, "budget output");
-  const Budget b = compute_budget(session.gantry(), session.model(), a.o);
+  const auto cache_folder = plan_cache_folder(a.plan_cache, a.no_plan_cache);
+  const std::optional<PlanCache> cache = cache_folder ? std::optional<PlanCache>(*cache_folder) : std::nullopt;
+  session.set_plan_cache(cache);  // the check's scans plan through it too
+  BudgetOptions o = a.o;
+  if (session.plan_cache()) o.plans = &*session.plan_cache();
+  // Each row as it is computed: the whole table takes minutes.
+  std::printf("%s on %s, model %s: planned scan time and expected mapped RMSE over %d held-out materials (analytic:%d..), "
+              "plus %.0f s of lamp warm-up once per switch-on\n\n%s",
+              session.gantry().config.name.c_str(), a.config.c_str(), session.model().checksum_hex().c_str(), a.o.materials,
+              kBudgetFirstMaterial, session.gantry().config.light.warmup_s, budget_table_head().c_str());
+  std::fflush(stdout);
+  o.on_row = [](const BudgetRow& r) {
+    std::fputs(budget_table_row(r).c_str(), stdout);
+    std::fflush(stdout);
+  };
+  const Budget b = compute_budget(session.gantry(), session.model(), o);
   nlohmann::json out = to_json(b);
-  std::printf("%s on %s, model %s: planned scan time and expected mapped RMSE over %d held-out materials (analytic:%d..)\n\n%s",
-              session.gantry().config.name.c_str(), a.config.c_str(), b.model_checksum.c_str(), a.o.materials,
-              kBudgetFirstMaterial, budget_table(b).c_str());
   if (!check.empty()) {
     if (!session.simulated()) throw brdf::InputError("--check needs a simulated gantry");
     std::printf("\n| n | expected (same materials, noise-free) | measured dry runs | planned scan time | scans complete |\n|---|---|---|---|---|\n");
@@ -130,6 +144,7 @@ Action add_budget(CLI::App& app) {
   app.add_option("--png", a->png, "Write the plot (gnuplot)");
   app.add_option("--check", a->check, "Comma-separated n: simulated scans (simulated gantry) of the first materials at these n");
   app.add_option("--check-materials", a->check_materials, "Materials per checked n")->capture_default_str()->check(CLI::Range(1, 200));
+  add_plan_cache_options(app, a->plan_cache, a->no_plan_cache);
   return [a]() -> int { return run_budget(*a); };
 }
 

@@ -222,8 +222,12 @@ expect 0 "budget" -- "$bin" --help
 expect 0 "--n-max" -- "$bin" budget --help
 expect 0 "--scans" -- "$bin" soak --help
 expect 2 "--check \"9\"" -- "$bin" budget --config "$cfg" --n-max 3 --check 9
-expect 0 "\| 3 \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
-check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 for r in j['rows'])" "$tmp/b.json"
+expect 0 "^\| 3 \| 0 min [0-9]+ s \| [0-9.]+ \+- [0-9.]+ \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
+expect 0 "plus 300 s of lamp warm-up once per switch-on" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2
+check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 and r['expected_mapped_rmse_se'] >= 0 for r in j['rows'])" "$tmp/b.json"
+# The budget plans through the plan cache: a dry run of the same n, seed and restarts reads its plan.
+expect 0 "mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 3 --restarts 2 --no-render --out "$tmp/dry-b3"
+check "j['skipped']['plan_source'] == 'disk'" "$tmp/dry-b3/report.json"
 # The expected error against whole simulated scans of the same materials.
 expect 0 "scans complete" -- "$bin" budget --config "$cfg" --n-max 6 --materials 2 --restarts 2 --check 6 --check-materials 2 --json "$tmp/bc.json"
 check "all(c['scans_complete'] >= 1 and abs(c['measured_mapped_rmse'] - c['expected_mapped_rmse']) <= 0.15 * c['expected_mapped_rmse'] + 0.01 for c in j['check'])" "$tmp/bc.json"

@@ -1,6 +1,7 @@
 #include "gantryd/engine/scan_budget.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "brdf/reconstruction.h"
 #include "gantry/reachability.h"
 #include "gantryd/engine/plot.h"
+#include "gantryd/engine/scan_plan.h"
 
 namespace gantry::daemon {
 
@@ -39,16 +41,14 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
     req.restarts = o.restarts;
     req.mask = &mask;
     req.cancelled = o.cancelled;
-    const brdf::DirectionDraw draw = brdf::resolve_directions(model, req, n).front();
-    std::vector<brdf::HalfDiff> dirs;
-    for (const auto& c : draw.cells) dirs.push_back(brdf::merl::cell_angles(c));
-    const Plan plan = g.planner->plan(dirs, g.kinematics->home());
+    const ScanPlan sp = plan_scan_cached(g, model, o.plans, req, n);
+    const Plan& plan = sp.plan;
     BudgetRow row;
     row.n = n;
     row.planned_time_s = plan.planned_time_s;
-    row.condition_number = draw.condition_number;
+    row.condition_number = sp.condition_number;
     row.unreachable = static_cast<int>(plan.unreachable.size());
-    double sum = 0;
+    double sum = 0, sum2 = 0;
     b.per_material.assign(mats.size(), 0.0);
     for (std::size_t m = 0; m < mats.size(); ++m) {
       std::vector<brdf::Sample> samples;
@@ -57,11 +57,18 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
       const brdf::Reconstruction rec = brdf::reconstruct(model, samples, brdf::ReconstructionOptions{});
       const double e = brdf::mapped_rmse(model, tests[m], rec.coefficients()).mean();
       sum += e;
+      sum2 += e * e;
       b.per_material[m] = e;
       row.worst_mapped_rmse = std::max(row.worst_mapped_rmse, e);
     }
-    row.expected_mapped_rmse = sum / static_cast<double>(mats.size());
+    const double count = static_cast<double>(mats.size());
+    row.expected_mapped_rmse = sum / count;
+    if (mats.size() > 1) {
+      const double var = std::max(0.0, (sum2 - sum * sum / count) / (count - 1));
+      row.expected_mapped_rmse_se = std::sqrt(var / count);
+    }
     b.rows.push_back(row);
+    if (o.on_row) o.on_row(row);
   }
   return b;
 }
@@ -70,7 +77,7 @@ nlohmann::json to_json(const Budget& b) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : b.rows)
     rows.push_back({{"n", r.n}, {"planned_time_s", r.planned_time_s}, {"expected_mapped_rmse", r.expected_mapped_rmse},
-                    {"worst_mapped_rmse", r.worst_mapped_rmse}, {"condition_number", r.condition_number}, {"unreachable", r.unreachable}});
+                    {"expected_mapped_rmse_se", r.expected_mapped_rmse_se}, {"worst_mapped_rmse", r.worst_mapped_rmse}, {"condition_number", r.condition_number}, {"unreachable", r.unreachable}});
   return {{"rows", rows},
           {"model_checksum", b.model_checksum},
           {"config_hash", b.config_hash},
@@ -80,14 +87,21 @@ nlohmann::json to_json(const Budget& b) {
           {"seed", b.options.seed}};
 }
 
+std::string budget_table_head() {
+  return "| n | planned scan time | expected mapped RMSE (+- standard error) | worst | time per sample |\n|---|---|---|---|---|\n";
+}
+
+std::string budget_table_row(const BudgetRow& r) {
+  char line[192];
+  std::snprintf(line, sizeof line, "| %d | %d min %02d s | %.4f +- %.4f | %.4f | %.1f s |\n", r.n, static_cast<int>(r.planned_time_s) / 60,
+                static_cast<int>(r.planned_time_s) % 60, r.expected_mapped_rmse, r.expected_mapped_rmse_se, r.worst_mapped_rmse,
+                r.planned_time_s / r.n);
+  return line;
+}
+
 std::string budget_table(const Budget& b) {
-  std::string t = "| n | planned scan time | expected mapped RMSE | worst | time per sample |\n|---|---|---|---|---|\n";
-  for (const auto& r : b.rows) {
-    char line[160];
-    std::snprintf(line, sizeof line, "| %d | %d min %02d s | %.4f | %.4f | %.1f s |\n", r.n, static_cast<int>(r.planned_time_s) / 60,
-                  static_cast<int>(r.planned_time_s) % 60, r.expected_mapped_rmse, r.worst_mapped_rmse, r.planned_time_s / r.n);
-    t += line;
-  }
+  std::string t = budget_table_head();
+  for (const auto& r : b.rows) t += budget_table_row(r);
   return t;
 }
 

@@ -12,11 +12,14 @@ namespace gantry::daemon {
 
 ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n, StageTimer* timer) {
   ScanPlan s;
-  std::vector<std::uint8_t> mask;
-  if (const brdf::NamedSetInfo* set = brdf::named_set(req.set); set && set->set == brdf::NamedSet::optimized) {
+  std::vector<std::uint8_t> own_mask;  // when the request brings none
+  const auto compute_mask = [&](std::function<bool()> cancelled) {
+    own_mask = reachable_mask(*g.planner, std::move(cancelled));
+    req.mask = &own_mask;
+  };
+  if (const brdf::NamedSetInfo* set = brdf::named_set(req.set); set && set->set == brdf::NamedSet::optimized && !req.mask) {
     const auto t = timed(timer, "plan.mask");
-    mask = reachable_mask(*g.planner, req.cancelled);
-    req.mask = &mask;
+    compute_mask(req.cancelled);
   }
   {
     const auto t = timed(timer, "plan.directions");
@@ -29,10 +32,12 @@ ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::Directi
     const auto t = timed(timer, "plan.tour");
     s.plan = g.planner->plan(s.directions, g.kinematics->home());
   }
-  if (!s.plan.unreachable.empty() && mask.empty()) {
+  if (!s.plan.unreachable.empty() && !req.mask) {
     const auto t = timed(timer, "plan.mask");  // for the unreachable directions' substitutes
-    mask = reachable_mask(*g.planner);
+    compute_mask({});
   }
+  static const std::vector<std::uint8_t> none;
+  const std::vector<std::uint8_t>& mask = req.mask ? *req.mask : none;
   if (!mask.empty()) s.reachable_cells = std::count(mask.begin(), mask.end(), 1);
   s.json = plan_json(g.config, s.plan, model, s.directions, mask);
   s.json["directions"] = {{"set", req.set}, {"n", n}, {"condition_number", s.condition_number}};

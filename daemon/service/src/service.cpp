@@ -564,6 +564,7 @@ nlohmann::json Service::budget() {
       try {
         BudgetOptions bo;
         bo.cancelled = [this] { return budget_cancel_.load(); };
+        if (session_->plan_cache()) bo.plans = &*session_->plan_cache();  // plans shared with the scans
         const Budget b = compute_budget(session_->gantry(), session_->model(), bo);
         fs::create_directories(o_.data / "cache");
         std::string why;

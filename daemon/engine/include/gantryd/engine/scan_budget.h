@@ -15,8 +15,19 @@
 
 #include "brdf/model_file.h"
 #include "gantryd/engine/gantry_model.h"
+#include "gantryd/engine/plan_cache.h"
 
 namespace gantry::daemon {
+
+struct BudgetRow {
+  int n = 0;
+  double planned_time_s = 0;
+  double expected_mapped_rmse = 0;  // mean over the materials
+  double expected_mapped_rmse_se = 0;  // its standard error, sd / sqrt(materials) (0 for one material)
+  double worst_mapped_rmse = 0;     // largest over the materials
+  double condition_number = 0;
+  int unreachable = 0;
+};
 
 struct BudgetOptions {
   int n_max = 40;        // [1, 200]
@@ -24,16 +35,12 @@ struct BudgetOptions {
   int restarts = 10;     // optimiser restarts per n
   std::uint64_t seed = 1;
   std::function<bool()> cancelled;  // asked before each n and inside its planning; true ends the computation (brdf::Cancelled)
+  // Plans of each n through the plan cache (plan_scan_cached), shared with dry runs and scans of the same
+  // n, seed and restarts; null: planned here.
+  const PlanCache* plans = nullptr;
+  std::function<void(const BudgetRow&)> on_row;  // each row as soon as it is computed (progress)
 };
 
-struct BudgetRow {
-  int n = 0;
-  double planned_time_s = 0;
-  double expected_mapped_rmse = 0;  // mean over the materials
-  double worst_mapped_rmse = 0;     // largest over the materials
-  double condition_number = 0;
-  int unreachable = 0;
-};
 
 struct Budget {
   BudgetOptions options;
@@ -47,8 +54,10 @@ constexpr int kBudgetFirstMaterial = 2000;
 
 Budget compute_budget(const GantryModel& g, const brdf::Model& model, const BudgetOptions& o);
 nlohmann::json to_json(const Budget& b);
-// The table as text (markdown), one row per n.
+// The table as text (markdown), one row per n; its head and one row alone, for printing as they come.
 std::string budget_table(const Budget& b);
+std::string budget_table_head();
+std::string budget_table_row(const BudgetRow& r);
 // Time and error against n as a PNG (gnuplot); false, with the reason in *why, when it cannot be drawn.
 bool budget_plot(const Budget& b, const std::filesystem::path& png, std::string* why);
 

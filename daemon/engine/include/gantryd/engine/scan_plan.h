@@ -17,7 +17,8 @@ namespace gantry::daemon {
 
 // A direction set resolved on the model and planned on the gantry: the optimiser only sees the cells
 // this gantry measures; the reachable mask is computed only when the optimiser or a substitute needs it.
-// `timer` (may be null) gets plan.mask, plan.directions and plan.tour.
+// A request's own mask (req.mask, this gantry's) is used as given. `timer` (may be null) gets
+// plan.mask, plan.directions and plan.tour.
 ScanPlan plan_scan(const GantryModel& g, const brdf::Model& model, brdf::DirectionRequest req, int n,
                    StageTimer* timer = nullptr);
 // Whether a request's plan may be kept: named point sets (a DIRS.json file may change between requests).
