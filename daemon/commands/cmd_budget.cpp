@@ -93,8 +93,7 @@ int run_budget(const BudgetArgs& a) {
   ScanSession session(a.config, model);
   for (const auto& p : {a.json, a.png})
     if (!p.empty()) brdf::check_output_target(p, "budget output");
-  const auto cache_folder = plan_cache_folder(a.plan_cache, a.no_plan_cache);
-  const std::optional<PlanCache> cache = cache_folder ? std::optional<PlanCache>(*cache_folder) : std::nullopt;
+  const std::optional<PlanCache> cache = plan_cache_of(a.plan_cache, a.no_plan_cache);
   session.set_plan_cache(cache);  // the check's scans plan through it too
   BudgetOptions o = a.o;
   if (session.plan_cache()) o.plans = &*session.plan_cache();

@@ -49,8 +49,7 @@ Action add_plan(CLI::App& app) {
     req.set = a->set;
     req.seed = a->seed;
     req.restarts = a->restarts;
-    const auto cache_folder = plan_cache_folder(a->plan_cache, a->no_plan_cache);
-    const std::optional<PlanCache> cache = cache_folder ? std::optional<PlanCache>(*cache_folder) : std::nullopt;
+    const std::optional<PlanCache> cache = plan_cache_of(a->plan_cache, a->no_plan_cache);
     bool from_cache = false;
     const ScanPlan s = plan_scan_cached(g, model, cache ? &*cache : nullptr, req, n, nullptr, &from_cache);
     const Plan& plan = s.plan;

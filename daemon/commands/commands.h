@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/run_tool.h"
+#include "gantryd/engine/plan_cache.h"
 
 namespace gantry::daemon::cli {
 
@@ -30,5 +31,7 @@ Action add_qc_study(CLI::App& app);
 // else the user's cache folder; none with --no-plan-cache (InputError if both are given).
 void add_plan_cache_options(CLI::App& app, std::string& folder, bool& off);
 std::optional<std::filesystem::path> plan_cache_folder(const std::string& folder, bool off);
+// The cache in that folder, for the commands that plan themselves.
+std::optional<PlanCache> plan_cache_of(const std::string& folder, bool off);
 
 }  // namespace gantry::daemon::cli

@@ -18,4 +18,9 @@ std::optional<std::filesystem::path> plan_cache_folder(const std::string& folder
   return default_plan_cache_folder();
 }
 
+std::optional<PlanCache> plan_cache_of(const std::string& folder, bool off) {
+  const auto f = plan_cache_folder(folder, off);
+  return f ? std::optional<PlanCache>(*f) : std::nullopt;
+}
+
 }  // namespace gantry::daemon::cli

@@ -145,7 +145,7 @@ TEST_CASE("scan job: pause holds the scan after the current sample until resumed
   CHECK(done_at_pause == 2);
 }
 
-TEST_CASE("scan job: directions for the same request come from the cache, skipped work is reported", "[job]") {
+TEST_CASE("scan job: directions for the same request come from the cache, skipped work and computing time are reported", "[job]") {
   auto s = session();
   const auto r = request(5);
   const auto a = run_until(*s, r, scratch("cache-a"), -1, d::StopKind::none);
@@ -158,16 +158,8 @@ TEST_CASE("scan job: directions for the same request come from the cache, skippe
   CHECK(b.json["skipped"]["homing_runs"] == 0);
   CHECK(b.json["skipped"]["calibrations"] == 0);
   CHECK(b.json["times"]["dark_frames_s"] == 0);
-}
-
-TEST_CASE("scan job: report.json says where the computing time went, stage by stage", "[job]") {
-  auto s = session();
-  const auto r = request(5);
-  const auto a = run_until(*s, r, scratch("stages-a"), -1, d::StopKind::none);
-  const auto b = run_until(*s, r, scratch("stages-b"), -1, d::StopKind::none);
-  REQUIRE(a.status == d::ScanState::complete);
-  REQUIRE(b.status == d::ScanState::complete);
-  const nlohmann::json read_back = brdf::read_json_input(test::scratch_path("gantry-job", "stages-a") / "report.json", "report");
+  // report.json says where the computing time went, stage by stage, as written to the file.
+  const nlohmann::json read_back = brdf::read_json_input(test::scratch_path("gantry-job", "cache-a") / "report.json", "report");
   CHECK(read_back["compute_s"] == a.json["compute_s"]);
   const nlohmann::json& ca = a.json["compute_s"];
   for (const char* stage : {"plan.directions", "plan.tour", "measure", "reconstruct", "write.reconstruction_binary", "truth.errors"}) {
