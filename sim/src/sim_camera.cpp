@@ -128,8 +128,12 @@ hw::Frame SimCamera::render(const Region& r, double t_us, double gain_db, hw::Pi
   // The noise follows what the frame shows (world.h, noise_seed), not its id.
   const double what[] = {t_us, gain_db, static_cast<double>(r.x), static_cast<double>(r.y), static_cast<double>(r.width),
                          static_cast<double>(r.height), static_cast<double>(format), output > 0 ? 1.0 : 0.0};
-  Gaussian g(world_->noise_seed(brdf::checksum64(what, sizeof what), output > 0));
-  for (int y = 0; y < r.height; ++y)
+  const std::uint64_t seed = world_->noise_seed(brdf::checksum64(what, sizeof what), output > 0);
+  // Each pixel draws one pair of normals, so row y starts at pair y * width: rows render in parallel
+  // and the frame is the same whatever the thread count.
+#pragma omp parallel for schedule(static) if (f.pixels.size() > 65536)
+  for (int y = 0; y < r.height; ++y) {
+    Gaussian g(seed, static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(r.width));
     for (int x = 0; x < r.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * r.width + x;
       double L;
@@ -148,6 +152,7 @@ hw::Frame SimCamera::render(const Region& r, double t_us, double gain_db, hw::Pi
       const auto v = static_cast<std::uint32_t>(std::clamp(std::round(dn), 0.0, max_dn));
       f.pixels[i] = static_cast<std::uint16_t>(shift >= 0 ? v << shift : v >> -shift);
     }
+  }
   f.checksum = hw::frame_checksum(f.pixels);
   return f;
 }

@@ -20,6 +20,8 @@ inline std::string fmt(const char* f, double a, double b = 0, double c = 0) {
 class Gaussian {
  public:
   explicit Gaussian(std::uint64_t seed) : rng_(seed) {}
+  // The same sequence from its `pairs`-th pair on (each pair takes two uniforms).
+  Gaussian(std::uint64_t seed, std::uint64_t pairs) : rng_(seed, 2 * pairs) {}
   double operator()() {
     if (has_spare_) {
       has_spare_ = false;

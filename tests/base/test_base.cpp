@@ -16,6 +16,7 @@
 #include "base/input_file.h"
 #include "base/output_file.h"
 #include "base/request_fields.h"
+#include "base/rng.h"
 #include "base/units.h"
 #include "scratch.h"
 
@@ -144,6 +145,15 @@ TEST_CASE("Checksums: XXH3's published value, streaming equals one shot, hex as 
   CHECK(cut.value() != whole_words.value());  // each section's tail is padded (checksum.h)
   CHECK(brdf::checksum64("a", 1) != brdf::checksum64("b", 1));
   CHECK(brdf::hex64(0xabcull) == "0000000000000abc");
+}
+
+TEST_CASE("A generator started k draws later continues the same sequence", "[base]") {
+  brdf::Rng a(12345);
+  for (int i = 0; i < 1000; ++i) a.next_u64();
+  brdf::Rng b(12345, 1000);
+  for (int i = 0; i < 100; ++i) CHECK(a.next_u64() == b.next_u64());
+  brdf::Rng c(12345, 0), d(12345);
+  CHECK(c.next_u64() == d.next_u64());
 }
 
 TEST_CASE("Unit conversions are each other's inverse, in radians and seconds", "[base]") {

@@ -12,6 +12,7 @@ add_executable(test_brdf
   test_stability.cpp
   test_robust_settings.cpp
   test_kernel_prior.cpp
+  test_replay_border.cpp
   test_asserts.cpp
 )
 target_link_libraries(test_brdf PRIVATE brdf_core catch_main nlohmann_json::nlohmann_json)

@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <thread>
+
+#include <omp.h>
 
 #include "brdf/analytic/generator.h"
 #include "gantry/motion.h"
@@ -92,6 +95,29 @@ TEST_CASE("sim camera: validated settings, software trigger, grab timeout, Bayer
   for (auto p : f->pixels) mean += p;
   mean /= f->pixels.size();
   CHECK(mean == Approx(64).margin(1.0));
+}
+
+TEST_CASE("sim camera: a frame's noise is the same whatever the thread count", "[sim][camera]") {
+  // Rows render in parallel, each from its own place in the noise sequence (sim_camera.cpp).
+  auto frame = [](int threads) {
+    SimRig s;
+    auto& cam = *s.dev.camera;
+    for (auto& a : s.dev.axes) REQUIRE(a->connect());
+    REQUIRE(cam.connect());
+    REQUIRE(cam.set_exposure_us(1000));
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    REQUIRE(cam.trigger());
+    omp_set_num_threads(before);
+    auto f = cam.grab(1.0);
+    REQUIRE(f);
+    return f->pixels;
+  };
+  const auto one = frame(1), two = frame(2), three = frame(3);
+  REQUIRE(one.size() == 1280u * 1024u);
+  CHECK(one == two);
+  CHECK(one == three);
+  CHECK(std::set<std::uint16_t>(one.begin(), one.end()).size() > 10);  // noise, not a constant frame
 }
 
 TEST_CASE("sim light: warm-up drift and lamp failure", "[sim][light]") {

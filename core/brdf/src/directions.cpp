@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
@@ -43,21 +44,58 @@ std::vector<std::int32_t> allowed_rows(const Model& model, const std::vector<std
 
 namespace {
 
+// The row of largest norm among `allowed`, the paper's leverage point (ties to the lower row).
+std::int32_t leverage_row(const Model& model, const std::vector<std::int32_t>& allowed) {
+  double best = -1;
+  std::int32_t arg = allowed.front();
+  for (std::int32_t r : allowed) {
+    const double v =
+        Eigen::Map<const Eigen::VectorXf>(model.q_row(static_cast<std::size_t>(r)), model.components()).squaredNorm();
+    if (v > best) best = v, arg = r;
+  }
+  return arg;
+}
+
 struct Search {
   const Model& model;
   const OptimizerOptions& o;
   const std::vector<std::int32_t>& allowed;
   std::vector<char> allowed_row;  // by model row
+  std::int32_t leverage = -1;
   mutable long evaluations = 0;   // per restart (each restart has its own Search copy's counter)
 
   int cols(std::size_t n) const { return static_cast<int>(std::min<std::size_t>(n, model.components())); }
+  RidgeSettings ridge(std::size_t n) const {
+    RidgeSettings s = o.ridge;
+    if (s.components <= 0) s.components = cols(n);
+    return s;
+  }
   double kappa(const std::vector<std::int32_t>& rows) const {
     ++evaluations;
     if (o.objective == Objective::condition_number) return condition_number(model, rows, cols(rows.size()));
-    RidgeSettings s = o.ridge;
-    if (s.components <= 0) s.components = cols(rows.size());
-    return replay_objective(model, rows, s);
+    return replay_objective(model, rows, ridge(rows.size()));
   }
+
+  // The objective of a fixed base plus one row, for many rows: the replay objective through its
+  // bordered form (ReplayBorder), the condition number directly.
+  struct Extension {
+    const Search& s;
+    std::vector<std::int32_t> rows;  // base, then one slot for the added row
+    std::optional<ReplayBorder> border;
+    Extension(const Search& search, std::vector<std::int32_t> base) : s(search), rows(std::move(base)) {
+      if (s.o.objective == Objective::replay) border.emplace(s.model, rows, s.ridge(rows.size() + 1));
+      rows.push_back(-1);
+    }
+    bool holds(std::int32_t r) const { return std::find(rows.begin(), rows.end() - 1, r) != rows.end() - 1; }
+    double value(std::int32_t r) {
+      if (!border) {
+        rows.back() = r;
+        return s.kappa(rows);
+      }
+      ++s.evaluations;
+      return border->with(r);
+    }
+  };
 
   // Neighbour of a model row along one axis, or -1 (outside the grid, the model or the mask).
   std::int32_t neighbour(std::int32_t row, int axis, int step) const {
@@ -70,62 +108,61 @@ struct Search {
     return (r >= 0 && allowed_row[static_cast<std::size_t>(r)]) ? r : -1;
   }
 
-  std::pair<std::vector<std::int32_t>, double> run(int restart) const {
-    Rng rng(o.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(restart) + 1);
-    // 1. Leverage: the allowed row of largest norm.
-    std::vector<std::int32_t> sel;
-    {
-      double best = -1;
-      std::int32_t arg = allowed.front();
-      for (std::int32_t r : allowed) {
-        const double v = Eigen::Map<const Eigen::VectorXf>(model.q_row(static_cast<std::size_t>(r)), model.components())
-                             .squaredNorm();
-        if (v > best) best = v, arg = r;
-      }
-      sel.push_back(arg);
-    }
-    // 2. Greedy addition from random candidates.
+  // 2. Greedy addition from random candidates.
+  void grow(std::vector<std::int32_t>& sel, Rng& rng) const {
     while (static_cast<int>(sel.size()) < o.n) {
+      Extension ext(*this, sel);
       double best = std::numeric_limits<double>::infinity();
       std::int32_t arg = -1;
-      sel.push_back(-1);
       for (int c = 0; c < o.candidates; ++c) {
         const std::int32_t r = allowed[rng.below(allowed.size())];
-        if (std::find(sel.begin(), sel.end() - 1, r) != sel.end() - 1) continue;
-        sel.back() = r;
-        const double k = kappa(sel);
+        if (ext.holds(r)) continue;
+        const double k = ext.value(r);
         if (k < best || arg < 0) best = k, arg = r;
       }
       if (arg < 0) arg = allowed[rng.below(allowed.size())];
-      sel.back() = arg;
+      sel.push_back(arg);
     }
-    // 3. Local moves, step 3 then 1.
+  }
+
+  // 3. One sweep of local moves: each point in turn to its best neighbour at `step`, or kept.
+  double sweep(std::vector<std::int32_t>& sel, double cur, int step) const {
+    for (std::size_t p = 0; p < sel.size(); ++p) {
+      const std::int32_t orig = sel[p];
+      std::vector<std::int32_t> others = sel;
+      others.erase(others.begin() + static_cast<std::ptrdiff_t>(p));
+      Extension ext(*this, std::move(others));
+      std::int32_t best_r = orig;
+      double best_k = cur;
+      for (int axis = 0; axis < 3; ++axis)
+        for (int sign : {-1, 1}) {
+          const std::int32_t r = neighbour(orig, axis, sign * step);
+          if (r < 0 || r == orig || ext.holds(r)) continue;  // never merge
+          const double k = ext.value(r);
+          if (k < best_k) best_k = k, best_r = r;
+        }
+      sel[p] = best_r;
+      cur = best_k;
+    }
+    return cur;
+  }
+
+  std::pair<std::vector<std::int32_t>, double> run(int restart) const {
+    Rng rng(o.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(restart) + 1);
+    std::vector<std::int32_t> sel{leverage};  // 1. Leverage: the allowed row of largest norm.
+    grow(sel, rng);
     double cur = kappa(sel);
     for (int step : {3, 1}) {
       int small_gains = 0;
       while (small_gains < 3) {
         const double before = cur;
-        for (std::size_t p = 0; p < sel.size(); ++p) {
-          const std::int32_t orig = sel[p];
-          std::int32_t best_r = orig;
-          double best_k = cur;
-          for (int axis = 0; axis < 3; ++axis)
-            for (int sign : {-1, 1}) {
-              const std::int32_t r = neighbour(orig, axis, sign * step);
-              if (r < 0 || std::find(sel.begin(), sel.end(), r) != sel.end()) continue;  // never merge
-              sel[p] = r;
-              const double k = kappa(sel);
-              if (k < best_k) best_k = k, best_r = r;
-            }
-          sel[p] = best_r;
-          cur = best_k;
-        }
+        cur = sweep(sel, cur, step);
         const double gain = (before - cur) / before;
         small_gains = gain < o.min_relative_gain ? small_gains + 1 : 0;
         if (!std::isfinite(cur)) break;
       }
     }
-    return {sel, cur};
+    return {sel, kappa(sel)};  // the final value in the direct form, whatever the search used
   }
 };
 
@@ -136,7 +173,7 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
   if (o.restarts < 1) throw InputError("restarts must be >= 1, got " + std::to_string(o.restarts));
   if (o.candidates < 1) throw InputError("candidates must be >= 1, got " + std::to_string(o.candidates));
   const std::vector<std::int32_t> allowed = allowed_rows(model, o.mask, o.n);
-  Search s{model, o, allowed, std::vector<char>(model.cell_count(), 0)};
+  Search s{model, o, allowed, std::vector<char>(model.cell_count(), 0), leverage_row(model, allowed)};
   for (std::int32_t r : allowed) s.allowed_row[static_cast<std::size_t>(r)] = 1;
 
   std::vector<std::pair<std::vector<std::int32_t>, double>> results(static_cast<std::size_t>(o.restarts));

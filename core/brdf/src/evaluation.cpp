@@ -15,7 +15,8 @@ std::vector<TestMaterial> prepare_test_materials(const Model& model, std::span<c
   const Eigen::Map<const Eigen::VectorXf> mu(model.mean().data(), p);
   const auto q = model.q();
   std::string error;
-#pragma omp parallel for schedule(dynamic, 1)
+  // One material: its decoding, mapping and projection run in parallel instead.
+#pragma omp parallel for schedule(dynamic, 1) if (materials.size() > 1)
   for (long i = 0; i < static_cast<long>(materials.size()); ++i) try {
     TestMaterial& t = out[static_cast<std::size_t>(i)];
     t.name = materials[i]->name();

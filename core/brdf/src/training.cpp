@@ -76,10 +76,12 @@ Eigen::MatrixXf map_material(const Material& m, std::span<const std::uint32_t> c
   m.decode(cells, x.data());
   m.release();
   for (int c = 0; c < 3; ++c)
-    for (std::size_t r = 0; r < p; ++r) {
-      float& v = x(static_cast<Eigen::Index>(r), c);
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < static_cast<long>(p); ++r) {
+      float& v = x(r, c);
       v = v < 0.0f ? std::numeric_limits<float>::quiet_NaN()
-                   : static_cast<float>(map_log_relative(v, reference[r], cos_weight[r], mapping.eps));
+                   : static_cast<float>(map_log_relative(v, reference[static_cast<std::size_t>(r)],
+                                                         cos_weight[static_cast<std::size_t>(r)], mapping.eps));
     }
   return x;
 }

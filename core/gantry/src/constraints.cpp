@@ -145,11 +145,14 @@ Check Constraints::check_path(const AxisValues& from, const AxisValues& to, int 
     }
     const ArmDirections a = k_->forward(p);
     const double sep = separation_rad(a);
-    char at[48];
-    std::snprintf(at, sizeof at, " at %.0f %% of the move", 100.0 * k / samples);
+    auto at = [&] {
+      char text[48];
+      std::snprintf(text, sizeof text, " at %.0f %% of the move", 100.0 * k / samples);
+      return std::string(text);
+    };
     if (sep < min_sep - 1e-12)
-      return {false, "path: light-camera separation " + deg(sep) + " below the minimum " + deg(min_sep) + at};
-    if (auto z = check_zones(a, margin); !z) return {false, "path: " + z.reason + at};
+      return {false, "path: light-camera separation " + deg(sep) + " below the minimum " + deg(min_sep) + at()};
+    if (auto z = check_zones(a, margin); !z) return {false, "path: " + z.reason + at()};
   }
   return {};
 }

@@ -27,7 +27,8 @@ class MoveTable {
  public:
   MoveTable(const GantryConfig& g, const AxisValues& start, const std::vector<std::vector<PoseCandidate>>& layers)
       : g_(g), start_(start), layers_(layers), n_(layers.size()), cache_(n_ * n_),
-        cheapest_(n_ * n_, std::numeric_limits<double>::quiet_NaN()), from_start_(n_) {
+        cheapest_(n_ * n_, std::numeric_limits<double>::quiet_NaN()), from_start_(n_),
+        clear_((n_ + 1) * (n_ + 1)) {
     for (std::size_t a = 0; a < n_; ++a)
       for (const auto& c : layers[a]) from_start_[a].push_back(move_time_s(g, start, c.axes));
     to_start_ = from_start_;
@@ -57,7 +58,7 @@ class MoveTable {
   // Checks the paths of the moves an order's least-time choice makes. At the first transition with a
   // failing path, every candidate pair of that transition is checked and the failing ones struck out
   // (infinite time); then the choice is made again, until every chosen move is clear. Returns the
-  // exact time, infinite if no clear choice exists.
+  // exact time, infinite if no clear choice exists. A path once checked is not checked again.
   double repair(std::span<const int> order, const Constraints& c, double margin_rad, std::vector<int>* choice) {
     std::vector<int> pick;
     const std::size_t n = order.size();
@@ -66,26 +67,15 @@ class MoveTable {
       if (!std::isfinite(t)) return t;
       bool clear = true;
       for (std::size_t s = 0; s <= n && clear; ++s) {
-        const AxisValues& from = s == 0 ? start_ : layers_[order[s - 1]][pick[s - 1]].axes;
-        const AxisValues& to = s < n ? layers_[order[s]][pick[s]].axes : start_;
-        if (c.check_path(from, to, 16, margin_rad)) continue;
+        const std::size_t a = s == 0 ? kStart : static_cast<std::size_t>(order[s - 1]);
+        const std::size_t b = s < n ? static_cast<std::size_t>(order[s]) : kStart;
+        const std::size_t i = s == 0 ? 0 : static_cast<std::size_t>(pick[s - 1]);
+        const std::size_t j = s < n ? static_cast<std::size_t>(pick[s]) : 0;
+        if (path_clear(a, b, i, j, c, margin_rad)) continue;
         clear = false;
-        if (s == 0 || s == n) {
-          auto& costs = s == 0 ? from_start_[order[0]] : to_start_[order[n - 1]];
-          const auto& layer = layers_[s == 0 ? order[0] : order[n - 1]];
-          for (std::size_t i = 0; i < layer.size(); ++i)
-            if (std::isfinite(costs[i]) && !(s == 0 ? c.check_path(start_, layer[i].axes, 16, margin_rad)
-                                                    : c.check_path(layer[i].axes, start_, 16, margin_rad)))
-              costs[i] = kNever;
-        } else {
-          auto& m = between(order[s - 1], order[s]);
-          const auto& la = layers_[order[s - 1]];
-          const auto& lb = layers_[order[s]];
-          for (std::size_t i = 0; i < la.size(); ++i)
-            for (std::size_t j = 0; j < lb.size(); ++j)
-              if (std::isfinite(m[i * lb.size() + j]) && !c.check_path(la[i].axes, lb[j].axes, 16, margin_rad))
-                m[i * lb.size() + j] = kNever;
-        }
+        const std::size_t na = a == kStart ? 1 : layers_[a].size(), nb = b == kStart ? 1 : layers_[b].size();
+        for (std::size_t x = 0; x < na; ++x)
+          for (std::size_t y = 0; y < nb; ++y) path_clear(a, b, x, y, c, margin_rad);
       }
       if (clear) {
         if (choice) *choice = pick;
@@ -136,6 +126,35 @@ class MoveTable {
   }
 
  private:
+  static constexpr std::size_t kStart = static_cast<std::size_t>(-1);  // the start pose, as a layer of one
+
+  // Time of the move from candidate i of layer a to candidate j of layer b, as the table holds it.
+  double& time_of(std::size_t a, std::size_t b, std::size_t i, std::size_t j) {
+    if (a == kStart) return from_start_[b][j];
+    if (b == kStart) return to_start_[a][i];
+    return between(a, b)[i * layers_[b].size() + j];
+  }
+  const AxisValues& axes_of(std::size_t layer, std::size_t i) const {
+    return layer == kStart ? start_ : layers_[layer][i].axes;
+  }
+  // Whether the path of that move is clear; a blocked one is struck out of the table (infinite time).
+  bool path_clear(std::size_t a, std::size_t b, std::size_t i, std::size_t j, const Constraints& c, double margin_rad) {
+    double& t = time_of(a, b, i, j);
+    if (!std::isfinite(t)) return false;
+    const std::size_t ca = a == kStart ? n_ : a, cb = b == kStart ? n_ : b;
+    const std::size_t nb = b == kStart ? 1 : layers_[b].size();
+    auto& known = clear_[ca * (n_ + 1) + cb];
+    if (known.empty()) known.assign((a == kStart ? 1 : layers_[a].size()) * nb, 0);
+    std::uint8_t& k = known[i * nb + j];
+    if (k) return true;
+    if (!c.check_path(axes_of(a, i), axes_of(b, j), 16, margin_rad)) {
+      t = kNever;
+      return false;
+    }
+    k = 1;
+    return true;
+  }
+
   const GantryConfig& g_;
   const AxisValues& start_;
   const std::vector<std::vector<PoseCandidate>>& layers_;
@@ -143,6 +162,7 @@ class MoveTable {
   std::vector<std::vector<double>> cache_;
   std::vector<double> cheapest_;  // the least time of each pair of layers, NaN until asked for
   std::vector<std::vector<double>> from_start_, to_start_;
+  std::vector<std::vector<std::uint8_t>> clear_;  // by layer pair (the start as layer n): 1 = path checked, clear
 };
 
 // Improves an open path start -> order -> start by 2-opt reversals and or-opt moves of 1..3 nodes

@@ -10,9 +10,11 @@ namespace brdf {
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : state_(seed) {}
+  // The generator `outputs` draws later: SplitMix64's state advances by one constant per draw.
+  Rng(std::uint64_t seed, std::uint64_t outputs) : state_(seed + outputs * kGamma) {}
 
   std::uint64_t next_u64() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    std::uint64_t z = (state_ += kGamma);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
@@ -26,6 +28,7 @@ class Rng {
   }
 
  private:
+  static constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;
   std::uint64_t state_;
 };
 

@@ -15,9 +15,10 @@ AnalyticMaterial::AnalyticMaterial(std::string name, std::vector<Lobe> base, std
 
 void AnalyticMaterial::decode(std::span<const std::uint32_t> cells, float* out) const {
   const auto& views = merl::cell_light_views();
-  const std::size_t n = cells.size();
-  for (std::size_t q = 0; q < n; ++q) {
-    const LightView& lv = views[cells[q]];
+  const long n = static_cast<long>(cells.size());
+#pragma omp parallel for schedule(static)
+  for (long q = 0; q < n; ++q) {
+    const LightView& lv = views[cells[static_cast<std::size_t>(q)]];
     const Rgb v = eval_vectors(lv.light, lv.view);
     for (int c = 0; c < 3; ++c) out[c * n + q] = static_cast<float>(v[c]);
   }
