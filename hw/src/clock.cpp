@@ -9,6 +9,10 @@ double steady_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+void Clock::pause_real_s(double real_s) {
+  if (real_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(real_s));
+}
+
 void SteadyClock::wait_s(double d) {
   if (d > 0) std::this_thread::sleep_for(std::chrono::duration<double>(d));
 }

@@ -14,19 +14,29 @@ namespace gantry::sim {
 SimClock::SimClock(double time_scale) : scale_(time_scale), start_real_s_(hw::steady_now_s()) {}
 
 double SimClock::now_s() const {
-  if (scale_ > 0) return (hw::steady_now_s() - start_real_s_) / scale_;
   std::lock_guard lock(mutex_);
+  if (scale_ > 0) return (hw::steady_now_s() - start_real_s_) / scale_ + t_s_;
   return t_s_;
+}
+
+void SimClock::skip(double d) {
+  std::lock_guard lock(mutex_);
+  t_s_ += d;
 }
 
 void SimClock::wait_s(double d) {
   if (!(d > 0)) return;
-  if (scale_ > 0) {
+  if (scale_ > 0 && !skip_) {
     std::this_thread::sleep_for(std::chrono::duration<double>(d * scale_));
     return;
   }
-  std::lock_guard lock(mutex_);
-  t_s_ += d;
+  skip(d);
+}
+
+void SimClock::pause_real_s(double real_s) {
+  if (!(real_s > 0)) return;
+  if (skip_) skip(real_s / scale_);
+  else std::this_thread::sleep_for(std::chrono::duration<double>(real_s));
 }
 
 namespace {

@@ -99,6 +99,47 @@ TEST_CASE("aravis + simulated GigE camera: open by serial, ranges from the camer
   CHECK(mean(f->pixels) == Approx(64).margin(3));
 }
 
+TEST_CASE("aravis: a region inside the camera's window is cut from its frames, the window kept", "[camera][gige][loopback]") {
+  GigeRig r(nlohmann::json{{"serial", "SIMCAM1"}, {"address", "127.0.0.1"}, {"region_margin_px", 32}});
+  REQUIRE(r.cam->connect());
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
+  REQUIRE(r.cam->set_exposure_us(20));
+  auto frame = [&](const hw::Region& want) {
+    REQUIRE(r.cam->set_region(want));
+    REQUIRE(r.cam->trigger());
+    const auto f = r.cam->grab(2.0);
+    REQUIRE(f);
+    CHECK(f->region == want);
+    CHECK(f->pixels.size() == static_cast<std::size_t>(want.width) * static_cast<std::size_t>(want.height));
+    CHECK(f->checksum == hw::frame_checksum(f->pixels));
+    CHECK(mean(f->pixels) == Approx(64).margin(3));  // dark: black level, as in the uncut frame
+  };
+  frame({606, 486, 68, 52});
+  const hw::Region widened{574, 454, 132, 116};  // 32 px more on each side, on the camera's increments
+  CHECK(r.peer.window() == widened);
+  frame({606, 504, 68, 16});  // a sample's region further out: inside, within twice the margin
+  frame({610, 470, 64, 64});
+  CHECK(r.peer.window() == widened);
+  frame({0, 0, 64, 64});  // elsewhere: the window follows
+  CHECK(r.peer.window() == hw::Region{0, 0, 96, 96});
+}
+
+TEST_CASE("aravis: without a margin the window is the region asked for, and only a quarter smaller is cut", "[camera][gige][loopback]") {
+  GigeRig r;
+  REQUIRE(r.cam->connect());
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::bayer_rg12));
+  REQUIRE(r.cam->set_region({600, 480, 64, 64}));
+  CHECK(r.peer.window() == hw::Region{600, 480, 64, 64});
+  REQUIRE(r.cam->set_region({600, 480, 32, 32}));  // a quarter of the area: cut
+  CHECK(r.peer.window() == hw::Region{600, 480, 64, 64});
+  REQUIRE(r.cam->trigger());
+  const auto f = r.cam->grab(2.0);
+  REQUIRE(f);
+  CHECK(f->region == hw::Region{600, 480, 32, 32});
+  REQUIRE(r.cam->set_region({600, 480, 16, 32}));  // an eighth: the camera is set
+  CHECK(r.peer.window() == hw::Region{600, 480, 16, 32});
+}
+
 TEST_CASE("aravis: frame ids through the 16-bit wrap, no frame lost", "[camera][gige][loopback]") {
   GigeRig r(nlohmann::json{{"id", "127.0.0.1"}});
   REQUIRE(r.cam->connect());

@@ -147,7 +147,12 @@ TEST_CASE("dry run with the camera behind a 2 % lossy link that resends: complet
                          fs::temp_directory_path() / ("gige-resend-relay-dry-" + std::to_string(::getpid()) + ".log"));
   const fs::path config_dir = fs::temp_directory_path() / ("gantry-dry-lossy-config-" + std::to_string(::getpid()));
   auto po = options("sim-protocols.json", "lossy");
-  po.config = edited_config(config_dir, scale, [](nlohmann::json& c) { c["simulation"]["peers"]["camera"]["via"] = "127.0.0.2"; });
+  // The sample regions as the scan asks for them (one packet each): the margin's larger windows put
+  // more packets of each frame at risk, and whether a lost trailer is recovered is Aravis's to decide.
+  po.config = edited_config(config_dir, scale, [](nlohmann::json& c) {
+    c["simulation"]["peers"]["camera"]["via"] = "127.0.0.2";
+    c["camera"]["backend"]["region_margin_px"] = 0;
+  });
   const auto run = gantry::daemon::dry_run(po);
   INFO(run.report.dump(1).substr(0, 3000));
   INFO("relay: " << relay.log());

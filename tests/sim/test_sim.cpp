@@ -218,6 +218,28 @@ TEST_CASE("sim backends: every physical field has bounds (no denormal, astronomi
   CHECK(error(test::sim_json()).empty());
 }
 
+TEST_CASE("sim clock: skipping waits moves scaled time on at once, and time still runs between them", "[sim][clock]") {
+  gantry::sim::SimClock c(0.02);
+  c.skip_waits(true);
+  const double real0 = gantry::hw::steady_now_s(), t0 = c.now_s();
+  c.wait_s(300);  // a lamp's warm-up
+  c.pause_real_s(0.005);  // a driver's pause between polls: 0.25 s of gantry time at 50 x
+  const double real_s = gantry::hw::steady_now_s() - real0;
+  CHECK(real_s < 0.5);
+  CHECK(c.now_s() - t0 >= 300.25);
+  CHECK(c.now_s() - t0 <= 300.25 + (gantry::hw::steady_now_s() - real0) / 0.02 + 1e-9);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // and on its own, at 50 x real time
+  CHECK(c.now_s() - t0 >= 300.25 + 0.9);
+  gantry::sim::SimClock flowing(0.02);  // off: a wait is slept
+  const double real1 = gantry::hw::steady_now_s();
+  flowing.wait_s(2.5);
+  CHECK(gantry::hw::steady_now_s() - real1 >= 0.05 - 1e-3);
+  gantry::sim::SimClock virtual_clock(0);  // virtual time ignores it: a wait is its own duration
+  virtual_clock.skip_waits(true);
+  virtual_clock.wait_s(5);
+  CHECK(virtual_clock.now_s() == 5);
+}
+
 TEST_CASE("sim clock: time scale 0 is instant, a positive scale runs by itself at 1/scale x real time", "[sim][clock]") {
   gantry::sim::SimClock instant(0), scaled(0.01);
   const auto t0 = std::chrono::steady_clock::now();

@@ -98,6 +98,8 @@ Devices make_devices(const GantryConfig& g, BackendOptions options) {
     d.peers = std::make_shared<sim::peers::PeerSet>(g, options.sim_material, std::move(options.sim_physics), !options.check_only);
     ctx.peers = d.peers;
     ctx.world = d.peers->world();
+    // A drive of its own (readback) keeps its own clock: this one may not run ahead of it.
+    ctx.world->clock().skip_waits(options.skip_sim_waits && d.peers->followed_axes().empty());
   }
   if (simulated) ctx.sim_world();
   if (ctx.world) ctx.clock = std::shared_ptr<hw::Clock>(ctx.world, &ctx.world->clock());

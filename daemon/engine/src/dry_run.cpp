@@ -118,6 +118,7 @@ std::filesystem::path default_model_path() {
 DryRunResult dry_run(const DryRunOptions& o) {
   validate(o.request);
   BackendOptions bo;
+  bo.skip_sim_waits = true;  // one thread waits: protocol peers' simulated time need not be slept
   // Opened (and noted as an input) before the folder's earlier run is cleared.
   const std::string part_spec = o.request.material.empty() ? std::string(kDefaultMaterial) : o.request.material;
   const auto truth = open_truth_material(part_spec);

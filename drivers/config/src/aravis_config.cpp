@@ -4,7 +4,7 @@ namespace gantry::drivers::config {
 
 AravisCameraOptions parse_aravis_camera(const ConfigNode& b) {
   b.only_keys({"type", "id", "serial", "address", "binning", "gain_db_per_unit", "packet_size", "packet_socket", "buffers", "frame_retries",
-               "transport_latency_s", "packet_resend"});
+               "transport_latency_s", "packet_resend", "region_margin_px"});
   AravisCameraOptions o;
   if (b.has("id") == b.has("serial")) b.fail("", "give exactly one of \"id\" (device id or address) and \"serial\"");
   if (b.has("id")) {
@@ -33,6 +33,7 @@ AravisCameraOptions parse_aravis_camera(const ConfigNode& b) {
   o.packet_resend = b.boolean("packet_resend", true);
   o.buffers = static_cast<int>(b.integer("buffers", 4, 1, 64));
   o.frame_retries = static_cast<int>(b.integer("frame_retries", 2, 0, 10));
+  o.region_margin_px = static_cast<int>(b.integer("region_margin_px", 0, 0, 4096));
   o.transport_latency_s = b.at_most("transport_latency_s", b.at_least("transport_latency_s", b.number("transport_latency_s", 0.5), 0), 30);
   return o;
 }

@@ -27,6 +27,11 @@ struct AravisCameraOptions {
   int buffers = 4;
   int frame_retries = 2;
   double transport_latency_s = 0.5; // [real s] the least a grab waits, however short its timeout
+  // [pixels] added on each side of a window the camera must be set to, so that the next windows
+  // nearby lie inside it. A window inside the camera's, of at least a quarter of its area or within
+  // twice the margin of it on every side, is cut from its frames without stopping acquisition (Width
+  // and Height are locked while it runs).
+  int region_margin_px = 0;
 };
 
 std::unique_ptr<hw::Camera> make_aravis_camera(const AravisCameraOptions& options, std::shared_ptr<hw::Clock> clock);

@@ -122,18 +122,26 @@ class AravisCamera final : public hw::Camera {
     if (r.x % l.offset_step_px || r.y % l.offset_step_px || r.width % l.size_step_px || r.height % l.size_step_px)
       return fault(hw::FaultKind::invalid_argument, "region " + text + ": offsets must be multiples of " + std::to_string(l.offset_step_px) +
                                                         " and sizes of " + std::to_string(l.size_step_px));
-    if (r == region_) return {};
+    // Width and Height are locked while the camera acquires (GenICam SFNC, TLParamsLocked): a new
+    // window stops and restarts acquisition. One inside the camera's window, and not much smaller,
+    // is cut from its frames instead.
+    if (reusable(r)) {
+      requested_ = r;
+      return {};
+    }
+    const hw::Region c = widened(r);
     stop_stream();
     GError* e = nullptr;
-    arv_camera_set_region(cam_, r.x, r.y, r.width, r.height, &e);
+    arv_camera_set_region(cam_, c.x, c.y, c.width, c.height, &e);
     if (const auto m = take(e)) return lost("setting the region: " + *m);
     gint x = 0, y = 0, w = 0, h = 0;
     arv_camera_get_region(cam_, &x, &y, &w, &h, &e);
     if (const auto m = take(e)) return lost("reading the region back: " + *m);
-    if (x != r.x || y != r.y || w != r.width || h != r.height)
+    if (x != c.x || y != c.y || w != c.width || h != c.height)
       return fault(hw::FaultKind::invalid_argument, "region " + text + " set, but the camera holds " + std::to_string(w) + "x" +
                                                         std::to_string(h) + "+" + std::to_string(x) + "+" + std::to_string(y));
-    region_ = r;
+    region_ = c;
+    requested_ = r;
     return {};
   }
 
@@ -267,6 +275,43 @@ class AravisCamera final : public hw::Camera {
     return m + "): raise /camera/backend/frame_retries, or lower /camera/backend/packet_size";
   }
 
+  static bool inside(const hw::Region& a, const hw::Region& b) {
+    return a.x >= b.x && a.y >= b.y && a.x + a.width <= b.x + b.width && a.y + a.height <= b.y + b.height;
+  }
+
+  // Whether the camera's window serves r: r inside it, and it at most four times r's area or within
+  // twice the margin of r on every side.
+  bool reusable(const hw::Region& r) const {
+    if (region_.width <= 0 || !inside(r, region_)) return false;
+    if (4L * r.width * r.height >= 1L * region_.width * region_.height) return true;
+    const int m = 2 * o_.region_margin_px;
+    return m > 0 && inside(region_, {r.x - m, r.y - m, r.width + 2 * m, r.height + 2 * m});
+  }
+
+  // r grown by region_margin_px on each side, on the camera's increments and within its sensor; r
+  // itself where that cannot hold it.
+  hw::Region widened(const hw::Region& r) const {
+    const int m = o_.region_margin_px, os = limits_.offset_step_px, ss = limits_.size_step_px;
+    if (m <= 0) return r;
+    const int x0 = std::max(0, r.x - m) / os * os, y0 = std::max(0, r.y - m) / os * os;
+    auto size = [ss](int from, int to, int sensor) { return std::min((to - from + ss - 1) / ss * ss, (sensor - from) / ss * ss); };
+    const hw::Region c{x0, y0, size(x0, r.x + r.width + m, limits_.width_px), size(y0, r.y + r.height + m, limits_.height_px)};
+    return inside(r, c) ? c : r;
+  }
+
+  // The requested window of a frame of the camera's (larger) window.
+  void crop(hw::Frame& f) const {
+    if (f.region == requested_ || !inside(requested_, f.region)) return;
+    std::vector<std::uint16_t> out(static_cast<std::size_t>(requested_.width) * static_cast<std::size_t>(requested_.height));
+    for (int y = 0; y < requested_.height; ++y) {
+      const auto from = f.pixels.begin() + static_cast<std::ptrdiff_t>(y + requested_.y - f.region.y) * f.region.width +
+                        (requested_.x - f.region.x);
+      std::copy(from, from + requested_.width, out.begin() + static_cast<std::ptrdiff_t>(y) * requested_.width);
+    }
+    f.pixels = std::move(out);
+    f.region = requested_;
+  }
+
   hw::Result<hw::Frame> take_frame(ArvBuffer* b) {
     const ArvBufferStatus status = arv_buffer_get_status(b);
     if (status != ARV_BUFFER_STATUS_SUCCESS) return fault(hw::FaultKind::corrupt_data, incomplete_reason(status));
@@ -285,6 +330,7 @@ class AravisCamera final : public hw::Camera {
     f.exposure_us = exposure_us_;
     f.gain_db = gain_db_;
     f.timestamp_s = clock_->now_s();
+    crop(f);
     f.checksum = hw::frame_checksum(f.pixels);
     return f;
   }
@@ -455,7 +501,7 @@ class AravisCamera final : public hw::Camera {
     exposure_us_ = arv_camera_get_exposure_time(cam_, &e);
     take(e);
     limits_ = l;
-    region_ = {};
+    region_ = requested_ = {};
     format_.reset();
     return {};
   }
@@ -466,7 +512,8 @@ class AravisCamera final : public hw::Camera {
   ArvCamera* cam_ = nullptr;
   ArvStream* stream_ = nullptr;
   hw::CameraLimits limits_;
-  hw::Region region_;
+  hw::Region region_;     // the camera's window
+  hw::Region requested_;  // the window asked for: region_ or inside it (frames are cut to it)
   std::optional<hw::PixelFormat> format_;
   double exposure_us_ = 0, gain_db_ = 0;
   bool triggered_ = false;

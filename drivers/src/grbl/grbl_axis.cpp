@@ -93,7 +93,7 @@ class GrblAxis final : public hw::Axis {
       if (deadline.expired())
         return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + num(timeout_s) +
                                                  " s (at " + num(at) + ", target " + num(target_) + ")");
-      std::this_thread::sleep_for(std::chrono::duration<double>(c_->options().poll_interval_s));
+      clock_->pause_real_s(c_->options().poll_interval_s);
     }
   }
 

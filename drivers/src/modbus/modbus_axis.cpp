@@ -111,7 +111,7 @@ class ModbusAxis final : public hw::Axis {
                                                    (homing_ ? protocol_->homing_note() : ""));
         }
       }
-      std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_interval_s));
+      clock_->pause_real_s(o_.poll_interval_s);
     }
   }
 

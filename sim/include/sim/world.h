@@ -10,6 +10,7 @@
 // aperture (finite solid angle of the camera), and I set so that E = 1 at the sample centre under
 // normal incidence (radiance per unit light output).
 #include <array>
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -32,18 +33,29 @@ class SimAxis;
 // The simulation's time. time_scale 0: virtual time that advances only by the durations waited for
 // (instant, deterministic). time_scale > 0: time runs by itself at 1 / time_scale times real time, so
 // that protocol peers and drivers on their own threads see moves progress while they poll.
+//
+// Skipping waits (time_scale > 0 only): a wait, and a poll's pause, moves the clock forward at once
+// instead of sleeping, and every thread sees that time pass; between them time still runs at
+// 1 / time_scale, so a thread waiting on another's progress still sees it come. For a batch job whose
+// one thread does the waiting, with every device on a peer of this clock (a dry run); not where several
+// threads wait (the service: each would push the clock) or a device keeps a clock of its own.
 class SimClock final : public hw::Clock {
  public:
   explicit SimClock(double time_scale);
   double now_s() const override;
   void wait_s(double duration_s) override;
+  void pause_real_s(double real_s) override;
   double time_scale() const { return scale_; }
+  void skip_waits(bool on) { skip_ = on && scale_ > 0; }
 
  private:
+  void skip(double duration_s);
+
   double scale_;
   double start_real_s_;
+  std::atomic<bool> skip_{false};
   mutable std::mutex mutex_;
-  double t_s_ = 0;
+  double t_s_ = 0;      // virtual time; with time_scale > 0, the time skipped so far
 };
 
 // Simulation-wide settings from /simulation (docs/gantry-config.md).

@@ -147,4 +147,14 @@ void GigeCameraPeer::set_lost_packet_ratio(double ratio) {
 
 long GigeCameraPeer::frames() const { return impl_->frames.load(); }
 
+hw::Region GigeCameraPeer::window() const {
+  if (!impl_->gv) return {};
+  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(impl_->gv);
+  guint32 v[4] = {0, 0, 0, 0};
+  const guint32 at[4] = {ARV_FAKE_CAMERA_REGISTER_X_OFFSET, ARV_FAKE_CAMERA_REGISTER_Y_OFFSET, ARV_FAKE_CAMERA_REGISTER_WIDTH,
+                         ARV_FAKE_CAMERA_REGISTER_HEIGHT};
+  for (int i = 0; i < 4; ++i) arv_fake_camera_read_register(fake, at[i], &v[i]);
+  return {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3])};
+}
+
 }  // namespace gantry::sim::peers

@@ -11,6 +11,10 @@ class Clock {
   virtual double now_s() const = 0;
   // Lets `duration_s` of gantry time pass (sleeps on hardware).
   virtual void wait_s(double duration_s) = 0;
+  // A pause of `real_s` real seconds between polls of a device (the transport's pace, not the gantry's
+  // physics). Sleeps, except on a simulation that skips its waits (sim/world.h), where the gantry time
+  // that pause would have let pass passes at once.
+  virtual void pause_real_s(double real_s);
 };
 
 // Monotonic real time [s], for transport timeouts (a reply is late in real time whatever the gantry's).

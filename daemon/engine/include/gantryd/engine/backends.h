@@ -34,6 +34,9 @@ struct BackendOptions {
   // Build the devices to check their parameters only: protocol peers are not started (no socket,
   // pty or camera opened) and no driver connects.
   bool check_only = false;
+  // A batch job (a dry run): with every device on an in-process peer, the simulation's clock skips
+  // waits instead of sleeping them (sim::SimClock). Ignored otherwise.
+  bool skip_sim_waits = false;
 };
 
 struct Devices {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "gantry/config.h"
+#include "gantry/hw/camera.h"
 
 namespace gantry::sim {
 class SimCamera;
@@ -33,6 +34,8 @@ class GigeCameraPeer {
   // Share of stream packets lost in transport (GVSP), for dropped-frame tests.
   void set_lost_packet_ratio(double ratio);
   long frames() const;
+  // The window the camera's registers hold (OffsetX, OffsetY, Width, Height), as a controller set it.
+  hw::Region window() const;
 
  private:
   struct Impl;
