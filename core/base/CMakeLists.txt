@@ -1,5 +1,6 @@
 # What every layer uses: errors (InputError, Cancelled), the one home of unit conversions, input files
-# read with a size limit, output files written atomically, content checksums (libxxhash), the seeded
+# read with a size limit, output files written atomically, content checksums (libxxhash), files trusted
+# while unchanged since they were checked, the seeded
 # random generator and ConfigNode, the typed JSON reader whose errors name file, pointer, value and
 # bound. The standard library, nlohmann-json and libxxhash only.
 add_library(gantry_base STATIC
@@ -8,6 +9,7 @@ add_library(gantry_base STATIC
   src/output_file.cpp
   src/config_node.cpp
   src/request_fields.cpp
+  src/verified_files.cpp
 )
 target_include_directories(gantry_base PUBLIC include)
 find_package(PkgConfig REQUIRED)

@@ -39,7 +39,9 @@ Action add_plan(CLI::App& app) {
     validate_devices(cfg);  // the whole description, as dry-run and the service read it
     const std::string model_path = a->model.empty() ? default_model_path().string() : a->model;
     if (!std::filesystem::exists(model_path)) throw brdf::InputError("--model " + model_path + ": no such file");
-    const brdf::Model model = brdf::Model::open(model_path);
+    const std::optional<PlanCache> cache = plan_cache_of(a->plan_cache, a->no_plan_cache);
+    const std::optional<brdf::VerifiedFiles> trusted = cache ? std::optional(cache->verified_models()) : std::nullopt;
+    const brdf::Model model = brdf::Model::open(model_path, trusted ? &*trusted : nullptr);
     brdf::check_output_target(a->json, "PLAN.json");
     int n = a->n;  // given: as given (0 is refused below, not read as "not given")
     if (!n_opt->count()) n = brdf::file_direction_count(a->set);
@@ -49,7 +51,6 @@ Action add_plan(CLI::App& app) {
     req.set = a->set;
     req.seed = a->seed;
     req.restarts = a->restarts;
-    const std::optional<PlanCache> cache = plan_cache_of(a->plan_cache, a->no_plan_cache);
     bool from_cache = false;
     const ScanPlan s = plan_scan_cached(g, model, cache ? &*cache : nullptr, req, n, nullptr, &from_cache);
     const Plan& plan = s.plan;

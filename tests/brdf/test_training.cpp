@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <thread>
 
 #include <cmath>
 #include <cstring>
@@ -7,6 +9,7 @@
 
 #include "base/checksum.h"
 #include "base/error.h"
+#include "base/verified_files.h"
 #include "brdf/analytic/generator.h"
 #include "brdf/material_source.h"
 #include "brdf/median.h"
@@ -136,6 +139,47 @@ TEST_CASE("Cells a MERL material did not measure are left out of the model", "[t
   CHECK(tm.cells.size() == valid.size() - 1);
   CHECK(!std::binary_search(tm.cells.begin(), tm.cells.end(), hole));
   CHECK_THROWS_AS(brdf::train_model(std::vector<const brdf::Material*>{&f.mats[0]}, {}, {}), brdf::InputError);
+}
+
+TEST_CASE("Model file: a checked file is trusted until it changes, and a changed one is checked again", "[model]") {
+  auto& f = fixture();
+  const auto dir = test::scratch_folder("gantry-test", "trusted");
+  const fs::path path = dir / "m.model";
+  brdf::write_model(path, f.tm);
+  const brdf::VerifiedFiles trusted(dir / "verified");
+  auto stamps = [&] {
+    long n = 0;
+    if (fs::exists(trusted.folder()))
+      for ([[maybe_unused]] const auto& e : fs::directory_iterator(trusted.folder())) ++n;
+    return n;
+  };
+  CHECK(stamps() == 0);
+  const std::uint64_t sum = brdf::Model::open(path, &trusted).checksum();
+  CHECK(stamps() == 1);  // checked, so stamped
+  CHECK(brdf::Model::open(path, &trusted).checksum() == sum);
+  // The payload changed in place (the same size, the header's checksum kept): its status-change time
+  // moves, so the stamp no longer holds and the damage is found.
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  bytes[bytes.size() - 5] ^= 0x40;
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  {
+    std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
+    out.seekp(static_cast<std::streamoff>(bytes.size() - 5));
+    out.put(bytes[bytes.size() - 5]);
+  }
+  CHECK_THROWS_WITH(brdf::Model::open(path, &trusted), Catch::Matchers::Contains("payload checksum mismatch"));
+  // A stamp someone edited is not trusted either: the file is checked again (and passes).
+  const fs::path fresh = dir / "fresh.model";
+  brdf::write_model(fresh, f.tm);
+  brdf::Model::open(fresh, &trusted);
+  CHECK(stamps() == 2);
+  for (const auto& e : fs::directory_iterator(trusted.folder())) std::ofstream(e.path(), std::ios::app) << "x";
+  CHECK(brdf::Model::open(fresh, &trusted).checksum() == sum);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("Model file: round trip, mmap load, and corrupt or foreign files are errors", "[model]") {

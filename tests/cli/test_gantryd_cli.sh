@@ -94,7 +94,8 @@ expect 0 "6 poses, 0 unreachable; planned [0-9.]+ s, table order [0-9.]+ s \([0-
 expect 0 "6 poses.*; from the plan cache$" -- "${plan6[@]}" --json "$tmp/c2.json"
 cmp -s "$tmp/c1.json" "$tmp/c2.json" && echo "ok:   a cached plan is the same PLAN.json" || { echo "FAIL: cached PLAN.json differs"; fails=$((fails + 1)); }
 expect 0 "faster\)$" -- "${plan6[@]}" --seed 9 --json "$tmp/c3.json"
-[ "$(ls "$tmp/pc" | wc -l)" -eq 2 ] && echo "ok:   two entries" || { echo "FAIL: plan cache holds $(ls "$tmp/pc")"; fails=$((fails + 1)); }
+[ "$(ls "$tmp/pc"/*.json | wc -l)" -eq 2 ] && echo "ok:   two entries" || { echo "FAIL: plan cache holds $(ls "$tmp/pc")"; fails=$((fails + 1)); }
+[ "$(ls "$tmp/pc/verified" | wc -l)" -eq 1 ] && echo "ok:   the model checked once, stamped" || { echo "FAIL: verified holds $(ls "$tmp/pc/verified")"; fails=$((fails + 1)); }
 for f in "$tmp"/pc/*.json; do printf 'x' >> "$f"; done
 expect 0 "plan cache: .*pc/[0-9a-f]{16}.json.*planning again" -- "${plan6[@]}" --json "$tmp/c4.json"
 cmp -s "$tmp/c1.json" "$tmp/c4.json" && echo "ok:   planned again, the same" || { echo "FAIL: replanned PLAN.json differs"; fails=$((fails + 1)); }

@@ -18,6 +18,7 @@
 #include "base/input_file.h"
 #include "base/output_file.h"
 #include "base/units.h"
+#include "base/verified_files.h"
 #include "brdf/dirs_file.h"
 #include "brdf/merl_grid.h"
 
@@ -354,12 +355,11 @@ InputError bad_model(const std::filesystem::path& path, const std::string& what)
 }
 
 // The whole file mapped read-only; `size` its length (at least a header).
-void* map_model_file(const std::filesystem::path& path, std::size_t& size) {
+void* map_model_file(const std::filesystem::path& path, std::size_t& size, struct stat& st) {
   const std::string where = path.string();
   check_input_file(path, kMaxModelBytes, "model file");
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) throw InputError(where + ": cannot open model file: " + std::strerror(errno));
-  struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
     throw InputError(where + ": model file: not a regular file");
@@ -403,8 +403,8 @@ void check_header(const Header& h, std::size_t size, const std::filesystem::path
     throw bad("cos clip " + g(h.cos_clip) + " outside [" + g(kMinCosClip) + ", 1]");
 }
 
-// Every section inside the file at its exact size, and the payload checksum.
-void check_sections(const Header& h, const unsigned char* bytes, std::size_t size, const std::filesystem::path& path) {
+// Every section inside the file at its exact size, and (`payload`) the payload checksum.
+void check_sections(const Header& h, const unsigned char* bytes, std::size_t size, const std::filesystem::path& path, bool payload) {
   const std::uint64_t p = h.cells, k = h.components;
   const std::uint64_t want[kSectionCount] = {0, p * 4, merl::kCells * 4, p * 4, p * 4, p * 4, k * 8, p * k * 4,
                                              std::uint64_t{h.observations} * k * 8};
@@ -416,6 +416,7 @@ void check_sections(const Header& h, const unsigned char* bytes, std::size_t siz
       throw bad_model(path, std::string("section ") + kSectionNames[s] + " has " + std::to_string(sec.bytes) + " bytes, expected " +
                                 std::to_string(want[s]));
   }
+  if (!payload) return;
   Xxh3 c;
   for (int s = 0; s < kSectionCount; ++s) c.update(bytes + h.sections[s].offset, h.sections[s].bytes);
   if (c.value() != h.payload_checksum) throw bad_model(path, "payload checksum mismatch (corrupt data)");
@@ -460,9 +461,10 @@ void Model::check_index_tables(const Model& model) {
   }
 }
 
-Model Model::open(const std::filesystem::path& path) {
+Model Model::open(const std::filesystem::path& path, const VerifiedFiles* trusted) {
   std::size_t size = 0;
-  void* base = map_model_file(path, size);
+  struct stat st {};
+  void* base = map_model_file(path, size, st);
   Model model;
   model.path_ = path;
   model.base_ = base;
@@ -471,7 +473,9 @@ Model Model::open(const std::filesystem::path& path) {
   Header h;
   std::memcpy(&h, bytes, sizeof h);
   check_header(h, size, path);
-  check_sections(h, bytes, size, path);
+  const std::string fingerprint = "gantry PCA model " + std::to_string(h.version) + " " + hex64(h.payload_checksum);
+  const bool known = trusted && trusted->verified(path, st, fingerprint);
+  check_sections(h, bytes, size, path, !known);
   auto at = [&](int s) { return bytes + h.sections[s].offset; };
   try {
     model.info_ = info_from_json(std::string(reinterpret_cast<const char*>(at(kMeta)), h.sections[kMeta].bytes));
@@ -492,7 +496,8 @@ Model Model::open(const std::filesystem::path& path) {
   model.q_ = reinterpret_cast<const float*>(at(kQ));
   model.u_ = reinterpret_cast<const double*>(at(kU));
   check_index_tables(model);
-  check_tables(model);
+  if (!known) check_tables(model);
+  if (trusted && !known) trusted->record(path, st, fingerprint);
   note_input(path);
   return model;
 }

@@ -54,9 +54,14 @@ struct ModelInfo {
   std::vector<HoldoutProjection> holdout;
 };
 
+class VerifiedFiles;
+
 class Model {
  public:
-  static Model open(const std::filesystem::path& path);
+  // Checks the header, the sections' bounds, the payload checksum and the tables; with `trusted`, the
+  // checksum and the tables only when the file changed since they last passed (base/verified_files.h:
+  // 0.6 s of a 1.75 GB model's opening).
+  static Model open(const std::filesystem::path& path, const VerifiedFiles* trusted = nullptr);
   Model(Model&&) noexcept;
   Model& operator=(Model&&) noexcept;
   ~Model();

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "base/verified_files.h"
 #include "gantryd/formats/plan_cache_file.h"
 
 namespace gantry::daemon {
@@ -22,6 +23,8 @@ class PlanCache {
   void store(const PlanCacheKey& key, const ScanPlan& plan) const;
   std::filesystem::path file_of(const PlanCacheKey& key) const { return folder_ / key.file_name(); }
   const std::filesystem::path& folder() const { return folder_; }
+  // Beside the plans: the models whose checksum was checked, trusted while unchanged (FOLDER/verified).
+  brdf::VerifiedFiles verified_models() const { return brdf::VerifiedFiles(folder_ / "verified"); }
 
  private:
   std::filesystem::path folder_;

@@ -65,9 +65,10 @@ ScanState stopped_status(StopKind k);
 class ScanSession {
  public:
   // Loads the description (InputError/ConfigError naming the file) and the model, builds the devices.
-  // `sim_seed` overrides /simulation/seed.
+  // `sim_seed` overrides /simulation/seed; `trusted_models`: brdf::Model::open's.
   ScanSession(const std::filesystem::path& config_file, const std::filesystem::path& model_file,
-              BackendOptions options = {}, std::optional<std::uint64_t> sim_seed = std::nullopt);
+              BackendOptions options = {}, std::optional<std::uint64_t> sim_seed = std::nullopt,
+              const brdf::VerifiedFiles* trusted_models = nullptr);
   ~ScanSession();
 
   const GantryModel& gantry() const { return *gantry_; }
