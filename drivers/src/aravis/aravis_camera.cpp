@@ -137,9 +137,14 @@ class AravisCamera final : public hw::Camera {
     gint x = 0, y = 0, w = 0, h = 0;
     arv_camera_get_region(cam_, &x, &y, &w, &h, &e);
     if (const auto m = take(e)) return lost("reading the region back: " + *m);
-    if (x != c.x || y != c.y || w != c.width || h != c.height)
-      return fault(hw::FaultKind::invalid_argument, "region " + text + " set, but the camera holds " + std::to_string(w) + "x" +
+    if (x != c.x || y != c.y || w != c.width || h != c.height) {
+      std::string asked = "region " + text;
+      if (!(c == r))
+        asked.append(" (window ").append(std::to_string(c.width)).append("x").append(std::to_string(c.height)).append("+")
+            .append(std::to_string(c.x)).append("+").append(std::to_string(c.y)).append(")");
+      return fault(hw::FaultKind::invalid_argument, asked + " set, but the camera holds " + std::to_string(w) + "x" +
                                                         std::to_string(h) + "+" + std::to_string(x) + "+" + std::to_string(y));
+    }
     region_ = c;
     requested_ = r;
     return {};
