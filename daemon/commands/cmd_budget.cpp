@@ -90,12 +90,10 @@ nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, int n, const
 int run_budget(const BudgetArgs& a) {
   const std::vector<int> check = a.check.empty() ? std::vector<int>{} : parse_check(a.check, a.o.n_max);
   const std::filesystem::path model = a.model.empty() ? default_model_path() : std::filesystem::path(a.model);
-  const std::optional<PlanCache> cache = plan_cache_of(a.plan_cache, a.no_plan_cache);
-  const std::optional<brdf::VerifiedFiles> trusted = cache ? std::optional(cache->verified_models()) : std::nullopt;
-  ScanSession session(a.config, model, {}, std::nullopt, trusted ? &*trusted : nullptr);
+  // The check's scans plan through the same cache.
+  ScanSession session(a.config, model, {}, std::nullopt, plan_cache_of(a.plan_cache, a.no_plan_cache));
   for (const auto& p : {a.json, a.png})
     if (!p.empty()) brdf::check_output_target(p, "budget output");
-  session.set_plan_cache(cache);  // the check's scans plan through it too
   BudgetOptions o = a.o;
   if (session.plan_cache()) o.plans = &*session.plan_cache();
   // Each row as it is computed: the whole table takes minutes.

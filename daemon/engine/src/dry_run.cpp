@@ -128,10 +128,8 @@ DryRunResult dry_run(const DryRunOptions& o) {
   if (o.plan_cache && brdf::path_within(*o.plan_cache, o.out))
     throw brdf::InputError("plan cache " + o.plan_cache->string() + ": inside the output folder " + o.out.string() +
                            ", which holds only the run's files; choose another folder");
-  // The model's checksum is checked once per version of the file, beside the plans (plan_cache.h).
-  const std::optional<brdf::VerifiedFiles> trusted =
-      o.plan_cache ? std::optional(PlanCache(*o.plan_cache).verified_models()) : std::nullopt;
-  ScanSession session(o.config, o.model, std::move(bo), o.request.sim_seed, trusted ? &*trusted : nullptr);
+  ScanSession session(o.config, o.model, std::move(bo), o.request.sim_seed,
+                      o.plan_cache ? std::optional<PlanCache>(*o.plan_cache) : std::nullopt);
   if (!session.simulated())
     throw brdf::InputError(o.config.string() + ": dry-run needs a simulated gantry (every backend \"sim\")");
   // The part's material is the one opened above; any other (a QC reference) is opened by its own spec.
@@ -144,7 +142,6 @@ DryRunResult dry_run(const DryRunOptions& o) {
                                     {"--qc-reference", o.request.qc ? o.request.qc->reference : std::string()}})
     if (!value.empty() && fs::exists(value) && brdf::path_within(value, o.out))
       throw brdf::InputError("out " + o.out.string() + ": holds " + flag + " " + value + ", an input of this run; choose another folder");
-  if (o.plan_cache) session.set_plan_cache(PlanCache(*o.plan_cache));
   RunFolder folder(o.out);
   const std::string run = new_run_id();
   spdlog::info("dry run {}: {} n = {} on {}", run, o.request.directions, o.request.samples, session.gantry().config.name);

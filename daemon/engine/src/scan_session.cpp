@@ -19,17 +19,20 @@ std::unique_ptr<GantryModel> load_gantry(const std::filesystem::path& file, std:
   return std::make_unique<GantryModel>(std::move(loaded));
 }
 
-brdf::Model open_model(const std::filesystem::path& file, const brdf::VerifiedFiles* trusted) {
+brdf::Model open_model(const std::filesystem::path& file, const std::optional<PlanCache>& plan_cache) {
   if (!std::filesystem::exists(file))
     throw brdf::InputError("model " + file.string() + ": no such file (the build trains build/default.model)");
-  return brdf::Model::open(file, trusted);
+  if (!plan_cache) return brdf::Model::open(file);
+  const brdf::VerifiedFiles trusted = plan_cache->verified_models();
+  return brdf::Model::open(file, &trusted);
 }
 
 }  // namespace
 
 ScanSession::ScanSession(const std::filesystem::path& config_file, const std::filesystem::path& model_file,
-                         BackendOptions options, std::optional<std::uint64_t> sim_seed, const brdf::VerifiedFiles* trusted_models)
-    : gantry_(load_gantry(config_file, sim_seed)), model_file_(model_file), model_(open_model(model_file, trusted_models)) {
+                         BackendOptions options, std::optional<std::uint64_t> sim_seed, std::optional<PlanCache> plan_cache)
+    : gantry_(load_gantry(config_file, sim_seed)), model_file_(model_file), model_(open_model(model_file, plan_cache)) {
+  disk_plans_ = std::move(plan_cache);
   if (!options.sim_material) options.sim_material = open_truth_material(std::string(kDefaultMaterial));
   devices_ = make_devices(gantry_->config, std::move(options));
   scanner_ = std::make_unique<Scanner>(*gantry_->planner, devices_);

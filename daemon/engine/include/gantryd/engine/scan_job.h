@@ -65,10 +65,11 @@ ScanState stopped_status(StopKind k);
 class ScanSession {
  public:
   // Loads the description (InputError/ConfigError naming the file) and the model, builds the devices.
-  // `sim_seed` overrides /simulation/seed; `trusted_models`: brdf::Model::open's.
+  // `sim_seed` overrides /simulation/seed. `plan_cache`: set_plan_cache()'s, given before the model
+  // is opened so that its checksum is checked once per version of the file (PlanCache::verified_models).
   ScanSession(const std::filesystem::path& config_file, const std::filesystem::path& model_file,
               BackendOptions options = {}, std::optional<std::uint64_t> sim_seed = std::nullopt,
-              const brdf::VerifiedFiles* trusted_models = nullptr);
+              std::optional<PlanCache> plan_cache = std::nullopt);
   ~ScanSession();
 
   const GantryModel& gantry() const { return *gantry_; }
