@@ -94,6 +94,25 @@ TEST_CASE("/camera/backend/packet_resend: true or false, nothing that looks like
   }
 }
 
+TEST_CASE("/camera/backend/region_margin_px: whole pixels within [0, 4096]", "[config][hostile]") {
+  auto j = protocols_json();
+  const auto parse = [&] {
+    return gantry::drivers::config::parse_aravis_camera(gantry::ConfigNode(j["camera"]["backend"], "t.json", "/camera/backend"));
+  };
+  CHECK(parse().region_margin_px == 32);
+  j["camera"]["backend"].erase("region_margin_px");
+  CHECK(parse().region_margin_px == 0);
+  for (const nlohmann::json& v : {nlohmann::json(-1), nlohmann::json(4097), nlohmann::json(1e300), nlohmann::json(kNaN),
+                                  nlohmann::json(2.5), nlohmann::json("32"), nlohmann::json::array({32}), nlohmann::json(nullptr)}) {
+    j["camera"]["backend"]["region_margin_px"] = v;
+    const std::string e = error_of([&] { parse(); });
+    CAPTURE(v.dump(), e);
+    CHECK_THAT(e, Contains("t.json: /camera/backend/region_margin_px"));
+  }
+  j["camera"]["backend"]["region_margin_px"] = 4097;
+  CHECK_THAT(error_of([&] { parse(); }), Contains("4096"));
+}
+
 TEST_CASE("/direct_data/ranges of a register map: [min, max] of a 32-bit field", "[config][hostile]") {
   std::ifstream in(test::config_dir() / "drives/oriental-az.json");
   const auto az = nlohmann::json::parse(in);
