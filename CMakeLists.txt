@@ -45,6 +45,13 @@ endif()
 if(GANTRY_WERROR)
   add_compile_options(-Werror)
 endif()
+# A unity build (scripts/setup turns it on) compiles each target's files in batches, one translation
+# unit per batch: the heavy headers (Eigen, nlohmann/json, CLI11, Catch2) are parsed once per batch, not
+# once per file. Names in a file's anonymous namespace must then be unique within its target. GCC's
+# -Wsubobject-linkage takes an included .cpp for a header, so it is off there.
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 # x86-64-v3 rather than -march=native: GCC 12 gives false -Warray-bounds with Eigen's AVX-512 code,
 # and v3 binaries run on any AVX2 machine. Only enabled when this CPU has AVX2 and FMA.
 if(GANTRY_AVX2 AND EXISTS /proc/cpuinfo)

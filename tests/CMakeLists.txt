@@ -37,7 +37,7 @@ add_test(NAME gantryd_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_gant
 set_tests_properties(gantryd_cli PROPERTIES RESOURCE_LOCK gige)
 # Hostile files: outputs at inputs or devices, a full disk, FIFOs, reused run folders.
 add_test(NAME hostile_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile_files.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
-                                        ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL})
+                                        ${CMAKE_SOURCE_DIR})
 
 # The shared 90-material MERL model (paper's hold-out), trained once through the CLI.
 set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)

@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
 # Hostile inputs and outputs through the command line (docs/reliability.md): outputs pointed at inputs
 # or at devices, a full disk (a 256 KiB tmpfs, when this test may mount one), FIFOs and devices as
-# inputs, a dry run into a folder of an earlier run. Usage: test_hostile_files.sh BIN_DIR SOURCE_DIR MODEL
+# inputs, a dry run into a folder of an earlier run. Usage: test_hostile_files.sh BIN_DIR SOURCE_DIR
 set -u
 brdf="$1/brdf"
 gantryd="$1/gantryd"
 src="$2"
-model="$3"
 tmp=$(mktemp -d)
 full="$tmp/full"
 cleanup() { mountpoint -q "$full" && umount "$full"; rm -rf "$tmp"; }
@@ -18,7 +17,9 @@ import json, sys
 s = [{"theta_h_deg": 2 + 3 * i, "theta_d_deg": 10 + 2 * i, "phi_d_deg": 90, "rgb": [0.2, 0.15, 0.1]} for i in range(8)]
 json.dump({"samples": s}, open(sys.argv[1] + "/samples.json", "w"))
 PY
-cp "$model" "$tmp/m.model"
+# A small model of the analytic database (121 MB; the built-in one is 1.75 GB, and this test copies and
+# rewrites its model several times).
+"$brdf" train --builtin 8 --out "$tmp/m.model" > /dev/null || { echo "FAIL: brdf train --builtin 8"; exit 1; }
 expect 0 "reconstructed" -- "$brdf" reconstruct --model "$tmp/m.model" --samples "$tmp/samples.json" --out "$tmp/r.binary"
 
 # Outputs that are inputs, devices or folders are refused before anything is replaced.

@@ -13,6 +13,7 @@
 #include "gantryd/engine/qc_job.h"
 #include "gantryd/engine/scan_job.h"
 #include "catch_names.h"
+#include "line_count.h"
 #include "scratch.h"
 #include "sim/world.h"
 #include "gantryd/engine/truth_material.h"
@@ -24,7 +25,7 @@ namespace d = gantry::daemon;
 
 namespace {
 
-fs::path scratch(const std::string& name) { return test::scratch_folder("gantry-qc", name); }
+fs::path qc_scratch(const std::string& name) { return test::scratch_folder("gantry-qc", name); }
 
 d::ScanRequest qc_request(const std::string& part, const std::string& reference, int n) {
   d::ScanRequest r;
@@ -38,13 +39,6 @@ d::ScanRequest qc_request(const std::string& part, const std::string& reference,
   r.qc->reference = reference;
   r.qc->members = 40;
   return r;
-}
-
-std::size_t lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::size_t n = 0;
-  for (std::string l; std::getline(in, l);) ++n;
-  return n;
 }
 
 d::ScanReport run(d::ScanSession& s, const d::ScanRequest& r, const fs::path& folder) {
@@ -66,14 +60,14 @@ void golden_scan(d::ScanSession& s, const std::string& material, int n, const fs
 
 TEST_CASE("QC job: a clearly different part fails early, parks, and journals only what it measured", "[qc-job]") {
   d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
-  const fs::path early = scratch("early"), full = scratch("full");
+  const fs::path early = qc_scratch("early"), full = qc_scratch("full");
   const auto r = qc_request("sample:orange-lacquer,tint=0.8/0.8/1", "sample:orange-lacquer", 12);
   const d::ScanReport e = run(s, r, early);
   REQUIRE(e.status == d::ScanState::complete);
   REQUIRE(e.qc_verdict);
   CHECK(*e.qc_verdict == "fail");
   CHECK(e.samples_done < e.samples_total);
-  CHECK(lines(early / "journal.jsonl") == static_cast<std::size_t>(e.samples_done));
+  CHECK(test::line_count(early / "journal.jsonl") == static_cast<std::size_t>(e.samples_done));
   const nlohmann::json& q = e.json["qc"];
   CHECK(q["verdict"] == "fail");
   CHECK(q["stopped_early"] == true);
@@ -103,7 +97,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
   {
     auto once = r;
     once.qc->confirm = 1;
-    const fs::path one = scratch("one");
+    const fs::path one = qc_scratch("one");
     const d::ScanReport o = run(s, once, one);
     CHECK(o.samples_done == first_fail);
     CHECK(*o.qc_verdict == "fail");
@@ -115,7 +109,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
   {
     // The same material is never failed, though the model follows it only roughly from few samples:
     // the comparison at the same directions cancels what the model misses. A pass only at the end.
-    const fs::path same = scratch("same");
+    const fs::path same = qc_scratch("same");
     const d::ScanReport p = run(s, qc_request("sample:orange-lacquer", "sample:orange-lacquer", 12), same);
     REQUIRE(p.status == d::ScanState::complete);
     CHECK(p.json["qc"]["truth"]["verdict"] == "pass");
@@ -143,7 +137,7 @@ TEST_CASE("QC job: a clearly different part fails early, parks, and journals onl
 
 TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is refused before anything moves", "[qc-job]") {
   d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
-  const fs::path ref = scratch("ref"), part = scratch("part"), bad = scratch("bad");
+  const fs::path ref = qc_scratch("ref"), part = qc_scratch("part"), bad = qc_scratch("bad");
   golden_scan(s, "sample:orange-lacquer", 8, ref);
   auto r = qc_request("sample:orange-lacquer", ref.string(), 8);
   r.qc->min_samples = 8;
@@ -172,7 +166,7 @@ TEST_CASE("QC job: an earlier scan's folder is a reference, a bad reference is r
 
 TEST_CASE("QC job against a scan: a different part fails on the directions both measured, before the plan ends", "[qc-job]") {
   d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
-  const fs::path ref = scratch("scan-ref"), same = scratch("scan-same"), other = scratch("scan-other");
+  const fs::path ref = qc_scratch("scan-ref"), same = qc_scratch("scan-same"), other = qc_scratch("scan-other");
   golden_scan(s, "sample:orange-lacquer", 12, ref);
 
   const d::ScanReport f = run(s, qc_request("sample:orange-lacquer,tint=0.8/0.8/1", ref.string(), 12), other);
@@ -201,7 +195,7 @@ TEST_CASE("QC job against a scan: a different part fails on the directions both 
 
 TEST_CASE("QC evaluator: a pass waits for the last look, and the same samples are looked at again when they are the last", "[qc-job]") {
   d::ScanSession s(test::sim_config_path(), GANTRY_DEFAULT_MODEL);
-  const fs::path scan = scratch("evaluator");
+  const fs::path scan = qc_scratch("evaluator");
   golden_scan(s, "sample:orange-lacquer", 12, scan);
   const auto samples = brdf::read_samples(scan / "samples.json");
   REQUIRE(samples.size() == 12);

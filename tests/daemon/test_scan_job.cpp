@@ -12,6 +12,7 @@
 #include "gantryd/engine/scan_job.h"
 #include "gantryd/formats/journal.h"
 #include "catch_names.h"
+#include "line_count.h"
 #include "scratch.h"
 #include "sim_config.h"
 
@@ -21,7 +22,7 @@ namespace d = gantry::daemon;
 
 namespace {
 
-fs::path scratch(const std::string& name) { return test::scratch_folder("gantry-job", name); }
+fs::path job_scratch(const std::string& name) { return test::scratch_folder("gantry-job", name); }
 
 d::ScanRequest request(int n = 8) {
   d::ScanRequest r;
@@ -36,13 +37,6 @@ d::ScanRequest request(int n = 8) {
 std::unique_ptr<d::ScanSession> session(std::uint64_t sim_seed = 1) {
   return std::make_unique<d::ScanSession>(test::sim_config_path(), GANTRY_DEFAULT_MODEL,
                                           d::BackendOptions{}, sim_seed);
-}
-
-std::size_t lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::size_t n = 0;
-  for (std::string l; std::getline(in, l);) ++n;
-  return n;
 }
 
 // Stops the job with `kind` once `at` samples are measured.
@@ -63,18 +57,18 @@ d::ScanReport run_until(d::ScanSession& s, const d::ScanRequest& r, const fs::pa
 
 TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives the uninterrupted result", "[job]") {
   const auto r = request(8);
-  const fs::path full = scratch("full"), cut = scratch("cut");
+  const fs::path full = job_scratch("full"), cut = job_scratch("cut");
   auto s1 = session();
   const d::ScanReport ref = run_until(*s1, r, full, -1, d::StopKind::none);
   REQUIRE(ref.status == d::ScanState::complete);
   REQUIRE(ref.mapped_rmse);
-  CHECK(lines(full / "journal.jsonl") == 8);
+  CHECK(test::line_count(full / "journal.jsonl") == 8);
 
   auto s2 = session();
   const d::ScanReport part = run_until(*s2, r, cut, 3, d::StopKind::abort);
   CHECK(part.status == d::ScanState::aborted);
   CHECK(part.samples_done == 3);
-  CHECK(lines(cut / "journal.jsonl") == 3);
+  CHECK(test::line_count(cut / "journal.jsonl") == 3);
   CHECK(fs::exists(cut / "report.json"));
   CHECK(!fs::exists(cut / "reconstruction.binary"));
 
@@ -84,7 +78,7 @@ TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives th
   REQUIRE(rest.status == d::ScanState::complete);
   CHECK(rest.resumed_samples == 3);
   CHECK(rest.samples_done == 8);
-  CHECK(lines(cut / "journal.jsonl") == 8);
+  CHECK(test::line_count(cut / "journal.jsonl") == 8);
   INFO("uninterrupted " << *ref.mapped_rmse << ", resumed " << *rest.mapped_rmse);
   CHECK(std::abs(*rest.mapped_rmse - *ref.mapped_rmse) < 0.02 + 0.1 * *ref.mapped_rmse);
   CHECK(rest.json["samples"].size() == 8);
@@ -95,7 +89,7 @@ TEST_CASE("scan job: an aborted scan keeps its journal, and resuming it gives th
 
 TEST_CASE("scan job: a journal line cut short by a crash is dropped on resume", "[job]") {
   const auto r = request(6);
-  const fs::path f = scratch("torn");
+  const fs::path f = job_scratch("torn");
   auto s1 = session();
   REQUIRE(run_until(*s1, r, f, 2, d::StopKind::shutdown).status == d::ScanState::interrupted);
   std::ofstream(f / "journal.jsonl", std::ios::app) << R"({"index": 4, "planned_dir)";
@@ -103,11 +97,11 @@ TEST_CASE("scan job: a journal line cut short by a crash is dropped on resume", 
   const auto rest = run_until(*s2, r, f, -1, d::StopKind::none, true);
   REQUIRE(rest.status == d::ScanState::complete);
   CHECK(rest.resumed_samples == 2);
-  CHECK(lines(f / "journal.jsonl") == 6);
+  CHECK(test::line_count(f / "journal.jsonl") == 6);
 }
 
 TEST_CASE("scan job: resuming refuses a plan that changed and a journal that is not of this plan", "[job]") {
-  const fs::path f = scratch("changed");
+  const fs::path f = job_scratch("changed");
   auto s1 = session();
   REQUIRE(run_until(*s1, request(6), f, 2, d::StopKind::abort).status == d::ScanState::aborted);
   auto s2 = session();
@@ -119,7 +113,7 @@ TEST_CASE("scan job: resuming refuses a plan that changed and a journal that is 
 }
 
 TEST_CASE("scan job: pause holds the scan after the current sample until resumed", "[job]") {
-  const fs::path f = scratch("pause");
+  const fs::path f = job_scratch("pause");
   auto s = session();
   d::JobControl c;
   std::atomic<bool> saw_pause{false};
@@ -148,8 +142,8 @@ TEST_CASE("scan job: pause holds the scan after the current sample until resumed
 TEST_CASE("scan job: directions for the same request come from the cache, skipped work and computing time are reported", "[job]") {
   auto s = session();
   const auto r = request(5);
-  const auto a = run_until(*s, r, scratch("cache-a"), -1, d::StopKind::none);
-  const auto b = run_until(*s, r, scratch("cache-b"), -1, d::StopKind::none);
+  const auto a = run_until(*s, r, job_scratch("cache-a"), -1, d::StopKind::none);
+  const auto b = run_until(*s, r, job_scratch("cache-b"), -1, d::StopKind::none);
   REQUIRE(a.status == d::ScanState::complete);
   REQUIRE(b.status == d::ScanState::complete);
   CHECK(a.json["skipped"]["plan_from_cache"] == false);
@@ -182,7 +176,7 @@ TEST_CASE("scan job: bad requests are refused before anything moves or is writte
   const double t0 = s->devices().clock->now_s();
   auto r = request(5);
   r.samples = 0;
-  const fs::path bad = scratch("bad"), bad2 = scratch("bad2");
+  const fs::path bad = job_scratch("bad"), bad2 = job_scratch("bad2");
   CHECK_THROWS_WITH(run_until(*s, r, bad, -1, d::StopKind::none), Contains("samples: 0 outside [1, 200]"));
   r = request(5);
   r.material = "analytic:x";
@@ -202,7 +196,7 @@ TEST_CASE("scan job: raw frames are kept when asked, as 16-bit PGM", "[job]") {
   auto s = session();
   auto r = request(3);
   r.raw_frames = true;
-  const fs::path f = scratch("frames");
+  const fs::path f = job_scratch("frames");
   REQUIRE(run_until(*s, r, f, -1, d::StopKind::none).status == d::ScanState::complete);
   int samples = 0, tiles = 0;
   for (const auto& e : fs::directory_iterator(f / "frames")) {
@@ -229,7 +223,7 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
   auto r = request(20);
   r.material = "sample:grey-felt";
   auto clean_session = session();
-  const d::ScanReport clean = run_until(*clean_session, r, scratch("flash-clean"), -1, d::StopKind::none);
+  const d::ScanReport clean = run_until(*clean_session, r, job_scratch("flash-clean"), -1, d::StopKind::none);
   REQUIRE(clean.status == d::ScanState::complete);
   CHECK(clean.json["outliers"]["remeasured"].empty());
   CHECK(clean.json["outliers"]["rejected"].empty());
@@ -237,7 +231,7 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
   cfg = test::sim_json();
   bool seen = false;
   for (int at = 24; at <= 44 && !seen; ++at) {
-    const fs::path dir = scratch("flash-" + std::to_string(at));
+    const fs::path dir = job_scratch("flash-" + std::to_string(at));
     cfg["simulation"]["faults"] = {{{"device", "light"}, {"kind", "flash"}, {"at", at}}};
     std::ofstream(dir / "sim.json") << cfg.dump(1);
     auto s = std::make_unique<d::ScanSession>(dir / "sim.json", GANTRY_DEFAULT_MODEL, d::BackendOptions{}, 1);
@@ -250,7 +244,7 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
     INFO("flash at light check " << at);
     REQUIRE(rep.json["outliers"]["remeasured"].size() == 1);
     const int index = rep.json["outliers"]["remeasured"][0].get<int>();
-    CHECK(lines(dir / "scan" / "journal.jsonl") == 21);  // 20 samples, one measured once more
+    CHECK(test::line_count(dir / "scan" / "journal.jsonl") == 21);  // 20 samples, one measured once more
     for (const auto& smp : rep.json["samples"]) {
       if (smp["index"].get<int>() != index) {
         CHECK(smp["attempt"] == 1);

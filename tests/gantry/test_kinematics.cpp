@@ -10,7 +10,6 @@
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 bool same_pose(const gantry::ArmDirections& a, const gantry::ArmDirections& b, double tol = 1e-9) {
   return (a.light - b.light).norm() < tol && (a.camera - b.camera).norm() < tol;
@@ -20,7 +19,7 @@ gantry::Joints random_joints(const gantry::Geometry& g, brdf::Rng& rng) {
   gantry::Joints q{};
   const auto roles = g.roles();
   for (std::size_t j = 0; j < roles.size(); ++j)
-    q[j] = roles[j].periodic ? rng.uniform(-kPi, kPi) : rng.uniform(g.name() == "two_arm_spherical" ? 0.0 : -1.5, 1.5);
+    q[j] = roles[j].periodic ? rng.uniform(-std::numbers::pi, std::numbers::pi) : rng.uniform(g.name() == "two_arm_spherical" ? 0.0 : -1.5, 1.5);
   return q;
 }
 
@@ -55,17 +54,17 @@ TEST_CASE("geometries: FK then IK returns the joints, IK then FK the directions"
 TEST_CASE("geometries: known poses", "[gantry][kinematics]") {
   const auto two = gantry::make_geometry("two_arm_spherical");
   // Light 30 deg from the normal at azimuth 90 deg; camera 45 deg at azimuth 180 deg.
-  const auto a = two->forward({kPi / 2, kPi / 6, kPi, kPi / 4});
+  const auto a = two->forward({std::numbers::pi / 2, std::numbers::pi / 6, std::numbers::pi, std::numbers::pi / 4});
   CHECK(a.light.x() == Approx(0).margin(1e-12));
   CHECK(a.light.y() == Approx(0.5));
   CHECK(a.light.z() == Approx(std::sqrt(3) / 2));
   CHECK(a.camera.x() == Approx(-std::sqrt(0.5)));
   CHECK(a.camera.z() == Approx(std::sqrt(0.5)));
   const auto gon = gantry::make_geometry("goniometer");
-  const auto b = gon->forward({-kPi / 4, kPi / 3, kPi / 2, 0});
+  const auto b = gon->forward({-std::numbers::pi / 4, std::numbers::pi / 3, std::numbers::pi / 2, 0});
   CHECK(b.light.x() == Approx(-std::sqrt(0.5)));
   CHECK(b.light.y() == Approx(0).margin(1e-12));
-  CHECK(b.camera.y() == Approx(std::sin(kPi / 3)));
+  CHECK(b.camera.y() == Approx(std::sin(std::numbers::pi / 3)));
   CHECK(b.camera.x() == Approx(0).margin(1e-12));
 }
 
@@ -89,7 +88,7 @@ TEST_CASE("two-arm and goniometer reach every isotropic configuration, the in-pl
     return false;
   };
   for (int i = 0; i < 300; ++i) {
-    const brdf::HalfDiff hd{rng.uniform(0.01, 1.2), rng.uniform(0.01, 1.2), rng.uniform(0.05, 2 * kPi - 0.05)};
+    const brdf::HalfDiff hd{rng.uniform(0.01, 1.2), rng.uniform(0.01, 1.2), rng.uniform(0.05, 2 * std::numbers::pi - 0.05)};
     const auto c = brdf::normal_cosines(hd);
     if (c.cos_light < 0.05 || c.cos_view < 0.05) continue;
     CHECK(reaches(*two, hd));
@@ -97,7 +96,7 @@ TEST_CASE("two-arm and goniometer reach every isotropic configuration, the in-pl
     const bool in_plane = std::abs(std::sin(hd.phi_d_rad)) < 1e-12;
     CHECK(reaches(*inp, hd) == in_plane);
   }
-  for (const double pd : {0.0, kPi}) CHECK(reaches(*inp, {0.4, 0.3, pd}));
+  for (const double pd : {0.0, std::numbers::pi}) CHECK(reaches(*inp, {0.4, 0.3, pd}));
 }
 
 TEST_CASE("trapezoidal motion model", "[gantry][motion]") {
@@ -125,12 +124,12 @@ TEST_CASE("constraints: separation, grazing, forbidden zones, soft limits, angul
   auto check = [&](double zl, double al, double zc, double ac) {
     return c.check_directions({gantry::direction_from_angles(zl, al), gantry::direction_from_angles(zc, ac)});
   };
-  const double d = kPi / 180;
-  CHECK(check(30 * d, 0, 30 * d, kPi));
+  const double d = std::numbers::pi / 180;
+  CHECK(check(30 * d, 0, 30 * d, std::numbers::pi));
   CHECK_THAT(check(30 * d, 0, 36 * d, 0).reason, Catch::Matchers::Contains("separation 6.00 deg below the minimum 7.50 deg"));
-  CHECK_THAT(check(88 * d, 0, 30 * d, kPi).reason, Catch::Matchers::Contains("light zenith 88.00 deg beyond the limit"));
+  CHECK_THAT(check(88 * d, 0, 30 * d, std::numbers::pi).reason, Catch::Matchers::Contains("light zenith 88.00 deg beyond the limit"));
   // theta_h = 0.1 deg: reachable, but finer than the gantry resolves.
-  CHECK(check(30.1 * d, 0, 29.9 * d, kPi));
+  CHECK(check(30.1 * d, 0, 29.9 * d, std::numbers::pi));
   CHECK_THAT(c.check_resolution({0.1 * d, 30 * d, 0}).reason, Catch::Matchers::Contains("below the angular resolution"));
   CHECK(c.check_resolution({0.3 * d, 30 * d, 0}));
   CHECK(gantry::Constraints::angular_resolution_rad(rig.config) == Approx(0.5 * (std::atan(2.5 / 700) + std::atan((75.0 / 32 + 1.5) / 600))));

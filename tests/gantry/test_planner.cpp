@@ -13,7 +13,6 @@
 #include "sim_config.h"
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 }
 
 TEST_CASE("Table 1, n = 20, on the default sim gantry: all reachable, planned order >= 30 % faster", "[gantry][planner]") {
@@ -34,7 +33,7 @@ TEST_CASE("Table 1, n = 20, on the default sim gantry: all reachable, planned or
     const auto hd = brdf::from_light_view(a.light, a.camera).hd;
     CHECK(hd.theta_h_rad == Approx(p.direction.theta_h_rad).margin(1e-6));
     CHECK(hd.theta_d_rad == Approx(p.direction.theta_d_rad).margin(1e-6));
-    CHECK(std::abs(std::remainder(hd.phi_d_rad - p.direction.phi_d_rad, kPi)) < 1e-6);
+    CHECK(std::abs(std::remainder(hd.phi_d_rad - p.direction.phi_d_rad, std::numbers::pi)) < 1e-6);
     CHECK(p.move_time_s == Approx(gantry::move_time_s(rig.config, prev, p.pose.axes)));
     sum += p.move_time_s;
     prev = p.pose.axes;
@@ -77,7 +76,7 @@ TEST_CASE("a wider light-camera separation makes Table 1's smallest theta_d unre
   const auto plan = rig.planner->plan(dirs, rig.kin->home());
   REQUIRE(plan.unreachable.size() == 2);
   for (const auto& u : plan.unreachable) {
-    CHECK(2 * u.direction.theta_d_rad < 13 * kPi / 180);
+    CHECK(2 * u.direction.theta_d_rad < 13 * std::numbers::pi / 180);
     CHECK_THAT(u.reason, Catch::Matchers::Contains("below the minimum 13.00 deg"));
   }
   CHECK(plan.poses.size() == 8);
@@ -141,7 +140,7 @@ TEST_CASE("planned moves keep the arms apart and out of the forbidden zones alon
     brdf::Rng rng(seed);
     std::vector<brdf::HalfDiff> dirs;
     while (dirs.size() < 20) {
-      const brdf::HalfDiff hd{rng.uniform(0.01, 1.4), rng.uniform(0.07, 1.4), rng.uniform(0, kPi)};
+      const brdf::HalfDiff hd{rng.uniform(0.01, 1.4), rng.uniform(0.07, 1.4), rng.uniform(0, std::numbers::pi)};
       const auto c = brdf::normal_cosines(hd);
       if (c.cos_light > 0.1 && c.cos_view > 0.1) dirs.push_back(hd);
     }

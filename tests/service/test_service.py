@@ -414,7 +414,9 @@ def test_systemd_notify():
 
 
 def seeded_config(seed):
-    j = json.load(open(fast_config()))
+    """The simulation on its virtual clock (time_scale 0: a scan takes no real time; QC needs no
+    interruption) with another noise seed."""
+    j = json.load(open(fast_config(0)))
     j["simulation"]["seed"] = seed
     path = os.path.join(TMP, "sim-fast-seed-%d.json" % seed)
     json.dump(j, open(path, "w"))

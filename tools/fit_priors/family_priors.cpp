@@ -14,7 +14,7 @@
 namespace fit_priors {
 namespace a = brdf::analytic;
 namespace {
-constexpr int kP = a::kTwoLobeParams;
+constexpr int kFamilyParams = a::kTwoLobeParams;
 namespace zi = a::two_lobe_z;
 
 // A short name from what the family's mean looks like: its sharp lobe's roughness and the balance of
@@ -74,12 +74,12 @@ double lloyd(const Eigen::MatrixXd& S, int k, std::uint64_t seed, std::vector<in
 std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int k, std::uint64_t seed, double shrink,
                                      int restarts, double& inertia_out, int& kept_restart) {
   const int n = static_cast<int>(z.size());
-  Eigen::MatrixXd X(n, kP);
+  Eigen::MatrixXd X(n, kFamilyParams);
   for (int i = 0; i < n; ++i)
-    for (int p = 0; p < kP; ++p) X(i, p) = z[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
+    for (int p = 0; p < kFamilyParams; ++p) X(i, p) = z[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
   const Eigen::RowVectorXd mu = X.colwise().mean();
   Eigen::RowVectorXd sd = ((X.rowwise() - mu).array().square().colwise().sum() / std::max(n - 1, 1)).sqrt();
-  for (int p = 0; p < kP; ++p) sd[p] = std::max(sd[p], 1e-6);
+  for (int p = 0; p < kFamilyParams; ++p) sd[p] = std::max(sd[p], 1e-6);
   const Eigen::MatrixXd S = (X.rowwise() - mu).array().rowwise() / sd.array();
 
   // k-means++ seeding (Arthur and Vassilvitskii 2007), then Lloyd iterations, from `restarts` seeds;
@@ -103,18 +103,18 @@ std::vector<Family> cluster_families(const std::vector<a::TwoLobeParams>& z, int
       if (label[static_cast<std::size_t>(i)] == c) f.members.push_back(i);
     if (f.members.size() < 2) continue;
     const int m = static_cast<int>(f.members.size());
-    Eigen::MatrixXd Y(m, kP);
+    Eigen::MatrixXd Y(m, kFamilyParams);
     for (int i = 0; i < m; ++i) Y.row(i) = X.row(f.members[static_cast<std::size_t>(i)]);
     const Eigen::RowVectorXd fm = Y.colwise().mean();
     const Eigen::MatrixXd D = Y.rowwise() - fm;
     Eigen::MatrixXd cov = D.transpose() * D / (m - 1);
     const Eigen::VectorXd diag = cov.diagonal();
     cov = (1 - shrink) * cov;
-    cov.diagonal() += shrink * diag + Eigen::VectorXd::Constant(kP, 1e-6);
+    cov.diagonal() += shrink * diag + Eigen::VectorXd::Constant(kFamilyParams, 1e-6);
     const Eigen::MatrixXd L = cov.llt().matrixL();
-    for (int p = 0; p < kP; ++p) f.mean[static_cast<std::size_t>(p)] = fm[p];
+    for (int p = 0; p < kFamilyParams; ++p) f.mean[static_cast<std::size_t>(p)] = fm[p];
     f.chol.assign(static_cast<std::size_t>(brdf::analytic::kCholEntries), 0.0);
-    for (int r = 0; r < kP; ++r)
+    for (int r = 0; r < kFamilyParams; ++r)
       for (int q = 0; q <= r; ++q) f.chol[brdf::analytic::chol_index(r, q)] = L(r, q);
     f.name = describe(f.mean);
     out.push_back(std::move(f));
@@ -171,12 +171,12 @@ std::string priors_source(const std::vector<Family>& families, const std::string
     std::snprintf(b, sizeof b, "    {\"%s\", %zu, %.17g,\n     {", f.name.c_str(), f.members.size(),
                   static_cast<double>(f.members.size()) / static_cast<double>(kept));
     s += b;
-    for (int p = 0; p < kP; ++p) {
+    for (int p = 0; p < kFamilyParams; ++p) {
       std::snprintf(b, sizeof b, "%s%.9g", p ? ", " : "", f.mean[static_cast<std::size_t>(p)]);
       s += b;
     }
     s += "},\n     {";
-    for (int r = 0; r < kP; ++r)
+    for (int r = 0; r < kFamilyParams; ++r)
       for (int q = 0; q <= r; ++q) {
         const char* sep = !r ? "" : !q ? ",\n      " : ", ";  // one row of L per line
         std::snprintf(b, sizeof b, "%s%.9g", q && !r ? ", " : sep, f.chol[brdf::analytic::chol_index(r, q)]);

@@ -15,7 +15,7 @@ namespace zi = a::two_lobe_z;
 namespace {
 
 using Params = a::TwoLobeParams;
-constexpr int kP = a::kTwoLobeParams;
+constexpr int kFitParams = a::kTwoLobeParams;
 constexpr int kMaxIterations = 120;
 
 // ln(f cw + eps) per cell and channel, channel-major, for the model at z.
@@ -49,15 +49,15 @@ double rmse_of(const Eigen::VectorXd& r) {
 
 // Levenberg-Marquardt (Marquardt 1963: damping lambda diag(J^T J)) with a forward-difference Jacobian.
 // Only the first `free` parameters move; the others stay as given.
-FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const FitCells& cells, double eps, int free = kP) {
+FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const FitCells& cells, double eps, int free = kFitParams) {
   Eigen::VectorXd y, yp;
   model_log(z, cells, eps, y);
   Eigen::VectorXd r = y - target;
   double cost = r.squaredNorm();
   double lambda = 1e-2;
-  Eigen::MatrixXd J(r.size(), kP);
+  Eigen::MatrixXd J(r.size(), kFitParams);
   for (int it = 0; it < kMaxIterations; ++it) {
-    for (int k = 0; k < kP; ++k) {
+    for (int k = 0; k < kFitParams; ++k) {
       if (k >= free) {
         J.col(k).setZero();
         continue;
@@ -71,7 +71,7 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
     Eigen::MatrixXd JtJ = J.transpose() * J;
     Eigen::VectorXd g = J.transpose() * r;
     // Bounds by an active set: a parameter on its bound whose descent leads out of the box is held.
-    for (int k = 0; k < kP; ++k) {
+    for (int k = 0; k < kFitParams; ++k) {
       const a::ParamRange b = a::two_lobe_param_range(k);
       if (k >= free || (z[k] <= b.lo && g[k] > 0) || (z[k] >= b.hi && g[k] < 0)) {
         JtJ.row(k).setZero();
@@ -83,10 +83,10 @@ FitResult levenberg_marquardt(Params z, const Eigen::VectorXd& target, const Fit
     bool improved = false, converged = false;
     for (int tries = 0; tries < 12 && !improved; ++tries) {
       Eigen::MatrixXd A = JtJ;
-      for (int k = 0; k < kP; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-9);
+      for (int k = 0; k < kFitParams; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-9);
       const Eigen::VectorXd step = A.ldlt().solve(-g);
       Params zn = z;
-      for (int k = 0; k < kP; ++k) {
+      for (int k = 0; k < kFitParams; ++k) {
         const a::ParamRange b = a::two_lobe_param_range(k);
         zn[k] = std::clamp(z[k] + step[k], b.lo, b.hi);
       }
@@ -138,7 +138,7 @@ Params start(const Eigen::VectorXd& target, const FitCells& cells, double eps, d
     z[zi::lobe_alpha(j)] = logit(((j == 0 ? alpha0 : alpha1) - a::kAlphaMin) / (a::kAlphaMax - a::kAlphaMin));
     z[zi::lobe_gamma(j)] = logit(((j == 0 ? gamma0 : gamma1) - 1.0 - a::kGammaMinusOneMin) / (a::kGammaMinusOneMax - a::kGammaMinusOneMin));
   }
-  for (int k = 0; k < kP; ++k) z[k] = std::clamp(z[k], a::two_lobe_param_range(k).lo, a::two_lobe_param_range(k).hi);
+  for (int k = 0; k < kFitParams; ++k) z[k] = std::clamp(z[k], a::two_lobe_param_range(k).lo, a::two_lobe_param_range(k).hi);
   return z;
 }
 
@@ -182,7 +182,7 @@ FitResult fit_two_lobe(const brdf::Material& material, const FitCells& cells, do
   // no fit is worse than the flat family's: with the shape free from the start, some materials ended in
   // worse optima (chrome-steel 0.288 -> 0.322, docs/model.md).
   constexpr int kFlatParams = a::two_lobe_z::shape_half(0);
-  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots + a::kWidthParams == kP, "the shape's parameters must come last in z");
+  static_assert(kFlatParams + a::kShapeHalfKnots + a::kShapeDiffKnots + a::kWidthParams == kFitParams, "the shape's parameters must come last in z");
   FitResult best, flat;
   best.rmse = flat.rmse = INFINITY;
   for (const Start& s : kStarts) {

@@ -1,6 +1,7 @@
 #include "qc/prediction.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
 
@@ -59,17 +60,24 @@ Predictor::Predictor(const Model& model, const Design& design) : model_(&model),
   }
 }
 
-Figures Predictor::figures(const Eigen::MatrixXd& coef) const {
-  const Eigen::Index k = coef.rows();
-  const Eigen::MatrixXd x = g_.leftCols(k) * coef;
+Figures Predictor::figures(const Eigen::MatrixXd& coef) const { return figures_each(coef).front(); }
+
+std::vector<Figures> Predictor::figures_each(const Eigen::MatrixXd& coefs) const {
+  assert(coefs.cols() % 3 == 0 && coefs.cols() > 0);
+  const Eigen::MatrixXd x = g_.leftCols(coefs.rows()) * coefs;
   const double eps = model_->mapping().eps;
+  std::vector<Figures> out;
+  out.reserve(static_cast<std::size_t>(coefs.cols() / 3));
   std::vector<Rgb> f(valid_.size());
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const Eigen::Index r = static_cast<Eigen::Index>(i);
-    for (int c = 0; c < 3; ++c)
-      f[i][c] = valid_[i] ? unmap_log_relative(x(r, c) + mean_(r), ref_(r), cw_(r), eps) : std::nan("");
+  for (Eigen::Index set = 0; set < coefs.cols() / 3; ++set) {
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const Eigen::Index r = static_cast<Eigen::Index>(i);
+      for (int c = 0; c < 3; ++c)
+        f[i][c] = valid_[i] ? unmap_log_relative(x(r, 3 * set + c) + mean_(r), ref_(r), cw_(r), eps) : std::nan("");
+    }
+    out.push_back(design_->figures(f));
   }
-  return design_->figures(f);
+  return out;
 }
 
 Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOptions& o) {
@@ -105,17 +113,19 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
       sample_index.push_back(i);
   Ensemble e;
   e.estimate = p.figures(r);
-  e.members.reserve(static_cast<std::size_t>(o.members));
+  const int members = o.members;
   Rng prior_rng(o.seed), noise_rng(o.seed ^ (0xD1B54A32D192ED03ull * (o.noise_stream + 1)));
-  Eigen::VectorXd w(3 * K);
-  for (int m = 0; m < o.members; ++m) {
+  // Column m of W is member m's w; of V, its per-sample terms D^-1 (s o z_noise + s_r z_model), channel c
+  // in rows c n .. c n + n - 1. Each random stream is drawn in the same order as one member at a time.
+  Eigen::MatrixXd w(3 * K, members), v(3 * n, members);
+  for (int m = 0; m < members; ++m) {
     // u = u_post + P^-1 w,  w = A^T D^-1 (s o z_noise + s_r z_model) + L_Lambda z_prior (per channel):
     // Cov(w) = A^T D^-1 (s^2 + s_r^2) D^-1 A + Lambda = P, so Cov(u) = P^-1, the posterior covariance.
     for (Eigen::Index j = 0; j < K; ++j) {
       Eigen::Vector3d z;
       for (int c = 0; c < 3; ++c) z(c) = standard_normal(prior_rng);
       const Eigen::Vector3d lz = prior_root[static_cast<std::size_t>(j)] * z;
-      for (int c = 0; c < 3; ++c) w(c * K + j) = lz(c);
+      for (int c = 0; c < 3; ++c) w(c * K + j, m) = lz(c);
     }
     for (Eigen::Index i = 0; i < n; ++i) {
       // What the model misses at a direction is the material's: keyed by the sample's place in the plan,
@@ -125,13 +135,17 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
                     (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
       for (int c = 0; c < 3; ++c) {
         const double noise = o.draw_noise ? noise_sd(i, c) * standard_normal(noise_rng) : 0.0;
-        const double v = d_inv(i, c) * (noise + o.model_residual * standard_normal(model_rng));
-        w.segment(c * K, K) += v * a.row(i).transpose();
+        v(c * n + i, m) = d_inv(i, c) * (noise + o.model_residual * standard_normal(model_rng));
       }
     }
-    const Eigen::VectorXd draw = mean + precision.solve(w);
-    e.members.push_back(p.figures(Eigen::Map<const Eigen::MatrixXd>(draw.data(), K, 3)));
   }
+  for (int c = 0; c < 3; ++c) w.middleRows(c * K, K).noalias() += a.transpose() * v.middleRows(c * n, n);
+  // All members' solves and figures in one product each (BLAS-3), not one member at a time.
+  const Eigen::MatrixXd draws = precision.solve(w).colwise() + mean;
+  Eigen::MatrixXd coefs(K, 3 * members);
+  for (int m = 0; m < members; ++m)
+    for (int c = 0; c < 3; ++c) coefs.col(3 * m + c) = draws.col(m).segment(c * K, K);
+  if (members > 0) e.members = p.figures_each(coefs);
   return e;
 }
 

@@ -14,11 +14,9 @@
 namespace gantry::drivers {
 namespace {
 
-constexpr const char* kDevice = "camera";
+constexpr const char* kCameraDevice = "camera";
 constexpr guint64 kGvcpCapabilityRegister = 0x0934;     // GigE Vision bootstrap: GVCP capability
 constexpr guint32 kGvcpCapabilityPacketResend = 1u << 2;  // ... PACKETRESEND answered
-
-std::string num(double v) { return fixed(v, 3); }
 
 // A kernel limit on socket receive buffers, from /proc/sys/net/core (bytes; `fallback` when unreadable),
 // read once per camera.
@@ -88,7 +86,7 @@ class AravisCamera final : public hw::Camera {
     std::lock_guard lock(mutex_);
     if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
     if (!(us >= limits_.exposure_min_us && us <= limits_.exposure_max_us))
-      return fault(hw::FaultKind::invalid_argument, "ExposureTime " + num(us) + " us outside [" + bound(limits_.exposure_min_us) +
+      return fault(hw::FaultKind::invalid_argument, "ExposureTime " + fixed(us, 3) + " us outside [" + bound(limits_.exposure_min_us) +
                                                         ", " + bound(limits_.exposure_max_us) + "]");
     if (us == exposure_us_) return {};
     GError* e = nullptr;
@@ -102,7 +100,7 @@ class AravisCamera final : public hw::Camera {
     std::lock_guard lock(mutex_);
     if (!cam_) return fault(hw::FaultKind::disconnected, "not connected");
     if (!(db >= limits_.gain_min_db && db <= limits_.gain_max_db))
-      return fault(hw::FaultKind::invalid_argument, "Gain " + num(db) + " dB outside [" + bound(limits_.gain_min_db) + ", " +
+      return fault(hw::FaultKind::invalid_argument, "Gain " + fixed(db, 3) + " dB outside [" + bound(limits_.gain_min_db) + ", " +
                                                         bound(limits_.gain_max_db) + "]");
     GError* e = nullptr;
     arv_camera_set_gain(cam_, db / o_.gain_db_per_unit, &e);
@@ -192,7 +190,7 @@ class AravisCamera final : public hw::Camera {
         ++stats_.dropped;
         if (retries-- <= 0) {
           triggered_ = false;
-          return fault(hw::FaultKind::timeout, "no frame within " + num(timeout_s) + " s (" + std::to_string(o_.frame_retries) +
+          return fault(hw::FaultKind::timeout, "no frame within " + fixed(timeout_s, 3) + " s (" + std::to_string(o_.frame_retries) +
                                                    " triggered again; " + std::to_string(stats_.dropped) + " dropped so far)");
         }
         ++stats_.retried;
@@ -226,7 +224,7 @@ class AravisCamera final : public hw::Camera {
   }
 
  private:
-  hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kDevice, m}; }
+  hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kCameraDevice, m}; }
   // An Aravis call failed: the control channel is gone (the next connect() reopens).
   hw::Fault lost(const std::string& m) {
     drop();

@@ -10,8 +10,6 @@
 namespace gantry::drivers {
 namespace {
 
-std::string num(double v) { return fixed(v, 4); }
-
 class GrblAxis final : public hw::Axis {
  public:
   GrblAxis(const hw::AxisSpec& spec, const GrblAxisOptions& o, std::shared_ptr<GrblController> c, std::shared_ptr<hw::Clock> clock)
@@ -46,8 +44,8 @@ class GrblAxis final : public hw::Axis {
     if (!c_->homed(o_.letter)) return fault(hw::FaultKind::not_ready, "not homed");
     if (homing_ || c_->pending(o_.letter)) return fault(hw::FaultKind::not_ready, "still moving");
     if (!std::isfinite(position) || position < spec_.min || position > spec_.max)
-      return fault(hw::FaultKind::invalid_argument, "target " + num(position) + " outside the soft limits [" + num(spec_.min) +
-                                                        ", " + num(spec_.max) + "]");
+      return fault(hw::FaultKind::invalid_argument, "target " + fixed(position, 4) + " outside the soft limits [" + fixed(spec_.min, 4) +
+                                                        ", " + fixed(spec_.max, 4) + "]");
     const double mpos = o_.scale.to_counts_exact(position);
     const double feed_per_min = spec_.max_velocity * o_.scale.counts_per_unit * 60;
     char line[120];
@@ -87,12 +85,12 @@ class GrblAxis final : public hw::Axis {
       if (!busy) {
         const double off = std::abs(at - target_);
         if (off <= spec_.tolerance) return {};
-        return fault(hw::FaultKind::alarm, "stopped at " + num(at) + ", " + num(off) + " from the target " + num(target_) +
+        return fault(hw::FaultKind::alarm, "stopped at " + fixed(at, 4) + ", " + fixed(off, 4) + " from the target " + fixed(target_, 4) +
                                                " (state " + grbl::state_name(st->state) + ")");
       }
       if (deadline.expired())
-        return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + num(timeout_s) +
-                                                 " s (at " + num(at) + ", target " + num(target_) + ")");
+        return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + fixed(timeout_s, 4) +
+                                                 " s (at " + fixed(at, 4) + ", target " + fixed(target_, 4) + ")");
       clock_->pause_real_s(c_->options().poll_interval_s);
     }
   }

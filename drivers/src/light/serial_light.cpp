@@ -9,12 +9,12 @@
 namespace gantry::drivers {
 namespace {
 
-constexpr const char* kDevice = "light";
+constexpr const char* kLightDevice = "light";
 
 class SerialLight final : public hw::Light {
  public:
   SerialLight(const SerialLightOptions& o, std::shared_ptr<const LightProtocol> p, std::shared_ptr<hw::Clock> clock)
-      : o_(o), p_(std::move(p)), clock_(std::move(clock)), link_(make_serial_link(o.serial, kDevice)), reader_(*link_) {}
+      : o_(o), p_(std::move(p)), clock_(std::move(clock)), link_(make_serial_link(o.serial, kLightDevice)), reader_(*link_) {}
 
   hw::Status connect() override {
     std::lock_guard lock(mutex_);
@@ -55,7 +55,7 @@ class SerialLight final : public hw::Light {
   hw::Status set_intensity(double fraction) override {
     std::lock_guard lock(mutex_);
     if (!(fraction > 0 && fraction <= 1))
-      return hw::Fault{hw::FaultKind::invalid_argument, kDevice, "intensity " + num(fraction, 4) + " outside (0, 1]"};
+      return hw::Fault{hw::FaultKind::invalid_argument, kLightDevice, "intensity " + num(fraction, 4) + " outside (0, 1]"};
     std::string cmd = p_->intensity.send;
     for (const auto& [key, value] : {std::pair<std::string, double>{"{percent}", fraction * 100}, {"{fraction}", fraction}}) {
       const auto pos = cmd.find(key);
@@ -73,7 +73,7 @@ class SerialLight final : public hw::Light {
 
  private:
   static std::string num(double v, int decimals) { return fixed(v, decimals); }
-  hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kDevice, m + " (" + link_->describe() + ")"}; }
+  hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kLightDevice, m + " (" + link_->describe() + ")"}; }
 
   // Sends `text` and waits for a reply matching c.reply; an error reply is a fault with its code
   // and words; a lost or garbled reply is tried again `retries` times.

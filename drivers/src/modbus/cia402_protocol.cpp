@@ -21,8 +21,6 @@ constexpr std::uint16_t kShutdown = 0x06, kSwitchOn = 0x07, kEnable = 0x0F, kFau
 constexpr std::uint16_t kNewSetPoint = 0x10, kChangeImmediately = 0x20, kHalt = 0x100;
 constexpr double kHandshake_s = 1.0;  // real-time bound of one state transition or set-point handshake
 
-bool bit(std::uint32_t v, int b) { return b >= 0 && ((v >> b) & 1u) != 0; }
-
 enum class State { not_ready, switch_on_disabled, ready_to_switch_on, switched_on, operation_enabled, quick_stop, fault_reaction, fault };
 
 State decode(std::uint32_t sw) {

@@ -12,8 +12,6 @@
 namespace gantry::drivers {
 namespace {
 
-bool bit(std::uint32_t v, int b) { return b >= 0 && ((v >> b) & 1u) != 0; }
-
 class DirectData final : public DriveProtocol {
  public:
   DirectData(ModbusLink& link, const RegisterMap& map) : link_(link), m_(map), d_(map.direct) {}

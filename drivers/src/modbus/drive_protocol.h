@@ -26,6 +26,9 @@ struct DriveStatus {
   std::optional<std::int32_t> following_error_counts;
 };
 
+// Bit b of a status or input word; a negative b (a bit the map does not have) is never set.
+inline bool bit(std::uint32_t v, int b) { return b >= 0 && ((v >> b) & 1u) != 0; }
+
 class DriveProtocol {
  public:
   virtual ~DriveProtocol() = default;

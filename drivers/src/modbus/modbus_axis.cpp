@@ -12,8 +12,6 @@
 namespace gantry::drivers {
 namespace {
 
-std::string num(double v) { return fixed(v, 4); }
-
 class ModbusAxis final : public hw::Axis {
  public:
   ModbusAxis(const hw::AxisSpec& spec, const ModbusAxisOptions& o, std::shared_ptr<ModbusLink> link,
@@ -83,10 +81,10 @@ class ModbusAxis final : public hw::Axis {
     if (!is_homed(*st)) return fault(hw::FaultKind::not_ready, "not homed");
     if (st->moving || homing_) return fault(hw::FaultKind::not_ready, "still moving");
     if (!std::isfinite(position) || position < spec_.min || position > spec_.max)
-      return fault(hw::FaultKind::invalid_argument, "target " + num(position) + " outside the soft limits [" +
-                                                        num(spec_.min) + ", " + num(spec_.max) + "]");
+      return fault(hw::FaultKind::invalid_argument, "target " + fixed(position, 4) + " outside the soft limits [" +
+                                                        fixed(spec_.min, 4) + ", " + fixed(spec_.max, 4) + "]");
     const auto counts = o_.scale.to_counts(position);
-    if (!counts) return fault(hw::FaultKind::invalid_argument, "target " + num(position) + " beyond the drive's 32-bit range");
+    if (!counts) return fault(hw::FaultKind::invalid_argument, "target " + fixed(position, 4) + " beyond the drive's 32-bit range");
     const double cpu = o_.scale.counts_per_unit;
     if (auto s = protocol_->move(*counts, spec_.max_velocity * cpu, spec_.acceleration * cpu); !s) return s;
     target_ = position;
@@ -106,8 +104,8 @@ class ModbusAxis final : public hw::Axis {
         if (auto done = settled(*st, over)) return *done;
         if (over) {
           const double at = o_.scale.to_units(st->position_counts);
-          return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + num(timeout_s) +
-                                                   " s (at " + num(at) + ", target " + num(target_) + ")" +
+          return fault(hw::FaultKind::timeout, std::string(homing_ ? "homing" : "move") + " not done after " + fixed(timeout_s, 4) +
+                                                   " s (at " + fixed(at, 4) + ", target " + fixed(target_, 4) + ")" +
                                                    (homing_ ? protocol_->homing_note() : ""));
         }
       }
@@ -168,7 +166,7 @@ class ModbusAxis final : public hw::Axis {
     if (homing_) {
       if (st.homing_error) {
         homing_ = false;
-        return hw::Status(fault(hw::FaultKind::alarm, "homing failed (at " + num(at) + ")"));
+        return hw::Status(fault(hw::FaultKind::alarm, "homing failed (at " + fixed(at, 4) + ")"));
       }
       const bool done = st.homed ? *st.homed && !st.moving : !st.moving && since > o_.start_timeout_s;
       if (!done) return std::nullopt;
@@ -179,8 +177,8 @@ class ModbusAxis final : public hw::Axis {
     }
     if (st.following_error_counts && std::abs(*st.following_error_counts) * o_.scale.units_per_count() > o_.following_error_limit) {
       protocol_->stop().ok();
-      return hw::Status(fault(hw::FaultKind::alarm, "following error " + num(std::abs(*st.following_error_counts) * o_.scale.units_per_count()) +
-                                                        " > " + num(o_.following_error_limit) + " (stopped)"));
+      return hw::Status(fault(hw::FaultKind::alarm, "following error " + fixed(std::abs(*st.following_error_counts) * o_.scale.units_per_count(), 4) +
+                                                        " > " + fixed(o_.following_error_limit, 4) + " (stopped)"));
     }
     if (st.moving) return std::nullopt;
     if (stopping_) {
@@ -191,8 +189,8 @@ class ModbusAxis final : public hw::Axis {
     const double off = std::abs(at - target_);
     if (off <= spec_.tolerance) return hw::Status{};
     if (since < o_.start_timeout_s && !wait_over) return std::nullopt;  // the drive has not begun yet
-    return hw::Status(fault(hw::FaultKind::alarm, "following error: stopped at " + num(at) + ", " + num(off) +
-                                                      " from the target " + num(target_) + " (tolerance " + num(spec_.tolerance) + ")"));
+    return hw::Status(fault(hw::FaultKind::alarm, "following error: stopped at " + fixed(at, 4) + ", " + fixed(off, 4) +
+                                                      " from the target " + fixed(target_, 4) + " (tolerance " + fixed(spec_.tolerance, 4) + ")"));
   }
 
   hw::AxisSpec spec_;

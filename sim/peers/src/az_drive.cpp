@@ -17,7 +17,7 @@ constexpr int kMethod = 0x005A, kPosition = 0x005C, kSpeed = 0x005E, kRate = 0x0
               kTrigger = 0x0066;
 constexpr std::int64_t kMaxSpeedHz = 4000000, kMaxRate = 1000000000, kMaxCurrent = 1000;
 constexpr int kInput = 0x007C, kOutput = 0x007E, kAlarm = 0x0080, kCommandPosition = 0x00C6, kFeedback = 0x00CC;
-constexpr int kRegisters = 0x0100;
+constexpr int kAzRegisters = 0x0100;
 constexpr int kInZhome = 4, kInStop = 5, kInAlarmReset = 7;
 constexpr int kOutHomeEnd = 4, kOutReady = 5, kOutAlarm = 7, kOutMove = 13, kOutInPos = 14;
 constexpr std::uint32_t kAlarmDeviation = 0x10, kAlarmHardOvertravel = 0x66, kAlarmSoftOvertravel = 0x67,
@@ -27,7 +27,7 @@ class AzDrive final : public DrivePeer {
  public:
   AzDrive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
-  int register_count() const override { return kRegisters; }
+  int register_count() const override { return kAzRegisters; }
 
   void raise_alarm(std::uint32_t code) override {
     std::lock_guard lock(mutex_);

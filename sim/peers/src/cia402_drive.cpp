@@ -13,37 +13,37 @@ constexpr int kControl = 0x0100, kStatus = 0x0101, kMode = 0x0102, kModeDisplay 
               kTarget = 0x0106, kVelocity = 0x0108, kAcceleration = 0x010A, kDeceleration = 0x010C, kHomingSpeed = 0x0110,
               kHomingAcceleration = 0x0112, kErrorCode = 0x0114, kFollowingError = 0x0116, kVendor = 0x0120,
               kProduct = 0x0122, kRevision = 0x0124, kSerial = 0x0126;
-constexpr int kRegisters = 0x0140;
+constexpr int kCia402Registers = 0x0140;
 constexpr int kModeProfilePosition = 1, kModeHoming = 6;
 constexpr std::uint32_t kErrorFollowing = 0x8611, kErrorLimit = 0x8612, kErrorParameter = 0x6320;
 
 
-enum class State { switch_on_disabled, ready_to_switch_on, switched_on, operation_enabled, quick_stop, fault };
+enum class DriveState { switch_on_disabled, ready_to_switch_on, switched_on, operation_enabled, quick_stop, fault };
 
 class Cia402Drive final : public DrivePeer {
  public:
   Cia402Drive(std::shared_ptr<SimAxis> axis, hw::CountScale scale) : DrivePeer(std::move(axis), scale) {}
 
-  int register_count() const override { return kRegisters; }
+  int register_count() const override { return kCia402Registers; }
 
   void raise_alarm(std::uint32_t code) override {
     std::lock_guard lock(mutex_);
     axis_->stop().ok();
     error_ = code;
-    state_ = State::fault;
+    state_ = DriveState::fault;
   }
 
   void refresh(std::uint16_t* r) override {
     std::lock_guard lock(mutex_);
     auto st = axis_->state();
     if (!st) return;
-    if (st->alarm && state_ != State::fault) {
+    if (st->alarm && state_ != DriveState::fault) {
       error_ = kErrorFollowing;
       homing_error_ = homing_;
-      state_ = State::fault;
+      state_ = DriveState::fault;
     }
     put32(r, kPositionActual, static_cast<std::uint32_t>(scale_.to_counts(st->position).value_or(0)));
-    const double fe = state_ == State::fault && error_ == kErrorFollowing ? std::abs(st->target - st->position) : 0.0;
+    const double fe = state_ == DriveState::fault && error_ == kErrorFollowing ? std::abs(st->target - st->position) : 0.0;
     put32(r, kFollowingError, static_cast<std::uint32_t>(std::lround(fe * scale_.counts_per_unit)));
     r[kErrorCode] = static_cast<std::uint16_t>(error_);
     r[kModeDisplay] = r[kMode];
@@ -53,12 +53,12 @@ class Cia402Drive final : public DrivePeer {
     put32(r, kSerial, 402001);
     std::uint16_t sw = 0;
     switch (state_) {
-      case State::switch_on_disabled: sw = 0x0040; break;
-      case State::ready_to_switch_on: sw = 0x0031; break;
-      case State::switched_on: sw = 0x0033; break;
-      case State::operation_enabled: sw = 0x0037; break;
-      case State::quick_stop: sw = 0x0017; break;
-      case State::fault: sw = 0x0018; break;
+      case DriveState::switch_on_disabled: sw = 0x0040; break;
+      case DriveState::ready_to_switch_on: sw = 0x0031; break;
+      case DriveState::switched_on: sw = 0x0033; break;
+      case DriveState::operation_enabled: sw = 0x0037; break;
+      case DriveState::quick_stop: sw = 0x0017; break;
+      case DriveState::fault: sw = 0x0018; break;
     }
     sw |= 0x0200;  // remote
     const bool stopped = !st->moving;
@@ -70,7 +70,7 @@ class Cia402Drive final : public DrivePeer {
     } else {
       if (stopped) sw |= 1u << 10;
       if (set_point_ack_) sw |= 1u << 12;
-      if (state_ == State::fault && error_ == kErrorFollowing) sw |= 1u << 13;
+      if (state_ == DriveState::fault && error_ == kErrorFollowing) sw |= 1u << 13;
     }
     if (st->homed) sw |= 1u << 15;
     r[kStatus] = sw;
@@ -84,7 +84,7 @@ class Cia402Drive final : public DrivePeer {
     control_ = cw;
     transition(cw, rising);
     if (!(cw & 0x10)) set_point_ack_ = false;
-    if (state_ != State::operation_enabled) return;
+    if (state_ != DriveState::operation_enabled) return;
     if (rising & 0x100) axis_->stop().ok();
     if (!(rising & 0x10) || (cw & 0x100)) return;
     if (static_cast<int>(static_cast<std::int16_t>(r[kMode])) == kModeHoming) {
@@ -107,55 +107,55 @@ class Cia402Drive final : public DrivePeer {
  private:
   void fail(std::uint32_t code) {
     error_ = code;
-    state_ = State::fault;
+    state_ = DriveState::fault;
     axis_->stop().ok();
   }
 
   // The power state machine (IEC 61800-7-201 transitions 2-12, 15).
   void transition(std::uint16_t cw, std::uint16_t rising) {
-    const State before = state_;
+    const DriveState before = state_;
     const bool shutdown = (cw & 0x87) == 0x06, switch_on = (cw & 0x8F) == 0x07, enable = (cw & 0x8F) == 0x0F;
     const bool disable_voltage = (cw & 0x82) == 0x00, quick_stop = (cw & 0x86) == 0x02;
     switch (state_) {
-      case State::fault:
+      case DriveState::fault:
         if (rising & 0x80) {
           axis_->reset_alarm().ok();
           error_ = 0;
           homing_error_ = false;
-          state_ = State::switch_on_disabled;
+          state_ = DriveState::switch_on_disabled;
         }
         break;
-      case State::switch_on_disabled:
-        if (shutdown) state_ = State::ready_to_switch_on;
+      case DriveState::switch_on_disabled:
+        if (shutdown) state_ = DriveState::ready_to_switch_on;
         break;
-      case State::ready_to_switch_on:
-        if (switch_on) state_ = State::switched_on;
-        else if (enable) state_ = State::operation_enabled;
-        else if (disable_voltage) state_ = State::switch_on_disabled;
+      case DriveState::ready_to_switch_on:
+        if (switch_on) state_ = DriveState::switched_on;
+        else if (enable) state_ = DriveState::operation_enabled;
+        else if (disable_voltage) state_ = DriveState::switch_on_disabled;
         break;
-      case State::switched_on:
-        if (enable) state_ = State::operation_enabled;
-        else if (shutdown) state_ = State::ready_to_switch_on;
-        else if (disable_voltage) state_ = State::switch_on_disabled;
+      case DriveState::switched_on:
+        if (enable) state_ = DriveState::operation_enabled;
+        else if (shutdown) state_ = DriveState::ready_to_switch_on;
+        else if (disable_voltage) state_ = DriveState::switch_on_disabled;
         break;
-      case State::operation_enabled:
-        if (switch_on) state_ = State::switched_on;
-        else if (shutdown) state_ = State::ready_to_switch_on;
-        else if (disable_voltage) state_ = State::switch_on_disabled;
-        else if (quick_stop) state_ = State::quick_stop;
+      case DriveState::operation_enabled:
+        if (switch_on) state_ = DriveState::switched_on;
+        else if (shutdown) state_ = DriveState::ready_to_switch_on;
+        else if (disable_voltage) state_ = DriveState::switch_on_disabled;
+        else if (quick_stop) state_ = DriveState::quick_stop;
         break;
-      case State::quick_stop:
-        if (disable_voltage) state_ = State::switch_on_disabled;
-        else if (enable) state_ = State::operation_enabled;
+      case DriveState::quick_stop:
+        if (disable_voltage) state_ = DriveState::switch_on_disabled;
+        else if (enable) state_ = DriveState::operation_enabled;
         break;
     }
-    if (before == State::operation_enabled && state_ != State::operation_enabled) {
+    if (before == DriveState::operation_enabled && state_ != DriveState::operation_enabled) {
       axis_->stop().ok();
       homing_ = false;
     }
   }
 
-  State state_ = State::switch_on_disabled;
+  DriveState state_ = DriveState::switch_on_disabled;
   std::uint16_t control_ = 0;
   std::uint32_t error_ = 0;
   bool set_point_ack_ = false, homing_ = false, homing_done_ = false, homing_error_ = false;

@@ -17,7 +17,7 @@ constexpr std::size_t kRxBuffer = 128;
 constexpr std::size_t kPlannerBlocks = 15;
 constexpr const char* kBanner = "\r\nGrbl 1.1h ['$' for help]\r\n";
 
-enum class State { idle, run, hold, home, alarm };
+enum class GrblState { idle, run, hold, home, alarm };
 
 struct Block {
   std::map<char, double> target;  // machine position per letter
@@ -50,7 +50,7 @@ struct GrblPeer::Impl {
   Block current;  // the block being executed
   bool running = false, homing = false;
   std::vector<char> homing_axes;
-  State state = State::alarm;
+  GrblState state = GrblState::alarm;
   int alarm = 0;
   bool absolute = true;
   int hang_polls = 0;
@@ -97,7 +97,7 @@ struct GrblPeer::Impl {
   void raise(int code) {
     stop_all();
     alarm = code;
-    state = State::alarm;
+    state = GrblState::alarm;
     queue.clear();
     running = homing = false;
     send("ALARM:" + std::to_string(code) + "\r\n");
@@ -110,11 +110,11 @@ struct GrblPeer::Impl {
     }
     const char* name = "Idle";
     switch (state) {
-      case State::idle: name = "Idle"; break;
-      case State::run: name = "Run"; break;
-      case State::hold: name = "Hold:0"; break;
-      case State::home: name = "Home"; break;
-      case State::alarm: name = "Alarm"; break;
+      case GrblState::idle: name = "Idle"; break;
+      case GrblState::run: name = "Run"; break;
+      case GrblState::hold: name = "Hold:0"; break;
+      case GrblState::home: name = "Home"; break;
+      case GrblState::alarm: name = "Alarm"; break;
     }
     char b[300];
     double m[3] = {0, 0, 0};
@@ -129,7 +129,7 @@ struct GrblPeer::Impl {
   }
 
   void soft_reset() {
-    const bool in_motion = state == State::run || state == State::home;
+    const bool in_motion = state == GrblState::run || state == GrblState::home;
     stop_all();
     queue.clear();
     rx.clear();
@@ -139,11 +139,11 @@ struct GrblPeer::Impl {
       send("ALARM:3\r\n");
     }
     send(kBanner);
-    if (alarm || state == State::alarm) {
-      state = State::alarm;
+    if (alarm || state == GrblState::alarm) {
+      state = GrblState::alarm;
       send("[MSG:'$H'|'$X' to unlock]\r\n");
     } else {
-      state = State::idle;
+      state = GrblState::idle;
     }
   }
 
@@ -177,17 +177,17 @@ struct GrblPeer::Impl {
       a->motor->start_homing().ok();
     }
     homing = true;
-    state = State::home;
+    state = GrblState::home;
     alarm = 0;
   }
 
   // $X, $I, $$, $N=V (system.c, settings.c).
   void system_command(const std::string& line) {
     if (line == "$X") {
-      if (state == State::alarm) send("[MSG:Caution: Unlocked]\r\n");
+      if (state == GrblState::alarm) send("[MSG:Caution: Unlocked]\r\n");
       for (auto& a : axes) a.motor->reset_alarm().ok();
       alarm = 0;
-      state = State::idle;
+      state = GrblState::idle;
       return reply_ok();
     }
     if (line == "$I") {
@@ -222,7 +222,7 @@ struct GrblPeer::Impl {
 
   // G90 / G91 / G53 / G0 / G1 / F and axis words (gcode.c), queued for the planner.
   void gcode(const std::string& line) {
-    if (state == State::alarm) return send("error:9\r\n");
+    if (state == GrblState::alarm) return send("error:9\r\n");
     Block b;
     bool machine = false, abs = absolute, rapid_mode = rapid;
     double feed = feed_mm_min;
@@ -291,15 +291,15 @@ struct GrblPeer::Impl {
       }
       if (done) {
         homing = false;
-        state = State::idle;
+        state = GrblState::idle;
         reply_ok();
       }
     }
     if (running && !any_moving()) {
       running = false;
-      if (state == State::run) state = State::idle;
+      if (state == GrblState::run) state = GrblState::idle;
     }
-    if (!running && !homing && state == State::idle && !queue.empty()) {
+    if (!running && !homing && state == GrblState::idle && !queue.empty()) {
       const Block b = queue.front();
       queue.pop_front();
       current = b;
@@ -313,7 +313,7 @@ struct GrblPeer::Impl {
         if (!a->motor->start_move(a->scale.to_units(v))) return raise(1);
       }
       running = true;
-      state = State::run;
+      state = GrblState::run;
     }
   }
 
@@ -321,13 +321,13 @@ struct GrblPeer::Impl {
     for (const char c : bytes) {
       if (c == '?') status_report();
       else if (c == '!') {
-        if (state == State::run) {
+        if (state == GrblState::run) {
           stop_all();
           running = false;
-          state = State::hold;
+          state = GrblState::hold;
         }
       } else if (c == '~') {
-        if (state == State::hold) state = State::idle;
+        if (state == GrblState::hold) state = GrblState::idle;
       } else if (c == 0x18) {
         soft_reset();
       } else if (rx.size() >= kRxBuffer) {

@@ -9,12 +9,12 @@
 namespace gantry {
 namespace {
 
-constexpr JointRole kRoles[] = {{"light_elevation", false}, {"camera_elevation", false}, {"camera_azimuth", true}};
+constexpr JointRole kGoniometerRoles[] = {{"light_elevation", false}, {"camera_elevation", false}, {"camera_azimuth", true}};
 
 class Goniometer final : public Geometry {
  public:
   std::string_view name() const override { return "goniometer"; }
-  std::span<const JointRole> roles() const override { return kRoles; }
+  std::span<const JointRole> roles() const override { return kGoniometerRoles; }
 
   ArmDirections forward(const Joints& q) const override {
     return {direction_from_angles(q[0], 0.0), direction_from_angles(q[1], q[2])};

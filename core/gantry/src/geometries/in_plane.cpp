@@ -8,12 +8,12 @@
 namespace gantry {
 namespace {
 
-constexpr JointRole kRoles[] = {{"light_elevation", false}, {"camera_elevation", false}};
+constexpr JointRole kInPlaneRoles[] = {{"light_elevation", false}, {"camera_elevation", false}};
 
 class InPlane final : public Geometry {
  public:
   std::string_view name() const override { return "in_plane"; }
-  std::span<const JointRole> roles() const override { return kRoles; }
+  std::span<const JointRole> roles() const override { return kInPlaneRoles; }
 
   ArmDirections forward(const Joints& q) const override {
     return {direction_from_angles(q[0], 0.0), direction_from_angles(q[1], 0.0)};

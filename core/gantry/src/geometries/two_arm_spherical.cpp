@@ -7,13 +7,13 @@
 namespace gantry {
 namespace {
 
-constexpr JointRole kRoles[] = {
+constexpr JointRole kTwoArmRoles[] = {
     {"light_azimuth", true}, {"light_elevation", false}, {"camera_azimuth", true}, {"camera_elevation", false}};
 
 class TwoArmSpherical final : public Geometry {
  public:
   std::string_view name() const override { return "two_arm_spherical"; }
-  std::span<const JointRole> roles() const override { return kRoles; }
+  std::span<const JointRole> roles() const override { return kTwoArmRoles; }
 
   ArmDirections forward(const Joints& q) const override {
     return {direction_from_angles(q[1], q[0]), direction_from_angles(q[3], q[2])};

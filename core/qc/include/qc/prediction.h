@@ -44,6 +44,8 @@ class Predictor {
   const Design& design() const { return *design_; }
   // Figures of coefficients c (k x 3, k <= the model's components).
   Figures figures(const Eigen::MatrixXd& coef) const;
+  // Figures of several coefficient sets in one product: coefs is k x 3n, set i in columns 3i..3i+2.
+  std::vector<Figures> figures_each(const Eigen::MatrixXd& coefs) const;
   Figures figures(const Reconstruction& r) const { return figures(r.coefficients()); }
   // The prior (3K, index c K + j): mean and precision.
   const Eigen::VectorXd& prior_mean() const { return prior_mean_; }
