@@ -296,9 +296,14 @@ def test_kill_at_every_stage():
         # Planning first: a fresh cache has no plan (later scans of the same request reuse it).
         for stage in ("planning", "queued", "preparing", "measuring", "parking", "reconstructing", "writing", "complete"):
             sid = rig.submit(d, material="blue-acrylic", name="kill-" + stage)
-            seen = stage == "queued" or rig.wait_for(
-                lambda: call(d, "GET", "/api/v1/status")[1].get("stage") == stage or rig.scan_state(d, sid) == "complete" and stage == "complete",
-                timeout=120, every=0.002)
+            # Until the stage shows or the scan is complete (a short stage can pass between two looks:
+            # then it is not counted as hit, and the kill lands later).
+            def reached():
+                if call(d, "GET", "/api/v1/status")[1].get("stage") == stage:
+                    return "hit"
+                return "complete" if rig.scan_state(d, sid) == "complete" else None
+            got = "hit" if stage == "queued" else rig.wait_for(reached, timeout=120, every=0.002)
+            seen = got == "hit" or (stage == "complete" and got == "complete")
             d.p.kill()
             d.p.wait(10 * SCALE)
             if seen:

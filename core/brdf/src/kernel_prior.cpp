@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <vector>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
@@ -70,12 +71,14 @@ KernelPosterior channel_posterior(const Eigen::MatrixXd& a, const Eigen::Ref<con
   if (!out.mean.allFinite()) throw std::runtime_error("kernel_posterior: the posterior is not finite (M singular)");
   if (with_covariance) {
     const Eigen::MatrixXd ib = Eigen::MatrixXd::Identity(K, K) - b * a;
-    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(K, K);
+    // D = sum_j w_j (u_j - ubar)(u_j - ubar)^T over the centres that carry weight, as one product.
+    std::vector<Eigen::Index> kept;
     for (Eigen::Index j = 0; j < m; ++j)
-      if (weight(j) > 1e-9) {
-        const Eigen::VectorXd dj = u.row(j).transpose() - ubar;
-        d.noalias() += weight(j) * dj * dj.transpose();
-      }
+      if (weight(j) > 1e-9) kept.push_back(j);
+    Eigen::MatrixXd spread(K, static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      spread.col(static_cast<Eigen::Index>(i)) = std::sqrt(weight(kept[i])) * (u.row(kept[i]).transpose() - ubar);
+    const Eigen::MatrixXd d = spread * spread.transpose();
     out.cov = s2 * ib + ib * d * ib.transpose();
   }
   return out;

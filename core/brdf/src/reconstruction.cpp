@@ -294,7 +294,8 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
   OutlierCheck check;
   if (o.reject_outliers) check = find_outliers(model, rows, y, all_sigma ? &weights : nullptr, o.outliers);
   if (check.rejected.empty()) {
-    Reconstruction r = reconstruct_rows(model, rows, y, all_sigma ? &fit_weights : nullptr, choose_settings(model, rows, o));
+    Reconstruction r =
+        reconstruct_rows(model, rows, y, all_sigma ? &fit_weights : nullptr, choose_settings(model, rows, o), o.covariance);
     noise_only(r, weights);
     r.outlier_scores_ = std::move(check.scores);
     return r;
@@ -310,7 +311,8 @@ Reconstruction reconstruct(const Model& model, std::span<const Sample> samples, 
     }
   const Eigen::MatrixXd ky = y(kept, Eigen::all);
   const Eigen::MatrixXd kw = weights(kept, Eigen::all), kfw = fit_weights(kept, Eigen::all);
-  Reconstruction r = reconstruct_rows(model, kept_rows, ky, all_sigma ? &kfw : nullptr, choose_settings(model, kept_rows, o));
+  Reconstruction r =
+      reconstruct_rows(model, kept_rows, ky, all_sigma ? &kfw : nullptr, choose_settings(model, kept_rows, o), o.covariance);
   noise_only(r, kw);
   r.rejected_ = std::move(check.rejected);
   r.outlier_scores_ = std::move(check.scores);

@@ -142,6 +142,7 @@ qc::Ensemble QcEvaluator::reference_ensemble(std::span<const brdf::Sample> sampl
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
   o.reject_outliers = !exact;
+  o.covariance = false;  // the ensemble draws its own posterior
   qc::PosteriorOptions ref_posterior = posterior_;
   ref_posterior.noise_stream = 1;  // the part's is 0
   ref_posterior.draw_noise = !exact;
@@ -184,6 +185,7 @@ bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) 
   last_look_ = last_look;
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
+  o.covariance = false;  // the ensemble draws its own posterior
   const brdf::Reconstruction r = brdf::reconstruct(predictor_.model(), samples, o);
   part_ = qc::ensemble(predictor_, r, posterior_);
   same_directions_.reset();

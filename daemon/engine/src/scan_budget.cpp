@@ -54,7 +54,9 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
       std::vector<brdf::Sample> samples;
       for (const auto& p : plan.poses) samples.push_back({p.direction, mats[m]->eval(p.direction), std::nullopt});
       if (samples.empty()) continue;
-      const brdf::Reconstruction rec = brdf::reconstruct(model, samples, brdf::ReconstructionOptions{});
+      brdf::ReconstructionOptions o;
+      o.covariance = false;
+      const brdf::Reconstruction rec = brdf::reconstruct(model, samples, o);
       const double e = brdf::mapped_rmse(model, tests[m], rec.coefficients()).mean();
       sum += e;
       sum2 += e * e;

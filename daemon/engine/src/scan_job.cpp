@@ -43,6 +43,7 @@ class ScanJob {
     progress_.scan = o.scan_id;
     out_.scan = o.scan_id;
     ro_.pipeline = request.reconstruction;
+    ro_.covariance = false;  // nothing of a scan uses mapped_sigma()
   }
 
   // The truth (simulation), the QC evaluator and the plan; a stop while planning ends the scan.

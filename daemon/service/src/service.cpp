@@ -105,8 +105,10 @@ void Service::open_gantry() {
   if (o_.materials && !fs::is_directory(*o_.materials))
     throw brdf::InputError("materials " + o_.materials->string() + ": not a folder");
   history_ = std::make_unique<History>(o_.data / "history.sqlite");
-  session_ = std::make_unique<ScanSession>(o_.config, o_.model);
-  session_->set_plan_cache(PlanCache(o_.plan_cache ? *o_.plan_cache : o_.data / "cache" / "plans"));
+  // The plan cache before the model: a model file checked by an earlier run (or service) and unchanged
+  // since is not hashed again (PlanCache::verified_models).
+  session_ = std::make_unique<ScanSession>(o_.config, o_.model, BackendOptions{}, std::nullopt,
+                                           PlanCache(o_.plan_cache ? *o_.plan_cache : o_.data / "cache" / "plans"));
   session_->set_material_resolver([this](const std::string& spec) { return material(spec); });
   session_->set_reference_resolver([this](const std::string& spec) { return reference(spec); });
   // Scans the last service left running or queued.

@@ -62,6 +62,8 @@ struct ReconstructionOptions {
                                   // chosen k (`ridge`). Not used with a --components override.
   int exclude_material = -1;      // replays of training material t (brdf stress): its own observations are
                                   // left out of the kernel prior, so the replay is held out
+  bool covariance = true;         // the coefficients' posterior covariance, for mapped_sigma() only (the
+                                  // kernel prior's costs K x K per channel: off where nobody asks for it)
 };
 
 // The replay error: mean full-volume mapped MSE of the training observations themselves reconstructed
