@@ -5,11 +5,15 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/LU>
+
+#include "base/rng.h"
 #include "base/units.h"
 #include "brdf/analytic/material.h"
 #include "brdf/instrument_geometry.h"
 #include "qc/colour.h"
 #include "qc/figures.h"
+#include "qc/posterior_precision.h"
 #include "qc/prediction.h"
 #include "qc/verdict.h"
 #include "small_model.h"
@@ -227,4 +231,32 @@ TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow t
   const double seed_high = assess(en, ensemble(p, rn, other_seed), default_tolerances()).criteria[3].high;
   CHECK(scan_high > 0.0);
   CHECK(scan_high < seed_high);
+}
+
+TEST_CASE("The posterior precision's solve equals the dense inverse, by Woodbury below K samples and by Cholesky above", "[qc]") {
+  const Eigen::Index K = 12;
+  brdf::Rng rng(5);
+  // A prior precision that couples only the three channels of each component (index c K + j).
+  Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(3 * K, 3 * K);
+  for (Eigen::Index j = 0; j < K; ++j) {
+    Eigen::Matrix3d m;
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d) m(c, d) = rng.uniform(-1.0, 1.0);
+    const Eigen::Matrix3d spd = m * m.transpose() + 0.5 * Eigen::Matrix3d::Identity();
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d) lambda(c * K + j, d * K + j) = spd(c, d);
+  }
+  for (const Eigen::Index n : {Eigen::Index(1), Eigen::Index(5), K - 1, K, 3 * K}) {
+    Eigen::MatrixXd a(n, K), d_inv(n, 3), x(3 * K, 4);
+    for (Eigen::Index i = 0; i < a.size(); ++i) a(i) = rng.uniform(-2.0, 2.0);
+    for (Eigen::Index i = 0; i < d_inv.size(); ++i) d_inv(i) = rng.uniform(0.1, 50.0);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = rng.uniform(-1.0, 1.0);
+    Eigen::MatrixXd p = lambda;
+    for (int c = 0; c < 3; ++c) p.block(c * K, c * K, K, K) += a.transpose() * d_inv.col(c).asDiagonal() * a;
+    const Eigen::MatrixXd want = p.inverse() * x;
+    const PosteriorPrecision solver(lambda, a, d_inv);
+    CAPTURE(n);
+    CHECK(solver.woodbury() == (n < K));
+    CHECK((solver.solve(x) - want).norm() <= 1e-9 * want.norm());
+  }
 }

@@ -13,6 +13,7 @@
 #include "brdf/instrument_geometry.h"
 #include "brdf/mapping.h"
 #include "brdf/model_lookup.h"
+#include "qc/posterior_precision.h"
 
 namespace brdf::qc {
 
@@ -87,16 +88,14 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
   for (Eigen::Index i = 0; i < n; ++i)
     a.row(i) = model_point(model, r.rows()[static_cast<std::size_t>(i)], static_cast<int>(K)).q.transpose();
   const double sr2 = o.model_residual * o.model_residual;
-  Eigen::MatrixXd pm = p.prior_precision();
-  Eigen::VectorXd b = pm * p.prior_mean();
+  Eigen::VectorXd b = p.prior_precision() * p.prior_mean();
   Eigen::MatrixXd noise_sd = Eigen::MatrixXd::Zero(n, 3), d_inv(n, 3);
   if (r.sample_variance()) noise_sd = r.sample_variance()->cwiseSqrt();
   for (int ch = 0; ch < 3; ++ch) {
     d_inv.col(ch) = (noise_sd.col(ch).array().square() + sr2).inverse().matrix();
-    pm.block(ch * K, ch * K, K, K) += a.transpose() * d_inv.col(ch).asDiagonal() * a;
     b.segment(ch * K, K) += a.transpose() * (d_inv.col(ch).asDiagonal() * r.targets().col(ch));
   }
-  const Eigen::LLT<Eigen::MatrixXd> precision(pm);
+  const PosteriorPrecision precision(p.prior_precision(), a, d_inv);
   const Eigen::VectorXd mean = precision.solve(b);
   // Lambda's square root per component: its 3 x 3 block across the channels, L_j L_j^T = Lambda_j.
   std::vector<Eigen::Matrix3d> prior_root(static_cast<std::size_t>(K));
