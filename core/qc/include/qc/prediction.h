@@ -16,6 +16,7 @@
 // and s_r the model's residual on materials outside its training set. Then (3K unknowns)
 //   P = blockdiag_c(A^T D_c^-1 A) + Lambda,   u_post = P^-1 (A^T D_c^-1 y_c ; ... + Lambda ubar),
 // Lambda the prior precision (S_j^-1 across the channels of component j), D_c = diag(s_ic^2 + s_r^2).
+// P^-1 is applied as qc/posterior_precision.h says (Woodbury while n < K).
 // The ensemble's members are draws from N(u_post, P^-1); their figures carry the uncertainty through
 // the non-linear colour pipeline without linearising it. A member is u_post + P^-1 w with
 //   w_c = A^T D_c^-1 (s_c o z_noise + s_r z_model) + (L_Lambda z_prior)_c,   Cov(w) = P,
