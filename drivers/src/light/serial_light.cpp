@@ -55,11 +55,11 @@ class SerialLight final : public hw::Light {
   hw::Status set_intensity(double fraction) override {
     std::lock_guard lock(mutex_);
     if (!(fraction > 0 && fraction <= 1))
-      return hw::Fault{hw::FaultKind::invalid_argument, kLightDevice, "intensity " + num(fraction, 4) + " outside (0, 1]"};
+      return hw::Fault{hw::FaultKind::invalid_argument, kLightDevice, "intensity " + fixed(fraction, 4) + " outside (0, 1]"};
     std::string cmd = p_->intensity.send;
     for (const auto& [key, value] : {std::pair<std::string, double>{"{percent}", fraction * 100}, {"{fraction}", fraction}}) {
       const auto pos = cmd.find(key);
-      if (pos != std::string::npos) cmd = cmd.substr(0, pos) + num(value, p_->intensity_decimals) + cmd.substr(pos + key.size());
+      if (pos != std::string::npos) cmd = cmd.substr(0, pos) + fixed(value, p_->intensity_decimals) + cmd.substr(pos + key.size());
     }
     auto m = transact(p_->intensity, cmd);
     if (!m) return m.status();
@@ -72,7 +72,6 @@ class SerialLight final : public hw::Light {
   }
 
  private:
-  static std::string num(double v, int decimals) { return fixed(v, decimals); }
   hw::Fault fault(hw::FaultKind k, const std::string& m) const { return {k, kLightDevice, m + " (" + link_->describe() + ")"}; }
 
   // Sends `text` and waits for a reply matching c.reply; an error reply is a fault with its code
@@ -88,7 +87,7 @@ class SerialLight final : public hw::Light {
       auto line = reader_.read_line(o_.reply_timeout_s);
       if (!line) {
         last = line.fault().kind == hw::FaultKind::timeout
-                   ? fault(hw::FaultKind::disconnected, "no reply to \"" + text + "\" within " + num(o_.reply_timeout_s, 2) + " s")
+                   ? fault(hw::FaultKind::disconnected, "no reply to \"" + text + "\" within " + fixed(o_.reply_timeout_s, 2) + " s")
                    : fault(line.fault().kind, line.fault().message);
         if (line.fault().kind == hw::FaultKind::disconnected) return last;
         continue;
