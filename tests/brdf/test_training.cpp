@@ -271,43 +271,50 @@ TEST_CASE("Model file: resealed values outside their bounds are errors naming th
   enum { kMeta, kCells, kRows, kRef, kCw, kMean, kSigma, kQ, kU };
   const auto section = [&](int s) { return static_cast<std::size_t>(u64(72 + 16 * s)); };
   const std::size_t k = f.tm.pca.sigma.size();
-  auto put = [](std::string b, std::size_t at, auto value) {
+  // Every case edits one buffer, a copy of the file refilled in place: a 120 MB allocation per case
+  // cost most of this test's time in page faults.
+  std::string work;
+  auto fresh = [&]() -> std::string& { return work.assign(bytes); };
+  auto put = [](std::string& b, std::size_t at, auto value) -> std::string& {
     std::memcpy(b.data() + at, &value, sizeof value);
     return b;
   };
   // Replace text in the metadata, padded with spaces to keep its length.
-  auto edit = [&](const std::string& from, const std::string& to) {
-    std::string b = bytes;
+  auto edit = [&](const std::string& from, const std::string& to) -> std::string& {
+    std::string& b = fresh();
     const std::size_t at = b.find(from, section(kMeta));
     REQUIRE(at != std::string::npos);
     REQUIRE(to.size() <= from.size());
     b.replace(at, from.size(), to + std::string(from.size() - to.size(), ' '));
     return b;
   };
-  auto expect = [&](const std::string& b, const std::string& what) { expect_refused(dir, brdf::reseal_model_bytes(b), what); };
+  auto expect = [&](std::string& b, const std::string& what) {
+    b = brdf::reseal_model_bytes(std::move(b));
+    expect_refused(dir, b, what);
+  };
   REQUIRE_NOTHROW(brdf::Model::open(good));
   REQUIRE(brdf::reseal_model_bytes(bytes) == bytes);
 
   // Header mapping parameters.
-  expect(put(bytes, 48, 0.0), "eps 0 outside [1e-09, 1000]");
-  expect(put(bytes, 48, std::nan("")), "eps");
-  expect(put(bytes, 56, 2.0), "cos clip 2 outside [1e-09, 1]");
-  expect(put(bytes, 56, 1.0000001), "cos clip");
+  expect(put(fresh(), 48, 0.0), "eps 0 outside [1e-09, 1000]");
+  expect(put(fresh(), 48, std::nan("")), "eps");
+  expect(put(fresh(), 56, 2.0), "cos clip 2 outside [1e-09, 1]");
+  expect(put(fresh(), 56, 1.0000001), "cos clip");
   // Tables.
-  expect(put(bytes, section(kQ), std::nanf("")), "Q(0, 0)");
-  expect(put(bytes, section(kQ) + 4 * (k - 1), static_cast<float>(2 * f.tm.pca.sigma(k - 1))), "beyond its component's singular value");
-  expect(put(bytes, section(kMean), 3e38f), "mean 3e+38 at row 0");
-  expect(put(bytes, section(kRef) + 4 * 7, -1.0f), "reference -1 at row 7");
-  expect(put(bytes, section(kCw), 0.0f), "cosine weight 0 at row 0");
-  expect(put(bytes, section(kSigma), 1e308), "singular value 1e+308 beyond");
-  expect(put(bytes, section(kSigma) + 8 * (k - 1), 1e-9 * f.tm.pca.sigma(0)), "training never keeps it");
+  expect(put(fresh(), section(kQ), std::nanf("")), "Q(0, 0)");
+  expect(put(fresh(), section(kQ) + 4 * (k - 1), static_cast<float>(2 * f.tm.pca.sigma(k - 1))), "beyond its component's singular value");
+  expect(put(fresh(), section(kMean), 3e38f), "mean 3e+38 at row 0");
+  expect(put(fresh(), section(kRef) + 4 * 7, -1.0f), "reference -1 at row 7");
+  expect(put(fresh(), section(kCw), 0.0f), "cosine weight 0 at row 0");
+  expect(put(fresh(), section(kSigma), 1e308), "singular value 1e+308 beyond");
+  expect(put(fresh(), section(kSigma) + 8 * (k - 1), 1e-9 * f.tm.pca.sigma(0)), "training never keeps it");
   {
-    std::string b = bytes;
-    for (std::size_t i = 0; i < k; ++i) b = put(b, section(kSigma) + 8 * i, 5e-324);
+    std::string& b = fresh();
+    for (std::size_t i = 0; i < k; ++i) put(b, section(kSigma) + 8 * i, 5e-324);
     expect(b, "singular value 4.940656e-324 below 1e-06 sqrt(cells x observations)");
   }
-  expect(put(bytes, section(kSigma) + 8, f.tm.pca.sigma(2)), "explained variance");
-  expect(put(bytes, section(kU) + 8 * 3, 1.5), "U entry 3 = 1.5");
+  expect(put(fresh(), section(kSigma) + 8, f.tm.pca.sigma(2)), "explained variance");
+  expect(put(fresh(), section(kU) + 8 * 3, 1.5), "U entry 3 = 1.5");
   // Metadata: types, members, ranges and row shapes, each named by its JSON pointer.
   const std::string role = "\"role\":\"" + f.tm.role + "\"";
   expect(edit(role, "\"role\":1"), "metadata /role: must be a string, not 1");
@@ -325,12 +332,12 @@ TEST_CASE("Model file: resealed values outside their bounds are errors naming th
     REQUIRE(open != std::string::npos);
     const std::size_t row_end = bytes.find(']', open);
     const std::size_t comma = bytes.rfind(',', row_end);
-    std::string b = bytes;
+    std::string& b = fresh();
     std::fill(b.begin() + comma, b.begin() + row_end, ' ');
     expect(b, "metadata /holdout/0/rmse_by_k/0: has 2 entries, expected 3");
     const std::size_t last_end = bytes.find("]]", open);
     const std::size_t last_open = bytes.rfind(",[", last_end);
-    b = bytes;
+    fresh();
     std::fill(b.begin() + last_open, b.begin() + last_end + 1, ' ');
     expect(b, "held-out errors of");
   }
