@@ -1,10 +1,11 @@
 # What every layer uses: errors (InputError, Cancelled), the one home of unit conversions, input files
-# read with a size limit, output files written atomically, content checksums (libxxhash), files trusted
+# read with a size limit, suggestions for mistyped names, output files written atomically, content checksums (libxxhash), files trusted
 # while unchanged since they were checked, the seeded
 # random generator and ConfigNode, the typed JSON reader whose errors name file, pointer, value and
 # bound. The standard library, nlohmann-json and libxxhash only.
 add_library(gantry_base STATIC
   src/checksum.cpp
+  src/closest_names.cpp
   src/input_file.cpp
   src/output_file.cpp
   src/config_node.cpp

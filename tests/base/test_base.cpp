@@ -11,6 +11,7 @@
 #include <string>
 
 #include "base/checksum.h"
+#include "base/closest_names.h"
 #include "base/config_node.h"
 #include "base/error.h"
 #include "base/input_file.h"
@@ -161,4 +162,23 @@ TEST_CASE("Unit conversions are each other's inverse, in radians and seconds", "
   CHECK(brdf::rad_to_deg(brdf::deg_to_rad(37.5)) == Approx(37.5));
   CHECK(brdf::us_to_s(2'500'000) == Approx(2.5));
   CHECK(brdf::s_to_us(brdf::us_to_s(123.0)) == Approx(123.0));
+}
+
+TEST_CASE("Mistyped names: the optimal-string-alignment distance and the nearest names", "[base]") {
+  // Worked values of the definition (Damerau's edits, no substring edited twice).
+  CHECK(brdf::edit_distance("", "") == 0);
+  CHECK(brdf::edit_distance("abc", "") == 3);
+  CHECK(brdf::edit_distance("kitten", "sitting") == 3);  // two substitutions, one insertion
+  CHECK(brdf::edit_distance("ca", "ac") == 1);           // one swap of neighbours
+  CHECK(brdf::edit_distance("ca", "abc") == 3);          // OSA, where unrestricted Damerau gives 2
+  CHECK(brdf::edit_distance("Blue", "blue") == 0);
+  CHECK(brdf::edit_distance("acrilyc", "acrylic") == 2);
+  const std::vector<std::string> names = {"blue-acrylic", "green-acrylic", "blue-fabric", "white-acrylic", "alum-bronze"};
+  CHECK(brdf::closest_names("blue-acrilyc", names) == std::vector<std::string>{"blue-acrylic"});
+  CHECK(brdf::closest_names("acrylic", names) == std::vector<std::string>{"blue-acrylic", "green-acrylic", "white-acrylic"});
+  CHECK(brdf::closest_names("qqqqqqqqqqqq", names).empty());
+  CHECK(brdf::closest_names(std::string(300, 'a'), names).empty());
+  CHECK(brdf::did_you_mean("blue-fabrik", names) == " (did you mean blue-fabric?)");
+  CHECK(brdf::did_you_mean("acrylic", names) == " (did you mean blue-acrylic, green-acrylic or white-acrylic?)");
+  CHECK(brdf::did_you_mean("zzz", names).empty());
 }

@@ -240,7 +240,7 @@ expect 0 "--wait" -- "$ctl" scan --help
 expect 0 "fetch" -- "$ctl" --help
 expect 2 "required" -- "$ctl" scan --samples 5
 expect 2 "--samples: Value 0 not in range" -- "$ctl" scan --samples 0 --name x
-expect 1 "no answer from the service" -- "$ctl" --url http://127.0.0.1:1 status
+expect 1 "no answer from http://127.0.0.1:1 .Connection.; is gantryd running there" -- "$ctl" --url http://127.0.0.1:1 status
 expect 2 "expected http://HOST:PORT" -- "$ctl" --url ftp://127.0.0.1:1 status
 
 echo "$fails failure(s)"

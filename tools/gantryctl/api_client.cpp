@@ -12,8 +12,19 @@ int exit_for(int status) {
   return kFailure;
 }
 
-nlohmann::json parse(const httplib::Result& r, const std::string& what) {
-  if (!r) throw CallError(kFailure, what + ": no answer from the service (" + httplib::to_string(r.error()) + ")");
+// No answer at all: where gantryctl looked, and what to check.
+[[noreturn]] void unanswered(const httplib::Result& r, const std::string& what, const std::string& url) {
+  const httplib::Error e = r.error();
+  std::string m = what + ": no answer from " + url + " (" + httplib::to_string(e) + ")";
+  if (e == httplib::Error::Connection || e == httplib::Error::ConnectionTimeout)
+    m += "; is gantryd running there? Start it with `gantryd --config FILE` (or `systemctl start gantryd`), or name its address with --url or $GANTRY_URL";
+  else if (e == httplib::Error::Read)
+    m += "; the service took longer than the client's timeout, or closed the connection";
+  throw CallError(kFailure, m);
+}
+
+nlohmann::json parse(const httplib::Result& r, const std::string& what, const std::string& url) {
+  if (!r) unanswered(r, what, url);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(r->body);
@@ -37,6 +48,10 @@ struct ApiClient::Impl {
 
 ApiClient::ApiClient(Endpoint e) : e_(std::move(e)) {
   if (e_.url.rfind("http://", 0) != 0) throw CallError(kRefused, "--url " + e_.url + ": expected http://HOST:PORT");
+  // "http://host:8750/" is the same service; a path beyond it is not one gantryd serves.
+  while (e_.url.size() > 7 && e_.url.back() == '/') e_.url.pop_back();
+  if (e_.url.find('/', 7) != std::string::npos)
+    throw CallError(kRefused, "--url " + e_.url + ": gantryd serves its API at the root; expected http://HOST:PORT, no path");
   impl_ = std::make_unique<Impl>(e_.url);
   if (!impl_->cli.is_valid()) throw CallError(kRefused, "--url " + e_.url + ": not a URL of the service");
   impl_->cli.set_connection_timeout(5, 0);
@@ -48,15 +63,15 @@ ApiClient::ApiClient(Endpoint e) : e_(std::move(e)) {
 
 ApiClient::~ApiClient() = default;
 
-nlohmann::json ApiClient::get(const std::string& path) { return parse(impl_->cli.Get(path), "GET " + path); }
+nlohmann::json ApiClient::get(const std::string& path) { return parse(impl_->cli.Get(path), "GET " + path, e_.url); }
 
 nlohmann::json ApiClient::post(const std::string& path, const nlohmann::json& body) {
-  return parse(impl_->cli.Post(path, body.dump(), "application/json"), "POST " + path);
+  return parse(impl_->cli.Post(path, body.dump(), "application/json"), "POST " + path, e_.url);
 }
 
 std::string ApiClient::get_bytes(const std::string& path) {
   auto r = impl_->cli.Get(path);
-  if (!r || r->status >= 400) parse(r, "GET " + path);
+  if (!r || r->status >= 400) parse(r, "GET " + path, e_.url);
   return r->body;
 }
 

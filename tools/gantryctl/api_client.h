@@ -3,7 +3,8 @@
 // to (docs/cli.md):
 //   0 success   1 failure (service unreachable, 5xx, the scan failed)   2 bad usage or a refused request
 //   (400, 404, 413)   3 wrong state (409: nothing to pause, queue full 429)   4 not authorised (401)
-//   5 the scan ended stopped, aborted or interrupted (resumable)
+//   5 the scan ended stopped, aborted or interrupted (resumable)   130 Ctrl-C while following a scan
+//   (the shell's code for SIGINT; the scan goes on)
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -15,7 +16,7 @@
 
 namespace gantryctl {
 
-enum Exit { kOk = 0, kFailure = 1, kRefused = 2, kConflict = 3, kUnauthorised = 4, kStopped = 5 };
+enum Exit { kOk = 0, kFailure = 1, kRefused = 2, kConflict = 3, kUnauthorised = 4, kStopped = 5, kInterrupted = 130 };
 // `gantryctl qc` (../shared/docs/interfaces.md): the verdict is the exit code, and every error is 1 or 2
 // (a refusal of any kind 2, anything else 1).
 enum QcExit { kQcPass = 0, kQcFail = 3, kQcUndecided = 4 };

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "gantryd/formats/scan_state.h"
 
 namespace gantryctl {
 
@@ -12,12 +13,18 @@ cli::Subcommand history_command(Globals& g) {
             };
             auto a = std::make_shared<Args>();
             c.add_option("--name", a->name, "Only this sample name");
-            c.add_option("--status", a->status, "Only this status (complete, failed, aborted, stopped, interrupted, ...)");
+            c.add_option("--status", a->status, std::string("Only this status (one of: ") + gantry::daemon::stored_state_names() + ")");
             c.add_option("--since", a->since, "Queued on or after (YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ)");
             c.add_option("--until", a->until, "Queued before");
             c.add_option("--qc-verdict", a->qc_verdict, "Only QC jobs with this verdict (pass, fail, undecided)");
             c.add_option("--limit", a->limit, "At most this many")->capture_default_str()->check(CLI::Range(1, 10000));
             return [&g, a] {
+              if (!a->status.empty()) {
+                const auto st = gantry::daemon::state_from_name(a->status);
+                if (!st || *st == gantry::daemon::ScanState::paused)
+                  throw CallError(kRefused, "--status " + a->status + ": not a status history keeps (one of: " +
+                                                gantry::daemon::stored_state_names() + ")");
+              }
               std::string q = "?limit=" + std::to_string(a->limit);
               for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"name", &a->name}, {"status", &a->status},
                                                {"since", &a->since}, {"until", &a->until}, {"qc_verdict", &a->qc_verdict}})

@@ -39,7 +39,8 @@ int run_qc(Globals& g, const Args& a) {
   if (g.json) print(r);
   else std::printf("QC job %s queued (position %d)\n", id.c_str(), r.value("position", 0));
   std::fflush(stdout);
-  const nlohmann::json rec = wait_for_scan(g.api(), id, r.value("event_seq", std::uint64_t{0}), g.json);
+  // Ctrl-C is exit 1 here: a QC job's codes other than its verdicts are 1 and 2 (interfaces.md).
+  const nlohmann::json rec = wait_for_scan(g.api(), id, r.value("event_seq", std::uint64_t{0}), g.json, kFailure);
   if (rec.value("state", std::string()) != "complete") {
     if (g.json) print(rec);
     else summary(rec);

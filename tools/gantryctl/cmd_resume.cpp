@@ -18,7 +18,7 @@ cli::Subcommand resume_command(Globals& g) {
               const nlohmann::json r = g.api().post(kApi + path);
               if (a->id.empty()) {
                 if (g.json) print(r);
-                else std::printf("%s\n", r.dump().c_str());
+                else std::printf("scan %s runs again\n", text(r, "scan").c_str());
                 return 0;
               }
               if (g.json) print(r);

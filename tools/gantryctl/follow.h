@@ -1,7 +1,9 @@
 #pragma once
-// Following a scan to its end: a live progress bar on stderr (sample k of n, the pose, the time left),
-// or with --json one JSON object per progress event on stdout.
+// Following a scan to its end: a live progress bar on stderr (sample k of n, the stage, the time left,
+// the pose; one line that fits the terminal), or with --json one JSON object per progress event on
+// stdout. A queued scan says its place, and why it waits when the e-stop holds the queue.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -10,11 +12,17 @@
 
 namespace gantryctl {
 
-// Waits until scan `id` ends (events after `after_seq`, and polling when the stream breaks); returns
-// its record (GET /api/v1/scans/ID).
-nlohmann::json wait_for_scan(ApiClient& api, const std::string& id, std::uint64_t after_seq, bool json);
+// Waits until scan `id` ends (events after `after_seq`, else after the record's own event_seq, and
+// polling when the stream breaks); returns its record (GET /api/v1/scans/ID). Ctrl-C meanwhile ends
+// gantryctl with `interrupt_exit` and a sentence: the scan goes on, and `gantryctl watch ID` follows it.
+nlohmann::json wait_for_scan(ApiClient& api, const std::string& id, std::optional<std::uint64_t> after_seq, bool json,
+                             int interrupt_exit = kInterrupted);
 // The exit code of a scan's final status: complete 0, failed 1, aborted/stopped/interrupted/cancelled 5.
 int exit_for_status(const std::string& status);
 bool terminal(const std::string& status);
+
+// The progress line for a terminal `columns` wide (at most columns - 1 characters, so that it never
+// wraps): the bar, "sample k of n", the stage, the time left and as much of the pose as fits.
+std::string progress_line(const nlohmann::json& progress, int columns);
 
 }  // namespace gantryctl

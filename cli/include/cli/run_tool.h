@@ -102,6 +102,8 @@ struct Subcommand {
 
 // What a tool adds to the shared main(): options of its own before the subcommand (gantryctl's
 // --url), and its own exit codes for the errors it knows (nullopt: the shared mapping below).
+inline constexpr const char* kLogPattern = "%Y-%m-%d %H:%M:%S.%e %z %^%l%$ %n: %v";
+
 struct ToolHooks {
   std::function<void(CLI::App&)> options;
   std::function<std::optional<int>(const std::exception& e, const std::string& who)> exit_code;
@@ -126,9 +128,11 @@ inline int run_tool(const char* tool, const char* description, const std::vector
   }
   if (const auto code = parse_command_line(app, argc, argv)) return *code;
   // Logs go to standard error: standard output is the command's result (and a service's readiness line).
-  spdlog::set_default_logger(spdlog::stderr_color_mt(std::string(tool) + "-log"));
+  // Each line: local date and time with its UTC offset, the level (coloured on a terminal: warnings
+  // yellow, errors red) and the program: "2026-12-24 15:04:16.223 +00:00 warning gantryd: ...".
+  spdlog::set_default_logger(spdlog::stderr_color_mt(tool));
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
-  spdlog::set_pattern("[%H:%M:%S.%e] %v");
+  spdlog::set_pattern(kLogPattern);
   auto run = [&](const std::string& name, const std::function<int()>& action) {
     const std::string who = name.empty() ? std::string(tool) : std::string(tool) + " " + name;
     try {

@@ -33,4 +33,6 @@ bool is_resumable(ScanState s) {
 
 const char* state_names() { return "queued, running, paused, complete, failed, aborted, stopped, interrupted, cancelled"; }
 
+const char* stored_state_names() { return "queued, running, complete, failed, aborted, stopped, interrupted, cancelled"; }
+
 }  // namespace gantry::daemon

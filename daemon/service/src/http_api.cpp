@@ -67,7 +67,8 @@ HistoryQuery history_query(const HttpRequest& req) {
     const std::string& name = *req.param("status");
     q.status = state_from_name(name);
     if (!q.status || *q.status == ScanState::paused)
-      throw ServiceError(400, "status: \"" + name.substr(0, 32) + "\" is no scan status", "status");
+      throw ServiceError(400, "status: \"" + name.substr(0, 32) + "\" is no status a scan has in history (one of: " +
+                                  stored_state_names() + ")", "status");
   }
   if (req.param("qc_verdict")) {
     q.qc_verdict = *req.param("qc_verdict");

@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "base/closest_names.h"
 #include "base/error.h"
 #include "base/input_file.h"
 #include "brdf/dirs_file.h"
@@ -26,6 +27,9 @@ namespace gantry::daemon {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Why queued scans wait while the e-stop is latched, and what lets them go (status, scan records).
+constexpr const char* kHeldByEstop = "the emergency stop is latched: no queued scan starts until `gantryctl reset` (POST /api/v1/reset)";
 
 double wall_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -211,7 +215,19 @@ void Service::check_material(const std::string& spec) const {
   if (!safe_name(spec)) throw RequestError("material", "\"" + spec + "\" is not a material name (letters, digits, . _ -; no folders)");
   for (const char* ext : {"", ".binary", ".json"})
     if (fs::is_regular_file(fs::symlink_status(*o_.materials / (spec + ext)))) return;
-  throw RequestError("material", "unknown material \"" + spec + "\" (not in " + o_.materials->string() + ")");
+  throw RequestError("material", "unknown material \"" + spec + "\" (not in " + o_.materials->string() + ")" +
+                                     brdf::did_you_mean(spec, material_names()));
+}
+
+std::vector<std::string> Service::material_names() const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(*o_.materials, ec)) {
+    const fs::path& p = e.path();
+    if ((p.extension() == ".binary" || p.extension() == ".json") && e.is_regular_file(ec)) names.push_back(p.stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 QcReference Service::reference(const std::string& spec) const {
@@ -292,6 +308,8 @@ nlohmann::json Service::status() {
     nlohmann::json q = nlohmann::json::array();
     for (const auto& id : queue_) q.push_back(id);
     s["queue"] = q;
+    if (estop_ && !queue_.empty()) s["held"] = kHeldByEstop;
+    s["event_seq"] = events_.last_seq();
     if (current_) {
       const Job& j = jobs_.at(*current_);
       s["scan"] = j.id;
@@ -393,6 +411,12 @@ nlohmann::json Service::scan(const std::string& id) {
       nlohmann::json j = to_json(it->second.record);
       j["state"] = state_name(it->second.state);
       j["progress"] = to_json(it->second.progress);
+      // The scan's end is published under this lock: events after event_seq include it.
+      j["event_seq"] = events_.last_seq();
+      if (const auto q = std::find(queue_.begin(), queue_.end(), id); q != queue_.end()) {
+        j["position"] = q - queue_.begin() + 1;
+        if (estop_) j["held"] = kHeldByEstop;
+      }
       return j;
     }
   }

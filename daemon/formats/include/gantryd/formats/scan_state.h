@@ -25,5 +25,7 @@ bool is_final(ScanState s);      // complete .. cancelled
 bool is_resumable(ScanState s);  // interrupted, aborted, stopped, failed
 // Every name, in the table's order ("queued, running, ..."), for messages.
 const char* state_names();
+// The names history keeps (every one but paused), for history's status filter.
+const char* stored_state_names();
 
 }  // namespace gantry::daemon

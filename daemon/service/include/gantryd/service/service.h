@@ -118,6 +118,7 @@ class Service {
   HistoryRecord record_of(const std::string& id);
   std::shared_ptr<const brdf::Material> material(const std::string& spec) const;
   void check_material(const std::string& spec) const;
+  std::vector<std::string> material_names() const;  // the --materials folder's .binary and .json files, without extension
   // A QC reference: a complete scan of this service by id, else a material as `material`.
   QcReference reference(const std::string& spec) const;
   // What the service takes beyond the request's own format (named direction sets and their n, no
