@@ -45,10 +45,12 @@ endif()
 if(GANTRY_WERROR)
   add_compile_options(-Werror)
 endif()
-# A unity build (scripts/setup turns it on) compiles each target's files in batches, one translation
-# unit per batch: the heavy headers (Eigen, nlohmann/json, CLI11, Catch2) are parsed once per batch, not
-# once per file. Names in a file's anonymous namespace must then be unique within its target. GCC's
-# -Wsubobject-linkage takes an included .cpp for a header, so it is off there.
+# A unity build compiles each target's files in batches, one translation unit per batch: the heavy
+# headers (Eigen, nlohmann/json, CLI11, Catch2) are parsed once per batch, not once per file.
+# scripts/setup uses batches of 32 (everything on 2 cores in 298 s against 342 s with CMake's 8,
+# docs/benchmarks.md); scripts/fuzz keeps 8 (its small fuzz targets: larger batches leave a core idle).
+# Names in a file's anonymous namespace must be unique within its target. GCC's -Wsubobject-linkage
+# takes an included .cpp for a header, so it is off there.
 if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-subobject-linkage)
 endif()
