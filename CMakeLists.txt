@@ -33,8 +33,13 @@ if(GANTRY_FUZZ)
     message(FATAL_ERROR "GANTRY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
   set(GANTRY_WERROR OFF)
+  # Line tables only: a sanitizer's report names file and line; full debug information costs compile
+  # time no report uses.
+  foreach(flags CMAKE_C_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS_RELWITHDEBINFO)
+    string(REGEX REPLACE "(^| )-g( |$)" " " ${flags} "${${flags}}")
+  endforeach()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g -Wno-unknown-pragmas)
+                      -fno-omit-frame-pointer -gline-tables-only -Wno-unknown-pragmas)
   add_link_options(-fsanitize=address,undefined)
 elseif(GANTRY_SANITIZE)
   # Sanitizer instrumentation makes GCC 12 report false -Wmaybe-uninitialized (std::regex, std::function).
