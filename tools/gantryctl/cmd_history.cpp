@@ -19,12 +19,9 @@ cli::Subcommand history_command(Globals& g) {
             c.add_option("--qc-verdict", a->qc_verdict, "Only QC jobs with this verdict (pass, fail, undecided)");
             c.add_option("--limit", a->limit, "At most this many")->capture_default_str()->check(CLI::Range(1, 10000));
             return [&g, a] {
-              if (!a->status.empty()) {
-                const auto st = gantry::daemon::state_from_name(a->status);
-                if (!st || *st == gantry::daemon::ScanState::paused)
-                  throw CallError(kRefused, "--status " + a->status + ": not a status history keeps (one of: " +
-                                                gantry::daemon::stored_state_names() + ")");
-              }
+              if (!a->status.empty() && !gantry::daemon::stored_state_from_name(a->status))
+                throw CallError(kRefused, "--status " + a->status + ": not a status history keeps (one of: " +
+                                              gantry::daemon::stored_state_names() + ")");
               std::string q = "?limit=" + std::to_string(a->limit);
               for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"name", &a->name}, {"status", &a->status},
                                                {"since", &a->since}, {"until", &a->until}, {"qc_verdict", &a->qc_verdict}})

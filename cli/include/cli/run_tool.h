@@ -100,10 +100,11 @@ struct Subcommand {
   std::function<std::function<int()>(CLI::App&)> add;  // registers options, returns the action
 };
 
-// What a tool adds to the shared main(): options of its own before the subcommand (gantryctl's
-// --url), and its own exit codes for the errors it knows (nullopt: the shared mapping below).
+// Every tool's log line (spdlog): local date and time with its UTC offset, the level, the program.
 inline constexpr const char* kLogPattern = "%Y-%m-%d %H:%M:%S.%e %z %^%l%$ %n: %v";
 
+// What a tool adds to the shared main(): options of its own before the subcommand (gantryctl's
+// --url), and its own exit codes for the errors it knows (nullopt: the shared mapping below).
 struct ToolHooks {
   std::function<void(CLI::App&)> options;
   std::function<std::optional<int>(const std::exception& e, const std::string& who)> exit_code;

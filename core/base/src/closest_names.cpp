@@ -15,10 +15,8 @@ std::string lowered(std::string_view s) {
   return out;
 }
 
-}  // namespace
-
-int edit_distance(std::string_view a_in, std::string_view b_in) {
-  const std::string a = lowered(a_in), b = lowered(b_in);
+// The optimal-string-alignment distance of a and b as given (case counts).
+int osa_distance(std::string_view a, std::string_view b) {
   const std::size_t n = a.size(), m = b.size();
   // d[i][j]: distance of a's first i and b's first j characters (Damerau's recurrence with the
   // restriction that no substring is edited twice), three rows kept.
@@ -37,6 +35,10 @@ int edit_distance(std::string_view a_in, std::string_view b_in) {
   return prev[m];
 }
 
+}  // namespace
+
+int edit_distance(std::string_view a, std::string_view b) { return osa_distance(lowered(a), lowered(b)); }
+
 std::vector<std::string> closest_names(std::string_view wanted, const std::vector<std::string>& names, std::size_t limit) {
   if (wanted.size() > 256) return {};  // no name is that long; the distance's cost is |a| |b|
   const int bound = std::max<int>(2, static_cast<int>(wanted.size()) / 4);
@@ -44,7 +46,7 @@ std::vector<std::string> closest_names(std::string_view wanted, const std::vecto
   std::vector<std::pair<int, std::size_t>> near;
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string n = lowered(names[i]);
-    const int d = !w.empty() && n != w && n.find(w) != std::string::npos ? 1 : edit_distance(w, n);
+    const int d = !w.empty() && n != w && n.find(w) != std::string::npos ? 1 : osa_distance(w, n);
     if (d <= bound) near.emplace_back(d, i);
   }
   std::stable_sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

@@ -1,5 +1,6 @@
 #include "gantryd/formats/scan_state.h"
 
+#include <string>
 #include <utility>
 
 namespace gantry::daemon {
@@ -31,8 +32,31 @@ bool is_resumable(ScanState s) {
   return s == ScanState::interrupted || s == ScanState::aborted || s == ScanState::stopped || s == ScanState::failed;
 }
 
-const char* state_names() { return "queued, running, paused, complete, failed, aborted, stopped, interrupted, cancelled"; }
+std::optional<ScanState> stored_state_from_name(std::string_view name) {
+  const auto s = state_from_name(name);
+  return s == ScanState::paused ? std::nullopt : s;
+}
 
-const char* stored_state_names() { return "queued, running, complete, failed, aborted, stopped, interrupted, cancelled"; }
+namespace {
+
+// The table's names, in its order, joined by ", " (paused left out when only stored states are asked).
+std::string joined_names(bool stored_only) {
+  std::string out;
+  for (const auto& [state, name] : kStates)
+    if (!(stored_only && state == ScanState::paused)) out.append(out.empty() ? "" : ", ").append(name);
+  return out;
+}
+
+}  // namespace
+
+const char* state_names() {
+  static const std::string names = joined_names(false);
+  return names.c_str();
+}
+
+const char* stored_state_names() {
+  static const std::string names = joined_names(true);
+  return names.c_str();
+}
 
 }  // namespace gantry::daemon

@@ -65,8 +65,8 @@ HistoryQuery history_query(const HttpRequest& req) {
   if (req.param("name")) q.name = *req.param("name");
   if (req.param("status")) {
     const std::string& name = *req.param("status");
-    q.status = state_from_name(name);
-    if (!q.status || *q.status == ScanState::paused)
+    q.status = stored_state_from_name(name);
+    if (!q.status)
       throw ServiceError(400, "status: \"" + name.substr(0, 32) + "\" is no status a scan has in history (one of: " +
                                   stored_state_names() + ")", "status");
   }

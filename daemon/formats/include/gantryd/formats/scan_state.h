@@ -25,7 +25,8 @@ bool is_final(ScanState s);      // complete .. cancelled
 bool is_resumable(ScanState s);  // interrupted, aborted, stopped, failed
 // Every name, in the table's order ("queued, running, ..."), for messages.
 const char* state_names();
-// The names history keeps (every one but paused), for history's status filter.
+// The states history keeps (every one but paused, which is live only): history's status filter.
+std::optional<ScanState> stored_state_from_name(std::string_view name);
 const char* stored_state_names();
 
 }  // namespace gantry::daemon
