@@ -55,7 +55,17 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+set(GANTRY_CONSOLE_FILES index.html console.js console.css)
+list(TRANSFORM GANTRY_CONSOLE_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/service/console/ OUTPUT_VARIABLE GANTRY_CONSOLE_SOURCES)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/console_files.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/console_files.cpp -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/service/console
+          "-DFILES=${GANTRY_CONSOLE_FILES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/service/console/embed.cmake
+  DEPENDS ${GANTRY_CONSOLE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/service/console/embed.cmake
+  COMMENT "Embedding the web console"
+  VERBATIM)
 add_library(gantry_service STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/console_files.cpp
   service/src/event_bus.cpp
   service/src/history.cpp
   service/src/service.cpp

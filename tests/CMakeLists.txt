@@ -90,9 +90,15 @@ add_test(NAME service_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR
                                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
                                      ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
 set_tests_properties(service_client PROPERTIES LABELS loopback TIMEOUT 900)
+# The web console in Debian's chromium (headless, through chromium-driver and python3-selenium): each
+# page against a running service, a scan followed to its end, a QC job's verdict, the e-stop button.
+add_test(NAME service_console COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_console.py
+                                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
+                                      ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
+set_tests_properties(service_console PROPERTIES LABELS loopback TIMEOUT 900)
 # Under the sanitizers everything runs about ten times slower: the tests that wait on real time scale
 # their waits by GANTRY_TEST_TIME_SCALE.
 if(GANTRY_SANITIZE)
-  set_tests_properties(service service_attack service_client PROPERTIES TIMEOUT 9000 ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
+  set_tests_properties(service service_attack service_client service_console PROPERTIES TIMEOUT 9000 ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
   set_tests_properties(dry_run_protocols PROPERTIES ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
 endif()

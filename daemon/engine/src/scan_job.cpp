@@ -293,7 +293,13 @@ class ScanJob {
     };
     h.before_pose = [&](int k, int, const PlannedPose& p) { return before_pose(k, p); };
     h.on_sample = [&](const ScanSample& s) { on_sample(s); };
-    if (qc_) h.enough = [&] { return qc_->update(brdf_samples(measured_), static_cast<int>(measured_.size()) >= out_.samples_total); };
+    if (qc_)
+      h.enough = [&] {
+        const bool enough = qc_->update(brdf_samples(measured_), static_cast<int>(measured_.size()) >= out_.samples_total);
+        if (qc_->assessed_samples() > 0)
+          progress_.qc = {{"verdict", brdf::qc::to_string(qc_->verdict())}, {"samples", qc_->assessed_samples()}};
+        return enough;
+      };
     h.remeasure = [&] { return disagreeing(); };
     return h;
   }
@@ -329,6 +335,11 @@ class ScanJob {
     s.value.f = back.value.f;
     s.value.sigma = back.value.sigma;
     progress_.pose = nullptr;
+    progress_.sample = line;
+    struct Once {
+      nlohmann::json& sample;
+      ~Once() { sample = nullptr; }
+    } once{progress_.sample};
     if (s.attempt == 2) {
       remeasured_.push_back(s);
       emit("measuring");
@@ -456,6 +467,7 @@ class ScanJob {
   void qc_verdict() {
     qc_->update(brdf_samples(final_samples_), true);
     out_.qc_verdict = brdf::qc::to_string(qc_->verdict());
+    progress_.qc = {{"verdict", *out_.qc_verdict}, {"samples", qc_->assessed_samples()}};
     nlohmann::json& q = out_.json["qc"];
     q = qc_->report(out_.samples_total);
     std::string why;
@@ -505,6 +517,8 @@ nlohmann::json to_json(const ScanProgress& p) {
                       {"samples_total", p.total}, {"pose", p.pose},       {"elapsed_s", p.elapsed_s},
                       {"time_left_s", p.left_s}};
   j["last_exposure_s"] = p.last_exposure_s ? nlohmann::json(*p.last_exposure_s) : nlohmann::json(nullptr);
+  if (!p.sample.is_null()) j["sample"] = p.sample;
+  if (!p.qc.is_null()) j["qc"] = p.qc;
   return j;
 }
 

@@ -4,11 +4,13 @@
 
 #include <regex>
 #include <set>
+#include <string_view>
 
 #include <spdlog/spdlog.h>
 
 #include "base/error.h"
 #include "base/input_file.h"
+#include "gantryd/service/console_files.h"
 #include "gantryd/service/history.h"
 
 namespace gantry::daemon {
@@ -55,6 +57,33 @@ std::string content_type(const fs::path& p) {
   if (e == ".png") return "image/png";
   if (e == ".pgm") return "image/x-portable-graymap";
   return "application/octet-stream";
+}
+
+// The console's page and its scripts: no data in them, so served without the token (a browser cannot
+// send one with a page load); every call they make is an API call under the token rules. A policy
+// keeps the page to this origin's scripts and styles.
+std::optional<HttpResponse> console_file(const HttpRequest& req) {
+  constexpr std::string_view kPrefix = "/console/";
+  std::string_view name;
+  if (req.has_nul) return std::nullopt;
+  if (req.path == "/") name = "index.html";
+  else if (std::string_view(req.path).substr(0, kPrefix.size()) == kPrefix) name = std::string_view(req.path).substr(kPrefix.size());
+  else return std::nullopt;
+  for (const ConsoleFile& f : console_files()) {
+    if (f.name != name) continue;
+    if (req.method != "GET") return error(405, "method " + req.method.substr(0, 16) + " not allowed on " + req.path.substr(0, 128));
+    HttpResponse r;
+    r.body.assign(reinterpret_cast<const char*>(f.data), f.size);
+    const auto ends = [&](std::string_view e) { return name.size() >= e.size() && name.substr(name.size() - e.size()) == e; };
+    r.content_type = ends(".html") ? "text/html; charset=utf-8" : ends(".js") ? "text/javascript; charset=utf-8"
+                                                                : ends(".css") ? "text/css; charset=utf-8" : "application/octet-stream";
+    r.headers.push_back({"Content-Security-Policy",
+                         "default-src 'self'; img-src 'self' blob: data:; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"});
+    r.headers.push_back({"X-Content-Type-Options", "nosniff"});
+    r.headers.push_back({"Cache-Control", "no-cache"});
+    return r;
+  }
+  return std::nullopt;
 }
 
 HistoryQuery history_query(const HttpRequest& req) {
@@ -171,6 +200,7 @@ struct ApiServer::Impl {
   }
 
   HttpResponse handle(const HttpRequest& req) {
+    if (auto r = console_file(req)) return *r;
     if (auto r = refuse_unauthorised(req)) return *r;
     bool path_known = false;
     for (const auto& route : table) {

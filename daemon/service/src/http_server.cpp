@@ -384,6 +384,10 @@ MHD_Result HttpServer::Impl::on_request(void* cls, MHD_Connection* mc, const cha
     s->version = version ? version : "";
     s->req.method = method ? method : "";
     s->req.path = url ? url : "";
+    // libmicrohttpd decodes %00 in the path to a NUL that ends it ("/%00" reads as "/").
+    if (const std::string path = s->raw_uri.substr(0, s->raw_uri.find('?'));
+        path.find("%00") != std::string::npos || path.find('\0') != std::string::npos)
+      s->req.has_nul = true;
     impl->set_phase(conn_of(mc), Phase::uploading);
     const char* len = MHD_lookup_connection_value(mc, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
     if (len && std::strtoull(len, nullptr, 10) > impl->limits.max_body_bytes) {

@@ -52,6 +52,8 @@ struct ScanProgress {
   std::optional<double> last_exposure_s;  // the last sample's exposure time
   double elapsed_s = 0;    // gantry time since this run of the scan began
   double left_s = 0;       // planned time of the poses left (moves, settle, exposures)
+  nlohmann::json sample;   // on the event right after a sample: its journal line (journal.h), else null
+  nlohmann::json qc;       // a QC job's running verdict {"verdict", "samples"} once assessed, else null
 };
 nlohmann::json to_json(const ScanProgress& p);
 // Removes what a killed write left in a scan folder (temporary files, plot scratch folders): at a

@@ -47,7 +47,7 @@ struct HttpRequest {
   HttpPairs headers;         // in order, names as sent
   std::string body;
   std::string client;        // the peer's address
-  bool has_nul = false;      // a header or query value held a NUL byte
+  bool has_nul = false;      // the path, a header or a query value held a NUL byte
   // Bytes of the request head (request line to blank line) beyond "METHOD URI VERSION\r\n", each
   // header as "Name: value\r\n" and "\r\n": a value libmicrohttpd cut at a NUL byte, or whitespace
   // around a value. 0 for a canonical head (one written with bare LF or "Name:value" counts 0 too).
