@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -258,4 +259,69 @@ TEST_CASE("scan job: a sample that disagrees with the rest is measured once more
     CHECK(*rep.mapped_rmse < *clean.mapped_rmse * 1.3 + 0.02);
   }
   CHECK(seen);
+}
+
+TEST_CASE("scan job: planning and preparing report their steps and the time they leave, the warm-up included", "[job][progress]") {
+  const fs::path f = job_scratch("honest-time");
+  auto s = session();
+  d::JobControl c;
+  std::vector<d::ScanProgress> seen;
+  d::ScanJobOptions o;
+  o.scan_id.assign("job-h");
+  o.folder = f;
+  o.on_progress = [&](const d::ScanProgress& p) { seen.push_back(p); };
+  d::ScanRequest r = request(6);
+  r.restarts = 6;
+  const auto rep = d::run_scan_job(*s, r, c, o);
+  REQUIRE(rep.status == d::ScanState::complete);
+  const double warmup_s = rep.json["times"]["warmup_s"].get<double>();
+  const double total_s = rep.json["times"]["total_s"].get<double>();
+  REQUIRE(warmup_s > 0);
+
+  // Planning: the sample count from the start, the optimiser's restarts each with its time left.
+  REQUIRE(!seen.empty());
+  CHECK(seen.front().stage == "planning");
+  CHECK(seen.front().total == 6);
+  std::vector<double> restarts_left;
+  for (const auto& p : seen)
+    if (p.stage == "planning" && p.step == "optimising directions" && p.step_left_s) restarts_left.push_back(*p.step_left_s);
+  CHECK(restarts_left.size() == 6);
+  CHECK((!restarts_left.empty() && restarts_left.back() == 0));
+  // Preparing: homing, dark frames, then the warm-up counting down; the time left is the whole scan's.
+  std::vector<std::string> steps;
+  std::vector<double> warmup_left;
+  const d::ScanProgress* first = nullptr;
+  for (const auto& p : seen) {
+    if (p.stage != "preparing" || p.step.empty()) continue;
+    if (!first) first = &p;
+    if (steps.empty() || steps.back() != p.step) steps.push_back(p.step);
+    if (p.step == "lamp warm-up") warmup_left.push_back(*p.step_left_s);
+  }
+  CHECK(steps == std::vector<std::string>{"homing", "dark frames", "lamp warm-up"});
+  REQUIRE(warmup_left.size() >= 2);
+  CHECK(warmup_left.front() == Approx(warmup_s));
+  CHECK(std::is_sorted(warmup_left.rbegin(), warmup_left.rend()));
+  REQUIRE(first);
+  // Homing, dark frames, warm-up, calibration and the poses: within 10 % of what the scan took.
+  CHECK(first->left_s > warmup_s);
+  CHECK(first->left_s == Approx(total_s).epsilon(0.10));
+  for (const auto& p : seen)
+    if (p.stage == "measuring") CHECK(p.step.empty());
+}
+
+TEST_CASE("scan job: an abort during the lamp's warm-up ends the scan within one step of it", "[job][progress]") {
+  const fs::path f = job_scratch("warmup-abort");
+  auto s = session();
+  d::JobControl c;
+  int warmup_events = 0;
+  d::ScanJobOptions o;
+  o.scan_id.assign("job-w");
+  o.folder = f;
+  o.on_progress = [&](const d::ScanProgress& p) {
+    if (p.step == "lamp warm-up" && ++warmup_events == 3) c.stop(d::StopKind::abort);
+  };
+  const auto rep = d::run_scan_job(*s, request(4), c, o);
+  CHECK(rep.status == d::ScanState::aborted);
+  CHECK(warmup_events == 3);
+  CHECK_THAT(rep.json.dump(), Contains("stopped during the lamp's warm-up"));
 }

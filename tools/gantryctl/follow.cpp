@@ -75,6 +75,11 @@ std::string progress_line(const nlohmann::json& p, int columns) {
   std::snprintf(head, sizeof head, " sample %d of %d  %-12s left %s", done, total, p.value("stage", std::string("?")).c_str(),
                 clock_text(p.value("time_left_s", 0.0)).c_str());
   line += head;
+  if (p.contains("step") && p["step"].is_string()) {
+    line += "  (" + p["step"].get<std::string>();
+    if (p.contains("step_left_s") && p["step_left_s"].is_number()) line += " " + clock_text(p["step_left_s"].get<double>());
+    line += ")";
+  }
   if (p.contains("pose") && p["pose"].is_object())
     for (const auto& [k, v] : p["pose"].items()) {
       char x[64];

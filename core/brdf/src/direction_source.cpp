@@ -65,6 +65,7 @@ DirectionDraw optimized_draw(const Model& model, const DirectionRequest& req, in
   o.objective = req.objective;
   o.ridge = req.ridge;
   o.cancelled = req.cancelled;
+  o.on_restart = req.on_restart;
   const DirectionSet s = optimize_directions(model, o);
   return from_rows(model, s.rows, s.condition_number);
 }

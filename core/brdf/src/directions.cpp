@@ -179,6 +179,7 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
   std::vector<std::pair<std::vector<std::int32_t>, double>> results(static_cast<std::size_t>(o.restarts));
   std::vector<long> evals(static_cast<std::size_t>(o.restarts), 0);
   std::atomic<bool> stop{false};
+  std::atomic<int> ended{0};
 #pragma omp parallel for schedule(dynamic, 1)
   for (int r = 0; r < o.restarts; ++r) {
     if (stop || (o.cancelled && o.cancelled())) {
@@ -188,6 +189,7 @@ DirectionSet optimize_directions(const Model& model, const OptimizerOptions& o) 
     Search local = s;
     results[static_cast<std::size_t>(r)] = local.run(r);
     evals[static_cast<std::size_t>(r)] = local.evaluations;
+    if (o.on_restart) o.on_restart(++ended, o.restarts);
   }
 
   if (stop) throw Cancelled("optimising the directions: cancelled");

@@ -149,8 +149,12 @@ DryRunResult dry_run(const DryRunOptions& o) {
   ScanJobOptions jo;
   jo.scan_id = run;
   jo.folder = folder.staging();
-  jo.on_progress = [](const ScanProgress& p) {
-    spdlog::info("{}: {} {}/{}, {:.0f} s left", p.scan, p.stage, p.done, p.total, p.left_s);
+  // One line per stage, step and sample, not one per restart of the optimiser or step of the warm-up.
+  jo.on_progress = [last = std::string()](const ScanProgress& p) mutable {
+    std::string now = p.stage + "|" + p.step + "|" + std::to_string(p.done);
+    if (now == last) return;
+    last = std::move(now);
+    spdlog::info("{}: {}{}{} {}/{}, {:.0f} s left", p.scan, p.stage, p.step.empty() ? "" : ": ", p.step, p.done, p.total, p.left_s);
   };
   const ScanReport r = run_scan_job(session, o.request, control, jo);
   folder.commit(run);

@@ -57,11 +57,22 @@ hw::Result<hw::Frame> Measurer::capture(double exposure_us) {
   return last;
 }
 
+namespace {
+// The two exposures of the dark frames [us]: the shortest, and the longest up to 1 s (dark current is
+// linear in time, so two suffice for offset and rate).
+std::pair<double, double> dark_exposures_us(const CameraConfig& c) { return {c.exposure_min_us, std::min(c.exposure_max_us, 1e6)}; }
+}  // namespace
+
+double Measurer::dark_estimate_s() const {
+  const auto [ta, tb] = dark_exposures_us(g_.camera);
+  return g_.measurement.dark_frames * brdf::us_to_s(ta + tb);
+}
+
 hw::Status Measurer::measure_dark() {
   const Region full{0, 0, g_.camera.width_px, g_.camera.height_px};
   if (auto s = camera_.set_region(full); !s) return s;
   region_ = full;
-  const double ta = g_.camera.exposure_min_us, tb = std::min(g_.camera.exposure_max_us, 1e6);
+  const auto [ta, tb] = dark_exposures_us(g_.camera);
   const std::size_t n = static_cast<std::size_t>(full.width) * full.height;
   std::vector<double> da(n, 0), db(n, 0);
   for (auto [t, acc] : {std::pair{ta, &da}, std::pair{tb, &db}}) {

@@ -1,5 +1,6 @@
 #include "gantryd/engine/motion_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -60,6 +61,19 @@ hw::Status MotionController::home(MotionReport* report) {
     if (!st->homed) need.push_back(a);
   }
   return home_axes(need);
+}
+
+double MotionController::homing_estimate_s() {
+  double longest = 0;
+  for (auto* a : axes_) {
+    const auto st = a->state();
+    if (!st || st->homed) continue;
+    const auto& cfg = a->spec();
+    // The switch sits where homing leaves the axis (home_position).
+    const double to_switch = std::min(std::abs(cfg.home_position - st->position), cfg.max - cfg.min);
+    longest = std::max(longest, trapezoid_time_s(to_switch, cfg.max_velocity * 0.5, cfg.acceleration));
+  }
+  return longest;
 }
 
 std::size_t MotionController::index_of(const std::string& device) const {

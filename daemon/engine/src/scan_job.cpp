@@ -1,8 +1,10 @@
 #include "gantryd/engine/scan_job.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include <spdlog/spdlog.h>
@@ -58,12 +60,21 @@ class ScanJob {
       qc_ = std::make_unique<QcEvaluator>(session_.qc_predictor(), *request_.qc, session_.resolve_reference(request_.qc->reference),
                                           request_.reconstruction, truth_.get());
     out_.material_name = truth_ ? truth_->name() : request_.name;
+    progress_.total = request_.samples;
+    preparation_s_ = session_.scanner().preparation_estimate().total_s();
+    progress_.left_s = preparation_s_;
     emit("planning");
+    timer_.set_on_begin([&](const std::string& stage) { planning_step(stage); });
     try {
-      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); }, &timer_, &plan_source_);
+      sp_ = &session_.plan(request_, [&] { return control_.stop_requested(); }, &timer_, &plan_source_,
+                           [&](int ended, int restarts) { optimiser_progress(ended, restarts); });
     } catch (const brdf::Cancelled&) {
+      timer_.set_on_begin({});
       return end_stopped({{"name", request_.name}, {"request", to_json(request_)}}, "planning");
     }
+    timer_.set_on_begin({});
+    progress_.step.clear();
+    progress_.step_left_s.reset();
     out_.samples_total = static_cast<int>(sp_->plan.poses.size());
     progress_.total = out_.samples_total;
     return std::nullopt;
@@ -218,6 +229,10 @@ class ScanJob {
  private:
   void emit(const std::string& stage) {
     progress_.stage = stage;
+    if (stage != "planning" && stage != "preparing") {  // only they have steps
+      progress_.step.clear();
+      progress_.step_left_s.reset();
+    }
     if (o_.on_progress) o_.on_progress(progress_);
   }
 
@@ -289,7 +304,15 @@ class ScanJob {
     h.on_stage = [&](const std::string& s) {
       frame_kind_ = s == "calibrating" ? "tile" : "sample";
       progress_.elapsed_s = dev_.clock->now_s() - t_start_;
+      if (s == "preparing") progress_.left_s = preparation_s_ + time_left_s();
       if (s != "measuring" || progress_.stage != "measuring") emit(s);
+    };
+    h.on_step = [&](const std::string& step, double step_left_s, double preparation_left_s) {
+      progress_.step = step;
+      progress_.step_left_s = step_left_s;
+      progress_.elapsed_s = dev_.clock->now_s() - t_start_;
+      progress_.left_s = preparation_left_s + time_left_s();
+      emit("preparing");
     };
     h.before_pose = [&](int k, int, const PlannedPose& p) { return before_pose(k, p); };
     h.on_sample = [&](const ScanSample& s) { on_sample(s); };
@@ -304,8 +327,33 @@ class ScanJob {
     return h;
   }
 
-  // Planned time of the poses not yet measured (moves, settle, the planning exposure).
+  // The planning stage's steps (StageTimer stages plan.*) as they begin.
+  void planning_step(const std::string& stage) {
+    static const std::pair<const char*, const char*> kSteps[] = {
+        {"plan.cache", "plan cache"}, {"plan.mask", "reachable cells"}, {"plan.directions", "optimising directions"}, {"plan.tour", "tour"}};
+    for (const auto& [name, step] : kSteps)
+      if (stage == name) {
+        std::lock_guard lock(planning_mutex_);
+        progress_.step = step;
+        progress_.step_left_s.reset();
+        if (stage == "plan.directions") directions_start_ = std::chrono::steady_clock::now();
+        emit("planning");
+      }
+  }
+
+  // After each of the optimiser's restarts (from its threads): the rest extrapolated from those ended.
+  void optimiser_progress(int ended, int restarts) {
+    std::lock_guard lock(planning_mutex_);
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - directions_start_).count();
+    progress_.step = "optimising directions";
+    progress_.step_left_s = ended > 0 ? elapsed_s / ended * (restarts - ended) : 0.0;
+    progress_.left_s = *progress_.step_left_s + preparation_s_;
+    emit("planning");
+  }
+
+  // Planned time of the poses not yet measured (moves, settle, the planning exposure); 0 before the plan.
   double time_left_s() const {
+    if (!sp_) return 0;
     double t = 0;
     for (const auto& p : sp_->plan.poses)
       if (!done_.count(p.index)) t += p.move_time_s + cfg_.measurement.settle_s + cfg_.measurement.planning_exposure_s;
@@ -485,6 +533,9 @@ class ScanJob {
   const std::filesystem::path journal_path_;
   brdf::ReconstructionOptions ro_;
   ScanProgress progress_;
+  double preparation_s_ = 0;  // Scanner::preparation_estimate() when the scan began [gantry s]
+  std::mutex planning_mutex_;  // the optimiser tells its progress from its threads
+  std::chrono::steady_clock::time_point directions_start_;
   ScanReport out_;
   std::shared_ptr<const brdf::Material> truth_;
   std::unique_ptr<QcEvaluator> qc_;
@@ -517,6 +568,8 @@ nlohmann::json to_json(const ScanProgress& p) {
                       {"samples_total", p.total}, {"pose", p.pose},       {"elapsed_s", p.elapsed_s},
                       {"time_left_s", p.left_s}};
   j["last_exposure_s"] = p.last_exposure_s ? nlohmann::json(*p.last_exposure_s) : nlohmann::json(nullptr);
+  if (!p.step.empty()) j["step"] = p.step;
+  if (p.step_left_s) j["step_left_s"] = *p.step_left_s;
   if (!p.sample.is_null()) j["sample"] = p.sample;
   if (!p.qc.is_null()) j["qc"] = p.qc;
   return j;

@@ -41,7 +41,7 @@ ScanSession::ScanSession(const std::filesystem::path& config_file, const std::fi
 ScanSession::~ScanSession() = default;
 
 const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> cancelled, StageTimer* timer,
-                                  PlanSource* source) {
+                                  PlanSource* source, std::function<void(int, int)> on_restart) {
   std::lock_guard lock(plans_mutex_);
   const bool keep = plan_keepable(r.directions);
   const std::string key = keep ? plan_key(r) : "file|" + plan_key(r);
@@ -54,6 +54,7 @@ const ScanPlan& ScanSession::plan(const ScanRequest& r, std::function<bool()> ca
   req.seed = r.seed;
   req.restarts = r.restarts;
   req.cancelled = std::move(cancelled);
+  req.on_restart = std::move(on_restart);
   bool from_disk = false;
   auto p = std::make_unique<ScanPlan>(
       plan_scan_cached(*gantry_, model_, disk_plans_ ? &*disk_plans_ : nullptr, std::move(req), r.samples, timer, &from_disk));

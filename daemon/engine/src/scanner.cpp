@@ -49,13 +49,41 @@ hw::Status Scanner::connect() {
   return measurer_.configure();
 }
 
-hw::Status Scanner::prepare(ScanResult& r) {
+Scanner::Preparation Scanner::preparation_estimate() {
+  Preparation e;
+  e.homing_s = motion_.homing_estimate_s();
+  const bool relight = !measurer_.has_dark();
+  if (relight) e.dark_s = measurer_.dark_estimate_s();
+  const auto st = d_.light->state();
+  const double on_time_s = st && st->on && !relight ? st->on_time_s : 0;
+  e.warmup_s = std::max(0.0, g_.light.warmup_s - on_time_s);
+  if (relight || !st || !st->on || !calibration_valid(*st)) {
+    auto here = motion_.positions();
+    const AxisValues from = here ? here.value() : k_.home();
+    if (const auto tile = calibration_pose(from)) {
+      AxisValues out = *tile;
+      out[g_.axis_index(g_.tile.axis)] = g_.tile.out_position;
+      e.calibration_s = move_time_s(g_, from, *tile) + move_time_s(g_, *tile, out) + 2 * g_.measurement.settle_s +
+                        g_.measurement.planning_exposure_s;
+    }
+  }
+  return e;
+}
+
+hw::Status Scanner::prepare(ScanResult& r, const ScanHooks& hooks) {
   hw::Clock& clock = *d_.clock;
   if (auto s = connect(); !s) return s;
+  Preparation left = preparation_estimate();
+  const auto tell = [&](const char* step, double step_left_s) {
+    if (hooks.on_step) hooks.on_step(step, step_left_s, left.total_s());
+  };
+  tell("homing", left.homing_s);
   double t = clock.now_s();
   if (auto s = motion_.home(&r.motion); !s) return s;
   r.homing_s = clock.now_s() - t;
+  left.homing_s = 0;
   if (!measurer_.has_dark()) {
+    tell("dark frames", left.dark_s);
     t = clock.now_s();
     auto st = light_state();
     if (!st) return st.status();
@@ -65,6 +93,7 @@ hw::Status Scanner::prepare(ScanResult& r) {
     }
     if (auto s = measurer_.measure_dark(); !s) return s;
     r.dark_s = clock.now_s() - t;
+    left.dark_s = 0;
   }
   auto st = light_state();
   if (!st) return st.status();
@@ -75,49 +104,75 @@ hw::Status Scanner::prepare(ScanResult& r) {
   }
   if (st->on_time_s < g_.light.warmup_s) {
     r.warmup_s = g_.light.warmup_s - st->on_time_s;
-    clock.wait_s(r.warmup_s);
+    return warm_up(r.warmup_s, left, hooks);
   }
   return {};
+}
+
+hw::Status Scanner::warm_up(double warmup_s, Preparation& left, const ScanHooks& hooks) {
+  // A progress report every 5 s of gantry time; a stop is seen within one step.
+  constexpr double kStep_s = 5;
+  double waited_s = 0;
+  while (waited_s < warmup_s) {
+    left.warmup_s = warmup_s - waited_s;
+    if (hooks.on_step) hooks.on_step("lamp warm-up", left.warmup_s, left.total_s());
+    if (hooks.stop_requested && hooks.stop_requested())
+      return hw::Fault{hw::FaultKind::stopped, "scan", "stopped during the lamp's warm-up"};
+    const double dt = std::min(kStep_s, warmup_s - waited_s);
+    d_.clock->wait_s(dt);
+    waited_s += dt;
+  }
+  left.warmup_s = 0;
+  return {};
+}
+
+bool Scanner::calibration_valid(const hw::LightState& light) const {
+  hw::Clock& clock = *d_.clock;
+  const double on_since = clock.now_s() - light.on_time_s;
+  // The same switch-on when the on-times agree to within what controllers report (0.1 s steps,
+  // read a moment apart); a new switch-on restarts the on-time from 0.
+  constexpr double kSameSwitchOn_s = 1.0;
+  return calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
+         std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s;
+}
+
+std::optional<AxisValues> Scanner::calibration_pose(const AxisValues& here) const {
+  const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
+                        direction_from_angles(g_.tile.camera_zenith_rad, std::numbers::pi)};
+  auto cands = planner_.candidates_for(a, true);
+  const int tile = g_.axis_index(g_.tile.axis);
+  std::optional<AxisValues> best;
+  double best_t = std::numeric_limits<double>::infinity();
+  // A pose whose direct path is not clear only when none is (the controller then moves one arm
+  // first, or refuses).
+  constexpr double kPathPenalty_s = 1e6;
+  for (auto& c : cands) {
+    c.axes[tile] = g_.tile.in_position;
+    const bool clear = planner_.constraints().check_path(here, c.axes).ok;
+    const double t = move_time_s(g_, here, c.axes) + (clear ? 0 : kPathPenalty_s);
+    if (t < best_t) {
+      best_t = t;
+      best = c.axes;
+    }
+  }
+  return best;
 }
 
 hw::Status Scanner::ensure_calibration(ScanResult& r) {
   hw::Clock& clock = *d_.clock;
   auto st = light_state();
   if (!st) return st.status();
+  if (calibration_valid(*st)) return {};
   const double on_since = clock.now_s() - st->on_time_s;
-  // The same switch-on when the on-times agree to within what controllers report (0.1 s steps,
-  // read a moment apart); a new switch-on restarts the on-time from 0.
-  constexpr double kSameSwitchOn_s = 1.0;
-  if (calibration_ && clock.now_s() - calibration_->time_s <= g_.tile.max_age_s &&
-      std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s)
-    return {};
   if (on_stage_) on_stage_("calibrating");
   const double t0 = clock.now_s();
-  // The calibration geometry, rotated about the normal to the quickest reachable pose.
-  const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
-                        direction_from_angles(g_.tile.camera_zenith_rad, std::numbers::pi)};
-  auto cands = planner_.candidates_for(a, true);
-  if (cands.empty())
-    return hw::Fault{hw::FaultKind::invalid_argument, "planner",
-                     "the white-tile calibration geometry (/white_tile light_zenith_deg, camera_zenith_deg) is unreachable"};
   auto here = motion_.positions();
   if (!here) return here.status();
-  const int tile = g_.axis_index(g_.tile.axis);
-  const PoseCandidate* best = nullptr;
-  double best_t = std::numeric_limits<double>::infinity();
-  // The quickest pose whose direct path is clear; if none is, the quickest (the controller then
-  // moves one arm first, or refuses).
-  constexpr double kPathPenalty_s = 1e6;
-  for (auto& c : cands) {
-    c.axes[tile] = g_.tile.in_position;
-    const bool clear = planner_.constraints().check_path(here.value(), c.axes).ok;
-    const double t = move_time_s(g_, here.value(), c.axes) + (clear ? 0 : kPathPenalty_s);
-    if (t < best_t) {
-      best_t = t;
-      best = &c;
-    }
-  }
-  if (auto s = motion_.move_to(best->axes, &r.motion); !s) return s;
+  const auto best = calibration_pose(here.value());
+  if (!best)
+    return hw::Fault{hw::FaultKind::invalid_argument, "planner",
+                     "the white-tile calibration geometry (/white_tile light_zenith_deg, camera_zenith_deg) is unreachable"};
+  if (auto s = motion_.move_to(*best, &r.motion); !s) return s;
   auto back = motion_.positions();
   if (!back) return back.status();
   auto sig = measurer_.measure(back.value());
@@ -134,8 +189,8 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   ++r.calibrations_done;
   // Slide the tile out again before the sample is measured (from the planned pose: read-back values
   // may sit a positioning error outside a soft limit).
-  AxisValues out = best->axes;
-  out[tile] = g_.tile.out_position;
+  AxisValues out = *best;
+  out[g_.axis_index(g_.tile.axis)] = g_.tile.out_position;
   if (auto s = motion_.move_to(out, &r.motion); !s) return s;
   r.calibration_s += clock.now_s() - t0;
   return {};
@@ -252,7 +307,7 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
     return finish();
   };
   stage("preparing");
-  if (auto s = prepare(r); !s) return fail({s, "preparing the scan"});
+  if (auto s = prepare(r, hooks); !s) return fail({s, "preparing the scan"});
   int done = 0;
   for (const PlannedPose& p : plan.poses)
     if (hooks.done.count(p.index)) ++done;

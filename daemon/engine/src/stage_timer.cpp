@@ -5,7 +5,9 @@
 namespace gantry::daemon {
 
 StageTimer::Scope::Scope(StageTimer* timer, std::string stage)
-    : timer_(timer), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
+    : timer_(timer), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {
+  if (timer_) timer_->begin(stage_);
+}
 
 StageTimer::Scope::~Scope() {
   if (timer_) timer_->add(stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());

@@ -28,6 +28,7 @@ struct DirectionRequest {
   Objective objective = Objective::replay;  // optimized: replay (the project's) or condition_number (the paper's)
   RidgeSettings ridge{0, 40.0};             // optimized with replay: the reconstruction designed for
   std::function<bool()> cancelled;          // optimized: OptimizerOptions::cancelled
+  std::function<void(int, int)> on_restart;  // optimized: OptimizerOptions::on_restart
 };
 
 // One or more draws (random gives random_draws) of n directions. Throws InputError when the set has no

@@ -36,6 +36,9 @@ struct OptimizerOptions {
   double min_relative_gain = 1e-5;          // 0.001 % (reference code), three times in a row to stop
   // Asked before each restart (from any thread); true ends the optimisation with brdf::Cancelled.
   std::function<bool()> cancelled;
+  // Told after each restart ends: restarts ended so far of `restarts` (from the thread that ran it;
+  // calls may overlap, each with a larger count).
+  std::function<void(int ended, int restarts)> on_restart;
 };
 
 struct DirectionSet {

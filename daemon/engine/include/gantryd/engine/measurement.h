@@ -41,6 +41,8 @@ class Measurer {
   // Dark frames over the whole sensor at two exposures; the light must be off.
   hw::Status measure_dark();
   bool has_dark() const { return !dark_offset_.empty(); }
+  // The exposures measure_dark() takes [s] (readout and transfer not included).
+  double dark_estimate_s() const;
   // Brackets exposures until the ROI (seen from the read-back pose `axes`) is well exposed, merges.
   hw::Result<ChannelSignal> measure(const AxisValues& axes);
   int frames_retried() const { return frames_retried_; }

@@ -37,6 +37,9 @@ class MotionController {
   hw::Status connect();
   // Homes the axes that are not homed (all together), then waits.
   hw::Status home(MotionReport* report = nullptr);
+  // How long home() would take [s]: the slowest axis not homed, from where it reads to its switch
+  // (at home_position) at half speed; 0 when every axis is homed or cannot be read.
+  double homing_estimate_s();
   // Moves to `target` (axis units, /axes order). Refuses a target the constraints reject, with the reason.
   hw::Status move_to(const AxisValues& target, MotionReport* report = nullptr);
   // move_to(target); when the constraints refuse every way there from here, the shortest chain of

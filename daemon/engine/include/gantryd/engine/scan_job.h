@@ -51,7 +51,11 @@ struct ScanProgress {
   nlohmann::json pose;     // the next pose's axes by name while measuring, else null
   std::optional<double> last_exposure_s;  // the last sample's exposure time
   double elapsed_s = 0;    // gantry time since this run of the scan began
-  double left_s = 0;       // planned time of the poses left (moves, settle, exposures)
+  double left_s = 0;       // time left as far as known: planning's, the preparation's (homing, dark frames,
+                           // warm-up, calibration) and the poses' not yet measured (moves, settle, exposures)
+  std::string step;        // what the stage is doing: planning: "plan cache", "reachable cells",
+                           // "optimising directions", "tour"; preparing: "homing", "dark frames", "lamp warm-up"
+  std::optional<double> step_left_s;  // that step's time left (planning: wall seconds, extrapolated)
   nlohmann::json sample;   // on the event right after a sample: its journal line (journal.h), else null
   nlohmann::json qc;       // a QC job's running verdict {"verdict", "samples"} once assessed, else null
 };
@@ -89,9 +93,10 @@ class ScanSession {
   // memory and, with set_plan_cache(), on disk for other processes (files are planned every time).
   // `cancelled` is asked while the mask and the directions are computed (brdf::Cancelled).
   // `timer` (may be null) gets the planning stages when the plan is computed, plan.cache when the disk
-  // cache is looked at; `source` (may be null) where the plan came from.
+  // cache is looked at; `source` (may be null) where the plan came from; `on_restart` is told as the
+  // optimiser's restarts end (brdf::OptimizerOptions::on_restart: from its threads).
   const ScanPlan& plan(const ScanRequest& r, std::function<bool()> cancelled = {}, StageTimer* timer = nullptr,
-                       PlanSource* source = nullptr);
+                       PlanSource* source = nullptr, std::function<void(int, int)> on_restart = {});
   // Plans of named sets are also looked up in and written to `cache` (none by default).
   void set_plan_cache(std::optional<PlanCache> cache) { disk_plans_ = std::move(cache); }
   const std::optional<PlanCache>& plan_cache() const { return disk_plans_; }

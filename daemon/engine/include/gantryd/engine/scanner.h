@@ -30,6 +30,10 @@ struct ScanHooks {
   std::function<bool(int done, int total, const PlannedPose&)> before_pose;
   // The stage the scan enters: "preparing", "calibrating", "measuring", "parking".
   std::function<void(const std::string&)> on_stage;
+  // While preparing, each step as it begins and the warm-up every few gantry seconds: the step
+  // ("homing", "dark frames", "lamp warm-up"), its time left and the preparation's (the white-tile
+  // calibration included) [gantry s].
+  std::function<void(const std::string& step, double step_left_s, double preparation_left_s)> on_step;
   // Asked during moves (MotionController::set_stop_request): abort and emergency stop.
   std::function<bool()> stop_requested;
   // Plan indices (PlannedPose::index) measured before (a resumed scan): not measured again.
@@ -69,6 +73,15 @@ class Scanner {
   // Moves every axis to its home position (end of a scan), homing the axes first that need it;
   // `stop_requested` as in ScanHooks.
   hw::Status park(std::function<bool()> stop_requested = {});
+  // The time before the first sample [gantry s], estimated without moving anything: homing the axes
+  // not homed (MotionController::homing_estimate_s), the dark frames when there are none, the lamp's
+  // warm-up left (all of it when the dark frames turn the lamp off), and the white-tile calibration
+  // when none is valid (the moves to the tile pose and out, settling, one exposure).
+  struct Preparation {
+    double homing_s = 0, dark_s = 0, warmup_s = 0, calibration_s = 0;
+    double total_s() const { return homing_s + dark_s + warmup_s + calibration_s; }
+  };
+  Preparation preparation_estimate();
   const std::optional<Calibration>& calibration() const { return calibration_; }
   Measurer& measurer() { return measurer_; }
 
@@ -77,8 +90,15 @@ class Scanner {
   // (a scan ended early, off the plan's last pose), the way goes through the poses the scan came by
   // and the plan's (MotionController::move_via).
   hw::Status park_along(const Plan& plan);
-  hw::Status prepare(ScanResult& r);
+  hw::Status prepare(ScanResult& r, const ScanHooks& hooks);
+  // Waits out the lamp's warm-up in steps, telling on_step and asking stop_requested between them.
+  hw::Status warm_up(double warmup_s, Preparation& left, const ScanHooks& hooks);
   hw::Status ensure_calibration(ScanResult& r);
+  // Whether the calibration holds for the lamp as it is: not too old, and the same switch-on.
+  bool calibration_valid(const hw::LightState& light) const;
+  // The calibration geometry, rotated about the normal to the pose quickest to reach from `here`
+  // whose direct path is clear (else the quickest), the tile slid in; nullopt when none is reachable.
+  std::optional<AxisValues> calibration_pose(const AxisValues& here) const;
   // One pose: light check, move (directly, or through the trail and the plan's poses when the direct
   // move is refused), read back, measure, convert.
   hw::Result<ScanSample> measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r);

@@ -5,6 +5,7 @@
 // one part of the report that differs from run to run (docs/benchmarks.md, "Where the main job's time
 // goes"). Not thread-safe: one job, one thread.
 #include <chrono>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +33,11 @@ class StageTimer {
   };
 
   void add(const std::string& stage, double seconds);
+  // Told as each stage begins (a job's progress names its step from it).
+  void set_on_begin(std::function<void(const std::string& stage)> f) { on_begin_ = std::move(f); }
+  void begin(const std::string& stage) const {
+    if (on_begin_) on_begin_(stage);
+  }
   // {"stage": seconds, ...}; stages() in the order they first ran.
   nlohmann::json json() const;
   const std::vector<std::pair<std::string, double>>& stages() const { return stages_; }
@@ -39,6 +45,7 @@ class StageTimer {
  private:
   std::string label_;
   std::vector<std::pair<std::string, double>> stages_;
+  std::function<void(const std::string&)> on_begin_;
 };
 
 // A scope on `timer`, or nothing when it is null (callers that are not timed).
