@@ -13,6 +13,7 @@ add_library(gantry_formats STATIC
   formats/src/token_file.cpp
   formats/src/scan_state.cpp
   formats/src/plan_cache_file.cpp
+  formats/src/budget_table.cpp
 )
 target_include_directories(gantry_formats PUBLIC formats/include)
 target_link_libraries(gantry_formats PUBLIC gantry_core brdf_qc)

@@ -224,7 +224,7 @@ expect 0 "--n-max" -- "$bin" budget --help
 expect 0 "--scans" -- "$bin" soak --help
 expect 2 "--check \"9\"" -- "$bin" budget --config "$cfg" --n-max 3 --check 9
 expect 0 "^\| 3 \| 0 min [0-9]+ s \| [0-9.]+ \+- [0-9.]+ \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
-expect 0 "plus 300 s of lamp warm-up once per switch-on" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2
+expect 0 "On top of the poses: lamp warm-up 300 s once per switch-on, dark frames 4 s once per service start, homing at most" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2
 check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 and r['expected_mapped_rmse_se'] >= 0 for r in j['rows'])" "$tmp/b.json"
 # The budget plans through the plan cache: a dry run of the same n, seed and restarts reads its plan.
 expect 0 "mapped RMSE" -- "$bin" dry-run --config "$cfg" --samples 3 --restarts 2 --no-render --out "$tmp/dry-b3"
@@ -232,6 +232,23 @@ check "j['skipped']['plan_source'] == 'disk'" "$tmp/dry-b3/report.json"
 # The expected error against whole simulated scans of the same materials.
 expect 0 "scans complete" -- "$bin" budget --config "$cfg" --n-max 6 --materials 2 --restarts 2 --check 6 --check-materials 2 --json "$tmp/bc.json"
 check "all(c['scans_complete'] >= 1 and abs(c['measured_mapped_rmse'] - c['expected_mapped_rmse']) <= 0.15 * c['expected_mapped_rmse'] + 0.01 for c in j['check'])" "$tmp/bc.json"
+# The budget over a lab's own materials, its fixed times, and a service's cached budget read back.
+merl="$src/../shared/data/nbrdf/merl"
+expect 0 "over 2 of the materials in .*merl \(alum-bronze, pearl-paint\)" \
+  -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --lab-materials "$merl" --json "$tmp/lab.json"
+check "j['materials']['count'] == 2 and j['materials']['names'][0] == 'alum-bronze' and j['fixed_times']['warmup_s'] == 300 and j['fixed_times']['homing_max_s'] > 0 and j['fixed_times']['calibration_s'] > 0" "$tmp/lab.json"
+mkdir -p "$tmp/svc-data/cache"
+out=$("$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --lab-materials "$merl" --data "$tmp/svc-data" 2>&1)
+cache=$(grep -oE "at [^ ]+budget-[^ ]+\.json" <<<"$out" | cut -c4-)
+[ -n "$cache" ] && grep -q "computing it here" <<<"$out" && echo "ok:   no cached budget: it says where it looked and computes" || { echo "FAIL: budget --data without a cache: $out" | head -3; fails=$((fails + 1)); }
+cp "$tmp/lab.json" "$cache"
+expect 0 "from the service's cache .*budget-" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --lab-materials "$merl" --data "$tmp/svc-data" --json "$tmp/lab2.json"
+check "[r['expected_mapped_rmse'] for r in j['rows']] == [r['expected_mapped_rmse'] for r in json.load(open('$tmp/lab.json'))['rows']]" "$tmp/lab2.json"
+expect 0 "restarts 2, seed 1, 2 materials, n up to 3, not those asked for; computing" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 3 --lab-materials "$merl" --data "$tmp/svc-data"
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['rows'][1]['n']=7; json.dump(j, open(sys.argv[1],'w'))" "$cache"
+expect 0 "the cached budget is not used: .*rows/1/n: 7 outside \[2, 2\]; computing" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --lab-materials "$merl" --data "$tmp/svc-data"
+expect 2 "--lab-materials: Directory does not exist" -- "$bin" budget --config "$cfg" --lab-materials "$tmp/nowhere"
+expect 2 "no material files" -- "$bin" budget --config "$cfg" --n-max 2 --lab-materials "$tmp/svc-data"
 expect 2 "needs --token-file" -- "$bin" --config "$cfg" --listen 0.0.0.0:0 --data "$tmp/svc"
 expect 2 "port \"99999\" outside" -- "$bin" --config "$cfg" --listen 127.0.0.1:99999 --data "$tmp/svc"
 expect 2 "expected HOST:PORT" -- "$bin" --config "$cfg" --listen localhost --data "$tmp/svc"

@@ -4,7 +4,7 @@
 #  - The fuzz build (-DGANTRY_FUZZ=ON, clang; scripts/fuzz) links each target with libFuzzer.
 set(GANTRY_FUZZ_TARGETS
   merl_binary nbrdf_json model_file gantry_config samples_json dirs_json mask
-  register_map light_protocol grbl_status pixel_payload scan_request journal scan_folder plan_cache)
+  register_map light_protocol grbl_status pixel_payload scan_request journal scan_folder plan_cache budget_table)
 
 if(GANTRY_FUZZ)
   foreach(t IN LISTS GANTRY_FUZZ_TARGETS)

@@ -118,4 +118,12 @@ put("plan_cache", "entry", json.dumps({"format": "gantryd-plan-cache 1", "key": 
 put("plan_cache", "body", json.dumps(body))
 put("plan_cache", "torn", json.dumps(body)[:200])
 put("plan_cache", "bad-index", json.dumps(dict(body, poses=[dict(body["poses"][0], index=3)])))
+rows = [{"n": n, "planned_time_s": 20.0 + 2.5 * n, "expected_mapped_rmse": 0.5 / n, "expected_mapped_rmse_se": 0.01,
+         "worst_mapped_rmse": 0.9 / n, "condition_number": None if n == 1 else 3.0 * n, "unreachable": 0} for n in (1, 2, 3)]
+budget = {"rows": rows, "restarts": 10, "seed": 1, "materials": {"first": "analytic:2000", "count": 12}, "fixed_time_s": 300,
+          "fixed_times": {"warmup_s": 300, "dark_frames_s": 4, "homing_max_s": 40, "calibration_s": 5}}
+put("budget_table", "budget", json.dumps(budget))
+put("budget_table", "lab", json.dumps(dict(budget, materials={"folder": "/m", "names": ["a", "b"], "count": 2})))
+put("budget_table", "torn", json.dumps(budget)[:150])
+put("budget_table", "gap", json.dumps(dict(budget, rows=[rows[0], rows[2]])))
 print("seeds written to", corpus)

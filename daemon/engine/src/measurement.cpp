@@ -63,10 +63,12 @@ namespace {
 std::pair<double, double> dark_exposures_us(const CameraConfig& c) { return {c.exposure_min_us, std::min(c.exposure_max_us, 1e6)}; }
 }  // namespace
 
-double Measurer::dark_estimate_s() const {
-  const auto [ta, tb] = dark_exposures_us(g_.camera);
-  return g_.measurement.dark_frames * brdf::us_to_s(ta + tb);
+double dark_frames_time_s(const GantryConfig& g) {
+  const auto [ta, tb] = dark_exposures_us(g.camera);
+  return g.measurement.dark_frames * brdf::us_to_s(ta + tb);
 }
+
+double Measurer::dark_estimate_s() const { return dark_frames_time_s(g_); }
 
 hw::Status Measurer::measure_dark() {
   const Region full{0, 0, g_.camera.width_px, g_.camera.height_px};

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "base/checksum.h"
 #include "base/error.h"
 #include "brdf/analytic/generator.h"
 #include "brdf/direction_source.h"
@@ -14,10 +15,43 @@
 #include "brdf/named_sets.h"
 #include "brdf/reconstruction.h"
 #include "gantry/reachability.h"
+#include "gantryd/engine/measurement.h"
 #include "gantryd/engine/plot.h"
 #include "gantryd/engine/scan_plan.h"
+#include "gantryd/engine/scanner.h"
+#include "gantry/motion.h"
 
 namespace gantry::daemon {
+
+BudgetFixedTimes budget_fixed_times(const GantryModel& g) {
+  BudgetFixedTimes f;
+  f.warmup_s = g.config.light.warmup_s;
+  f.dark_frames_s = dark_frames_time_s(g.config);
+  for (const auto& a : g.config.axes)
+    f.homing_max_s = std::max(f.homing_max_s, trapezoid_time_s(a.max - a.min, a.max_velocity * 0.5, a.acceleration));
+  f.calibration_s = white_tile_time_s(*g.planner, g.config, g.kinematics->home());
+  return f;
+}
+
+std::string budget_cache_stem(const std::string& model_checksum, const std::string& config_hash,
+                              const std::optional<std::filesystem::path>& lab_folder) {
+  std::string stem = "budget-" + model_checksum + "-" + config_hash;
+  if (lab_folder) {
+    std::string names;
+    for (const auto& f : material_files(*lab_folder)) names.append(f.stem().string()).append("\n");
+    stem += "-lab-" + brdf::hex64(brdf::checksum64(names.data(), names.size())).substr(0, 12);
+  }
+  return stem;
+}
+
+std::string fixed_times_text(const BudgetFixedTimes& f) {
+  char t[320];
+  std::snprintf(t, sizeof t,
+                "lamp warm-up %.0f s once per switch-on, dark frames %.0f s once per service start, homing at most %.0f s once per "
+                "power-up, white-tile calibration %.0f s when the last is too old",
+                f.warmup_s, f.dark_frames_s, f.homing_max_s, f.calibration_s);
+  return t;
+}
 
 Budget compute_budget(const GantryModel& g, const brdf::Model& model, const BudgetOptions& o) {
   Budget b;
@@ -25,13 +59,17 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
   b.model_checksum = model.checksum_hex();
   b.config_hash = g.config.hash;
   b.fixed_time_s = g.config.light.warmup_s;
+  b.fixed = budget_fixed_times(g);
   const std::vector<std::uint8_t> mask = reachable_mask(*g.planner, o.cancelled);
-  std::vector<std::unique_ptr<brdf::analytic::AnalyticMaterial>> mats;
+  std::vector<std::shared_ptr<const brdf::Material>> mats;
   std::vector<const brdf::Material*> ptrs;
-  for (int i = 0; i < o.materials; ++i) {
-    mats.push_back(std::make_unique<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(kBudgetFirstMaterial + i, 1)));
-    ptrs.push_back(mats.back().get());
+  if (!o.lab.empty()) {
+    for (const auto& m : o.lab) mats.push_back(m.material);
+  } else {
+    for (int i = 0; i < o.materials; ++i)
+      mats.push_back(std::make_shared<brdf::analytic::AnalyticMaterial>(brdf::analytic::generate_material(kBudgetFirstMaterial + i, 1)));
   }
+  for (const auto& m : mats) ptrs.push_back(m.get());
   const auto tests = brdf::prepare_test_materials(model, ptrs);
   for (int n = 1; n <= o.n_max; ++n) {
     brdf::throw_if_cancelled(o.cancelled, "the budget");
@@ -76,6 +114,14 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
 }
 
 nlohmann::json to_json(const Budget& b) {
+  const nlohmann::json fixed = {{"warmup_s", b.fixed.warmup_s}, {"dark_frames_s", b.fixed.dark_frames_s},
+                                {"homing_max_s", b.fixed.homing_max_s}, {"calibration_s", b.fixed.calibration_s}};
+  nlohmann::json materials = {{"first", "analytic:" + std::to_string(kBudgetFirstMaterial)}, {"count", b.options.materials}};
+  if (!b.options.lab.empty()) {
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& m : b.options.lab) names.push_back(m.name);
+    materials = {{"folder", b.options.lab_folder}, {"names", names}, {"count", names.size()}};
+  }
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : b.rows)
     rows.push_back({{"n", r.n}, {"planned_time_s", r.planned_time_s}, {"expected_mapped_rmse", r.expected_mapped_rmse},
@@ -84,7 +130,8 @@ nlohmann::json to_json(const Budget& b) {
           {"model_checksum", b.model_checksum},
           {"config_hash", b.config_hash},
           {"fixed_time_s", b.fixed_time_s},
-          {"materials", {{"first", "analytic:" + std::to_string(kBudgetFirstMaterial)}, {"count", b.options.materials}}},
+          {"fixed_times", fixed},
+          {"materials", materials},
           {"restarts", b.options.restarts},
           {"seed", b.options.seed}};
 }

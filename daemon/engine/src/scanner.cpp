@@ -25,6 +25,35 @@ brdf::HalfDiff measured_direction(const Kinematics& k, const AxisValues& axes) {
   return brdf::from_light_view(a.light, a.camera).hd;
 }
 
+std::optional<AxisValues> white_tile_pose(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here) {
+  const ArmDirections a{direction_from_angles(g.tile.light_zenith_rad, 0), direction_from_angles(g.tile.camera_zenith_rad, std::numbers::pi)};
+  auto cands = planner.candidates_for(a, true);
+  const int tile = g.axis_index(g.tile.axis);
+  std::optional<AxisValues> best;
+  double best_t = std::numeric_limits<double>::infinity();
+  // A pose whose direct path is not clear only when none is (the controller then moves one arm
+  // first, or refuses).
+  constexpr double kPathPenalty_s = 1e6;
+  for (auto& c : cands) {
+    c.axes[tile] = g.tile.in_position;
+    const bool clear = planner.constraints().check_path(here, c.axes).ok;
+    const double t = move_time_s(g, here, c.axes) + (clear ? 0 : kPathPenalty_s);
+    if (t < best_t) {
+      best_t = t;
+      best = c.axes;
+    }
+  }
+  return best;
+}
+
+double white_tile_time_s(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here) {
+  const auto tile = white_tile_pose(planner, g, here);
+  if (!tile) return 0;
+  AxisValues out = *tile;
+  out[g.axis_index(g.tile.axis)] = g.tile.out_position;
+  return move_time_s(g, here, *tile) + move_time_s(g, *tile, out) + 2 * g.measurement.settle_s + g.measurement.planning_exposure_s;
+}
+
 Scanner::Scanner(const PosePlanner& planner, Devices& devices)
     : planner_(planner),
       k_(planner.constraints().kinematics()),
@@ -59,13 +88,7 @@ Scanner::Preparation Scanner::preparation_estimate() {
   e.warmup_s = std::max(0.0, g_.light.warmup_s - on_time_s);
   if (relight || !st || !st->on || !calibration_valid(*st)) {
     auto here = motion_.positions();
-    const AxisValues from = here ? here.value() : k_.home();
-    if (const auto tile = calibration_pose(from)) {
-      AxisValues out = *tile;
-      out[g_.axis_index(g_.tile.axis)] = g_.tile.out_position;
-      e.calibration_s = move_time_s(g_, from, *tile) + move_time_s(g_, *tile, out) + 2 * g_.measurement.settle_s +
-                        g_.measurement.planning_exposure_s;
-    }
+    e.calibration_s = white_tile_time_s(planner_, g_, here ? here.value() : k_.home());
   }
   return e;
 }
@@ -136,28 +159,6 @@ bool Scanner::calibration_valid(const hw::LightState& light) const {
          std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s;
 }
 
-std::optional<AxisValues> Scanner::calibration_pose(const AxisValues& here) const {
-  const ArmDirections a{direction_from_angles(g_.tile.light_zenith_rad, 0),
-                        direction_from_angles(g_.tile.camera_zenith_rad, std::numbers::pi)};
-  auto cands = planner_.candidates_for(a, true);
-  const int tile = g_.axis_index(g_.tile.axis);
-  std::optional<AxisValues> best;
-  double best_t = std::numeric_limits<double>::infinity();
-  // A pose whose direct path is not clear only when none is (the controller then moves one arm
-  // first, or refuses).
-  constexpr double kPathPenalty_s = 1e6;
-  for (auto& c : cands) {
-    c.axes[tile] = g_.tile.in_position;
-    const bool clear = planner_.constraints().check_path(here, c.axes).ok;
-    const double t = move_time_s(g_, here, c.axes) + (clear ? 0 : kPathPenalty_s);
-    if (t < best_t) {
-      best_t = t;
-      best = c.axes;
-    }
-  }
-  return best;
-}
-
 hw::Status Scanner::ensure_calibration(ScanResult& r) {
   hw::Clock& clock = *d_.clock;
   auto st = light_state();
@@ -168,7 +169,7 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   const double t0 = clock.now_s();
   auto here = motion_.positions();
   if (!here) return here.status();
-  const auto best = calibration_pose(here.value());
+  const auto best = white_tile_pose(planner_, g_, here.value());
   if (!best)
     return hw::Fault{hw::FaultKind::invalid_argument, "planner",
                      "the white-tile calibration geometry (/white_tile light_zenith_deg, camera_zenith_deg) is unreachable"};

@@ -125,4 +125,27 @@ std::shared_ptr<const brdf::Material> open_truth_material(const std::string& spe
   return std::shared_ptr<const brdf::Material>(std::move(mats.front()));
 }
 
+std::vector<std::filesystem::path> material_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const auto& p = e.path();
+    if ((p.extension() == ".binary" || p.extension() == ".json") && e.is_regular_file(ec) && !e.is_symlink(ec)) files.push_back(p);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<NamedMaterial> open_material_sample(const std::filesystem::path& dir, int count) {
+  const auto files = material_files(dir);
+  if (files.empty()) throw brdf::InputError(dir.string() + ": no material files (.binary, .json) in this folder");
+  const std::size_t n = std::min(files.size(), static_cast<std::size_t>(std::max(count, 1)));
+  std::vector<NamedMaterial> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& f = files[i * files.size() / n];
+    out.push_back({f.stem().string(), f, open_truth_material(f.string())});
+  }
+  return out;
+}
+
 }  // namespace gantry::daemon

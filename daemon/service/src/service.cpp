@@ -221,12 +221,7 @@ void Service::check_material(const std::string& spec) const {
 
 std::vector<std::string> Service::material_names() const {
   std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(*o_.materials, ec)) {
-    const fs::path& p = e.path();
-    if ((p.extension() == ".binary" || p.extension() == ".json") && e.is_regular_file(ec)) names.push_back(p.stem().string());
-  }
-  std::sort(names.begin(), names.end());
+  for (const auto& p : material_files(*o_.materials)) names.push_back(p.stem().string());
   return names;
 }
 
@@ -575,7 +570,7 @@ nlohmann::json Service::history(const HistoryQuery& q) {
 }
 
 fs::path Service::budget_file(const char* ext) const {
-  return o_.data / "cache" / ("budget-" + session_->model().checksum_hex() + "-" + session_->gantry().config.hash + ext);
+  return o_.data / "cache" / (budget_cache_stem(session_->model().checksum_hex(), session_->gantry().config.hash, o_.materials) + ext);
 }
 
 nlohmann::json Service::budget() {
@@ -583,14 +578,31 @@ nlohmann::json Service::budget() {
   const fs::path json = budget_file(".json");
   if (fs::is_regular_file(fs::symlink_status(json))) return brdf::read_json_for_display(json, "budget cache");
   if (!budget_error_.empty()) throw ServiceError(500, "the budget could not be computed: " + budget_error_);
+  const int n_max = BudgetOptions{}.n_max;
   if (!budget_running_) {
     budget_running_ = true;
+    budget_rows_done_ = 0;
+    budget_started_s_ = wall_s();
     if (budget_thread_.joinable()) budget_thread_.join();
-    budget_thread_ = std::thread([this] {
+    budget_thread_ = std::thread([this, n_max] {
       try {
         BudgetOptions bo;
         bo.cancelled = [this] { return budget_cancel_.load(); };
         if (session_->plan_cache()) bo.plans = &*session_->plan_cache();  // plans shared with the scans
+        // Over the lab's own materials when the service has a --materials folder.
+        if (o_.materials) {
+          bo.lab = open_material_sample(*o_.materials, bo.materials);
+          bo.lab_folder = o_.materials->string();
+        }
+        bo.on_row = [this, n_max](const BudgetRow& r) {
+          double left_s = 0;
+          {
+            std::lock_guard lock(m_);
+            budget_rows_done_ = r.n;
+            left_s = (wall_s() - budget_started_s_) / r.n * (n_max - r.n);
+          }
+          events_.publish("budget", {{"ready", false}, {"rows_done", r.n}, {"n_max", n_max}, {"time_left_s", left_s}});
+        };
         const Budget b = compute_budget(session_->gantry(), session_->model(), bo);
         fs::create_directories(o_.data / "cache");
         std::string why;
@@ -606,7 +618,13 @@ nlohmann::json Service::budget() {
       events_.publish("budget", {{"ready", budget_error_.empty()}});
     });
   }
-  throw ServiceError(202, "computing the budget (n = 1..40); ask again in a few minutes");
+  char note[200];
+  if (budget_rows_done_ > 0)
+    std::snprintf(note, sizeof note, "computing the budget: n = 1..%d of %d done, about %.0f s left; ask again then", budget_rows_done_,
+                  n_max, (wall_s() - budget_started_s_) / budget_rows_done_ * (n_max - budget_rows_done_));
+  else
+    std::snprintf(note, sizeof note, "computing the budget (n = 1..%d); ask again in a minute", n_max);
+  throw ServiceError(202, note);
 }
 
 fs::path Service::budget_png() {

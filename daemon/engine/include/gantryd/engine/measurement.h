@@ -33,6 +33,10 @@ struct Calibration {
   double light_zenith_deg = 0, camera_zenith_deg = 0;
 };
 
+// The exposures of the dark frames [s]: /measurement/dark_frames at the shortest exposure and as many
+// at the longest up to 1 s (readout and transfer not included).
+double dark_frames_time_s(const GantryConfig& g);
+
 class Measurer {
  public:
   Measurer(const GantryConfig& config, const Kinematics& kinematics, hw::Camera& camera, hw::Clock& clock);
@@ -41,7 +45,7 @@ class Measurer {
   // Dark frames over the whole sensor at two exposures; the light must be off.
   hw::Status measure_dark();
   bool has_dark() const { return !dark_offset_.empty(); }
-  // The exposures measure_dark() takes [s] (readout and transfer not included).
+  // The exposures measure_dark() takes [s] (dark_frames_time_s).
   double dark_estimate_s() const;
   // Brackets exposures until the ROI (seen from the read-back pose `axes`) is well exposed, merges.
   hw::Result<ChannelSignal> measure(const AxisValues& axes);

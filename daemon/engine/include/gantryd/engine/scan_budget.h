@@ -8,6 +8,7 @@
 // exposure (the dry runs' noise-free column), which `check` measures: whole simulated scans at a few n.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,18 +17,10 @@
 #include "brdf/model_file.h"
 #include "gantryd/engine/gantry_model.h"
 #include "gantryd/engine/plan_cache.h"
+#include "gantryd/engine/truth_material.h"
+#include "gantryd/formats/budget_table.h"
 
 namespace gantry::daemon {
-
-struct BudgetRow {
-  int n = 0;
-  double planned_time_s = 0;
-  double expected_mapped_rmse = 0;  // mean over the materials
-  double expected_mapped_rmse_se = 0;  // its standard error, sd / sqrt(materials) (0 for one material)
-  double worst_mapped_rmse = 0;     // largest over the materials
-  double condition_number = 0;
-  int unreachable = 0;
-};
 
 struct BudgetOptions {
   int n_max = 40;        // [1, 200]
@@ -39,6 +32,18 @@ struct BudgetOptions {
   // n, seed and restarts; null: planned here.
   const PlanCache* plans = nullptr;
   std::function<void(const BudgetRow&)> on_row;  // each row as soon as it is computed (progress)
+  // The materials the lab scans (open_material_sample of a --materials folder) instead of the analytic
+  // ones: the expectation for what this lab measures. `lab_folder` names them in the JSON.
+  std::vector<NamedMaterial> lab;
+  std::string lab_folder;
+};
+
+// The times a scan pays on top of its poses, not per sample [gantry s].
+struct BudgetFixedTimes {
+  double warmup_s = 0;       // the lamp's warm-up, once per switch-on (/light/warmup_s)
+  double dark_frames_s = 0;  // once per service start (dark_frames_time_s; the lamp is off for them)
+  double homing_max_s = 0;   // at most, once per power-up: the longest travel at half speed
+  double calibration_s = 0;  // the white-tile calibration from home, once per /white_tile/max_age_s and switch-on
 };
 
 
@@ -48,7 +53,16 @@ struct Budget {
   std::string model_checksum, config_hash;
   std::vector<double> per_material;  // the last row's error per material (the checks compare with it)
   double fixed_time_s = 0;  // once per switch-on: light warm-up (dark frames, homing and calibration come on top)
+  BudgetFixedTimes fixed;
 };
+
+BudgetFixedTimes budget_fixed_times(const GantryModel& g);
+// The name a service keeps its budget under in DATA/cache (with .json and .png): per model, gantry
+// config and, when computed over a lab's materials, the folder's material names.
+std::string budget_cache_stem(const std::string& model_checksum, const std::string& config_hash,
+                              const std::optional<std::filesystem::path>& lab_folder);
+// The fixed times in one line ("lamp warm-up 300 s once per switch-on, ...").
+std::string fixed_times_text(const BudgetFixedTimes& f);
 
 constexpr int kBudgetFirstMaterial = 2000;
 

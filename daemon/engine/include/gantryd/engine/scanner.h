@@ -96,9 +96,6 @@ class Scanner {
   hw::Status ensure_calibration(ScanResult& r);
   // Whether the calibration holds for the lamp as it is: not too old, and the same switch-on.
   bool calibration_valid(const hw::LightState& light) const;
-  // The calibration geometry, rotated about the normal to the pose quickest to reach from `here`
-  // whose direct path is clear (else the quickest), the tile slid in; nullopt when none is reachable.
-  std::optional<AxisValues> calibration_pose(const AxisValues& here) const;
   // One pose: light check, move (directly, or through the trail and the plan's poses when the direct
   // move is refused), read back, measure, convert.
   hw::Result<ScanSample> measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r);
@@ -122,6 +119,14 @@ class Scanner {
   std::optional<Calibration> calibration_;
   std::function<void(const std::string&)> on_stage_;  // of the running scan
 };
+
+// The white-tile calibration geometry (/white_tile), rotated about the normal to the pose quickest to
+// reach from `here` whose direct path is clear (else the quickest), the tile slid in; nullopt when
+// none is reachable.
+std::optional<AxisValues> white_tile_pose(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here);
+// One white-tile calibration from `here` [s]: to the tile pose, the tile out again, settling after
+// each move, one planning exposure; 0 when the geometry is unreachable.
+double white_tile_time_s(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here);
 
 // Rusinkiewicz direction of the arms at read-back axis values.
 brdf::HalfDiff measured_direction(const Kinematics& k, const AxisValues& axes);

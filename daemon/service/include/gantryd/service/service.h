@@ -150,6 +150,8 @@ class Service {
   std::thread worker_;
   std::thread budget_thread_;
   bool budget_running_ = false;
+  int budget_rows_done_ = 0;       // of the computation running (under m_)
+  double budget_started_s_ = 0;    // wall time it began
   std::string budget_error_;
   std::atomic<bool> budget_cancel_{false};
   std::filesystem::path budget_file(const char* ext) const;
