@@ -44,6 +44,7 @@ add_library(gantry_engine STATIC
   engine/src/owner_lock.cpp
   engine/src/plot.cpp
   engine/src/scan_budget.cpp
+  engine/src/scan_reading.cpp
   engine/src/device_check.cpp
 )
 target_include_directories(gantry_engine PUBLIC engine/include)

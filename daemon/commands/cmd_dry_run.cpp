@@ -66,6 +66,7 @@ void print_summary(const DryRunResult& r, const std::filesystem::path& out) {
                 x["index"].get<int>(), x["score"].get<double>());
   for (const auto& x : r.report["outliers"]["remeasured"])
     std::printf("  sample %d measured once more: its first value disagreed with the others\n", x.get<int>());
+  if (r.report.contains("reading")) std::printf("  %s\n", r.report["reading"]["text"].get<std::string>().c_str());
 }
 
 // The QC verdict's line and exit code: 0 pass, 3 fail, 4 could not decide.

@@ -165,5 +165,40 @@ def test_leave_and_come_back():
         d.stop()
 
 
+def test_reading_of_figures():
+    """The summary reads the mapped RMSE against the service's cached budget for that n, names the
+    model's floor and the rendering error in words, and lists the samples measured again or left out."""
+    data = os.path.join(TMP, "data-client-c")
+    config = rig.fast_config()
+    # Where the service keeps its budget of this model, gantry and materials: gantryd budget says.
+    r = subprocess.run([rig.GANTRYD, "budget", "--config", config, "--model", rig.MODEL, "--lab-materials", rig.MATERIALS,
+                        "--data", (os.makedirs(os.path.join(data, "cache"), exist_ok=True) or data), "--n-max", "1",
+                        "--materials", "1", "--restarts", "1", "--no-plan-cache"], capture_output=True, text=True, timeout=300 * SCALE)
+    m = re.search(r"at (\S+budget-\S+\.json)", r.stderr)
+    check(r.returncode == 0 and m is not None, "gantryd budget --data names the service's budget file (%s)" % r.stderr.strip()[:200])
+    if not m:
+        return
+    rows = [{"n": n, "planned_time_s": 30.0 + 2 * n, "expected_mapped_rmse": 0.05, "expected_mapped_rmse_se": 0.005,
+             "worst_mapped_rmse": 0.2, "condition_number": 3.0, "unreachable": 0} for n in range(1, 41)]
+    with open(m.group(1), "w") as f:
+        json.dump({"rows": rows, "restarts": 10, "seed": 1, "materials": {"folder": rig.MATERIALS, "count": 12}}, f)
+    d = Daemon(data, config=config)
+    try:
+        rc, out, err = ctl(d, "scan", "--samples", "20", "--name", "reading", "--material", "blue-acrylic", "--wait")
+        check(rc == 0 and "times the budget's 0.0500 +- 0.0050 for this n over 12 materials of" in out,
+              "the summary places the mapped RMSE against the budget for that n (%s)" % out.strip()[-400:])
+        check("the model's own projection of this material is off by" in out and "grey levels on average" in out,
+              "the summary names the model's floor and the rendering error in words")
+        sid = re.search(r"scan (\S+) ", out).group(1)
+        _, rec = call(d, "GET", "/api/v1/scans/" + sid)
+        outliers = rec["report"]["outliers"]
+        lines = ["sample %d measured once more" % i for i in outliers["remeasured"]] + \
+                ["sample %d left out of the reconstruction" % x["index"] for x in outliers["rejected"]]
+        check(lines and all(s in out for s in lines), "the summary lists the samples measured again or left out (%s)" % lines)
+        check(rec["report"]["reading"]["ratio"] > 1, "report.json has the reading with its ratio")
+    finally:
+        d.stop()
+
+
 if __name__ == "__main__":
-    sys.exit(rig.run_tests((test_addresses_and_names, test_leave_and_come_back)))
+    sys.exit(rig.run_tests((test_addresses_and_names, test_leave_and_come_back, test_reading_of_figures)))

@@ -42,6 +42,21 @@ void summary(const nlohmann::json& rec) {
               text(rec, "name").c_str(), text(rec, "state").c_str(), rec.value("samples_done", 0), rec.value("n", 0),
               num(rec, "mapped_rmse").c_str(), num(rec, "mapped_rmse_noise_free").c_str(), num(rec, "scan_time_s", "%.1f").c_str(),
               error ? "; " : "", error ? rec["error"].get<std::string>().c_str() : "");
+  if (!rec.contains("report") || !rec["report"].is_object()) return;
+  const nlohmann::json& rep = rec["report"];
+  // The samples measured again or left out (report.json "outliers"), and what the figures mean.
+  if (rep.contains("outliers") && rep["outliers"].is_object()) {
+    const nlohmann::json& o = rep["outliers"];
+    if (o.contains("remeasured") && o["remeasured"].is_array())
+      for (const auto& x : o["remeasured"])
+        if (x.is_number_integer()) std::printf("  sample %d measured once more: its first value disagreed with the others\n", x.get<int>());
+    if (o.contains("rejected") && o["rejected"].is_array())
+      for (const auto& x : o["rejected"])
+        if (x.is_object() && x.contains("index") && x["index"].is_number_integer())
+          std::printf("  sample %d left out of the reconstruction: it disagrees with the others (robust |z| %s)\n", x["index"].get<int>(),
+                      num(x, "score", "%.1f").c_str());
+  }
+  if (rep.contains("reading") && rep["reading"].is_object()) std::printf("  %s\n", text(rep["reading"], "text").c_str());
 }
 
 int finish(Globals& g, const std::string& id, std::uint64_t after_seq) {

@@ -490,6 +490,15 @@ class ScanJob {
     t["image"] = {{"size_px", ropt.size_px}, {"mean_levels", d.mean_levels}, {"max_levels", d.max_levels},
                   {"fraction_over_4", d.fraction_over_4},
                   {"floor", {{"mean_levels", f.mean_levels}, {"max_levels", f.max_levels}, {"fraction_over_4", f.fraction_over_4}}}};
+    ScanFigures fig;
+    fig.n = static_cast<int>(final_samples_.size());
+    fig.mapped_rmse = e.mean();
+    fig.floor_mapped_rmse = brdf::mapped_rmse(model_, test, projected.coefficients()).mean();
+    fig.rendering_mean_levels = d.mean_levels;
+    fig.rendering_max_levels = d.max_levels;
+    fig.floor_mean_levels = f.mean_levels;
+    t["mapped_rmse_floor"] = fig.floor_mapped_rmse;
+    out_.json["reading"] = scan_reading(fig, o_.expected ? o_.expected(fig.n) : std::nullopt);
   }
 
   void renderings(const brdf::ReconstructedMaterial& rm, const brdf::RenderOptions& ropt, const std::optional<brdf::Image>& rec_image,

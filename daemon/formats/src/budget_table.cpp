@@ -45,6 +45,19 @@ BudgetTable budget_table_from_json(const nlohmann::json& j, const std::string& w
     const nlohmann::json& m = member(j, "", "materials");
     if (!m.is_object()) throw FieldError("materials", brdf::json_excerpt(m) + " is not an object");
     t.settings.materials = static_cast<int>(brdf::field_integer(member(m, "materials/", "count"), "materials/count", 1, 10000));
+    const std::string count = std::to_string(t.settings.materials);
+    if (m.contains("folder")) {
+      const std::string folder = brdf::field_text(m["folder"], "materials/folder");
+      brdf::check_text("materials/folder", folder, 4096, false);
+      t.settings.over = count + " materials of " + folder;
+    } else {
+      t.settings.over = count + " analytic materials";
+      if (m.contains("first")) {
+        const std::string first = brdf::field_text(m["first"], "materials/first");
+        brdf::check_text("materials/first", first, 64, false);
+        t.settings.over += " (" + first + "..)";
+      }
+    }
     const nlohmann::json& rows = member(j, "", "rows");
     if (!rows.is_array() || rows.empty() || rows.size() > 200)
       throw FieldError("rows", "not an array of 1 to 200 rows");

@@ -492,6 +492,7 @@ async function viewScan(id) {
     el("dt", {}, "mapped RMSE"), el("dd", { id: "scan-rmse" }, fmt(s.mapped_rmse, 4),
       truth.mapped_rmse_noise_free !== undefined ? el("span", { class: "muted" }, ` (noise-free samples ${fmt(truth.mapped_rmse_noise_free, 4)})`) : ""),
     truth.image ? [el("dt", {}, "rendering error"), el("dd", {}, `${fmt(truth.image.mean_levels, 2)} of 255 levels on average, ${truth.image.max_levels} at most`)] : "",
+    rep.reading ? [el("dt", {}, "reading"), el("dd", { id: "scan-reading" }, rep.reading.text)] : "",
     rep.outliers && (rep.outliers.remeasured || []).length ? [el("dt", {}, "measured again"), el("dd", {}, rep.outliers.remeasured.join(", "))] : "",
     rep.outliers && (rep.outliers.rejected || []).length ? [el("dt", {}, "left out"), el("dd", {}, rep.outliers.rejected.map((r) => r.index !== undefined ? r.index : JSON.stringify(r)).join(", "))] : "",
     s.error ? [el("dt", {}, "why it stopped"), el("dd", { class: "fail" }, s.error)] : "");

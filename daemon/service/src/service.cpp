@@ -627,6 +627,20 @@ nlohmann::json Service::budget() {
   throw ServiceError(202, note);
 }
 
+std::optional<ExpectedError> Service::expected_error(int n) const {
+  const fs::path json = budget_file(".json");
+  if (!fs::is_regular_file(fs::symlink_status(json))) return std::nullopt;
+  try {
+    const BudgetTable t = budget_table_from_json(brdf::read_json_for_display(json, "budget cache"), json.string());
+    if (n < 1 || n > static_cast<int>(t.rows.size())) return std::nullopt;
+    const BudgetRow& r = t.rows[static_cast<std::size_t>(n - 1)];
+    return ExpectedError{r.expected_mapped_rmse, r.expected_mapped_rmse_se, t.settings.over};
+  } catch (const brdf::InputError& e) {
+    spdlog::warn("no expected error for the scan's reading: {}", e.what());
+    return std::nullopt;
+  }
+}
+
 fs::path Service::budget_png() {
   {
     std::lock_guard lock(m_);
@@ -716,6 +730,7 @@ void Service::run(const std::string& id) {
   jo.scan_id = id;
   jo.folder = folder(id);
   jo.resume = resume;
+  jo.expected = [this](int n) { return expected_error(n); };
   jo.on_progress = [&](const ScanProgress& p) {
     last_beat_s_ = wall_s();
     {

@@ -36,6 +36,7 @@
 #include "gantryd/engine/qc_job.h"
 #include "gantryd/engine/plan_cache.h"
 #include "gantryd/engine/scan_plan.h"
+#include "gantryd/engine/scan_reading.h"
 #include "gantryd/engine/scanner.h"
 #include "gantryd/engine/stage_timer.h"
 #include "gantryd/formats/plan_json.h"
@@ -151,6 +152,9 @@ struct ScanJobOptions {
   std::filesystem::path folder;  // exists; the job writes only the files listed above into it
   bool resume = false;           // continue from folder/journal.jsonl with the same plan
   std::function<void(const ScanProgress&)> on_progress;
+  // The budget's expected mapped RMSE for n samples when there is one (a service's cached budget): the
+  // report's "reading" places the scan's error against it.
+  std::function<std::optional<ExpectedError>(int n)> expected;
 };
 
 // Runs one scan. Bad requests throw RequestError/InputError before anything moves; device faults

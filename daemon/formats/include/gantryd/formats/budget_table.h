@@ -25,6 +25,7 @@ struct BudgetSettings {
   int restarts = 0;
   std::uint64_t seed = 0;
   int materials = 0;  // how many the error is averaged over
+  std::string over;   // which, in words: "12 materials of DIR" or "12 analytic materials (analytic:2000..)"
 };
 
 struct BudgetTable {

@@ -155,6 +155,8 @@ class Service {
   std::string budget_error_;
   std::atomic<bool> budget_cancel_{false};
   std::filesystem::path budget_file(const char* ext) const;
+  // The cached budget's expectation for n samples (nullopt when there is none yet).
+  std::optional<ExpectedError> expected_error(int n) const;
 };
 
 }  // namespace gantry::daemon
