@@ -40,6 +40,7 @@ add_library(gantry_engine STATIC
   engine/src/scan_session.cpp
   engine/src/scan_files.cpp
   engine/src/qc_job.cpp
+  engine/src/qc_report.cpp
   engine/src/dry_run.cpp
   engine/src/owner_lock.cpp
   engine/src/plot.cpp

@@ -6,6 +6,7 @@
 add_library(gantry_base STATIC
   src/checksum.cpp
   src/closest_names.cpp
+  src/utc_time.cpp
   src/input_file.cpp
   src/output_file.cpp
   src/config_node.cpp

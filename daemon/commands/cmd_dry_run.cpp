@@ -78,6 +78,8 @@ int print_qc(const nlohmann::json& q) {
   std::printf("QC %s after %d of %d samples%s%s%s\n", q["verdict"].get<std::string>().c_str(), q["samples_used"].get<int>(),
               q["samples_planned"].get<int>(), q["stopped_early"].get<bool>() ? " (stopped early)" : "",
               undecided.empty() ? "" : ":", undecided.c_str());
+  if (q.contains("advice")) std::printf("  what would decide it: %s\n", q["advice"].get<std::string>().c_str());
+  if (q.contains("reports")) std::printf("  report for the customer: qc-report.html, qc-report.csv\n");
   const std::string v = q["verdict"].get<std::string>();
   return v == "pass" ? 0 : v == "fail" ? 3 : 4;
 }

@@ -8,6 +8,7 @@ add_executable(test_daemon
   test_history.cpp
   test_plan_cache.cpp
   test_scan_reading.cpp
+  test_qc_report.cpp
 )
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # test_history edits a database as a user could

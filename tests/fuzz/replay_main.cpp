@@ -26,6 +26,7 @@ GANTRY_FUZZ_DECLARE(scan_request)
 GANTRY_FUZZ_DECLARE(journal)
 GANTRY_FUZZ_DECLARE(scan_folder)
 GANTRY_FUZZ_DECLARE(plan_cache)
+GANTRY_FUZZ_DECLARE(budget_table)
 
 namespace {
 
@@ -42,7 +43,7 @@ const Target kTargets[] = {
     {"light_protocol", fuzz_light_protocol}, {"grbl_status", fuzz_grbl_status},
     {"pixel_payload", fuzz_pixel_payload}, {"scan_request", fuzz_scan_request},
     {"journal", fuzz_journal},           {"scan_folder", fuzz_scan_folder},
-    {"plan_cache", fuzz_plan_cache},
+    {"plan_cache", fuzz_plan_cache},     {"budget_table", fuzz_budget_table},
 };
 
 }  // namespace

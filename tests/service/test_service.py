@@ -464,6 +464,21 @@ def test_qc():
             names = [f["name"] if isinstance(f, dict) else f for f in files.get("files", [])]
             check(code == 200 and "journal.jsonl" in names, "its files are listed")
             check(journal_lines(d, lines[0]["scan"]) == q["samples_used"], "the journal holds exactly the samples used")
+            check("qc-report.html" in names and "qc-report.csv" in names and q["reports"] == ["qc-report.html", "qc-report.csv"],
+                  "the customer's report is written as HTML and CSV")
+            req = urllib.request.Request(d.url + "/api/v1/scans/%s/files/qc-report.html" % lines[0]["scan"])
+            with urllib.request.urlopen(req, timeout=30) as r:
+                page = r.read().decode()
+                check(r.headers["Content-Type"].startswith("text/html") and "sandbox" in r.headers["Content-Security-Policy"],
+                      "the HTML report is served as a page that runs nothing")
+            check("part-red" in page and "class=\"verdict fail\"" in page and golden in page and "dE00" in page,
+                  "the HTML report names part, verdict and reference")
+            code, text = call(d, "GET", "/api/v1/scans/%s/files/qc-report.csv" % lines[0]["scan"])
+            text = text.decode() if isinstance(text, bytes) else str(text)
+            check(code == 200 and "colour,-15,dE00," in text and "gloss,60,GU," in text and ("samples used,%d of 20 planned" % q["samples_used"]) in text,
+                  "the CSV report has a line per quantity and the samples used")
+            rc2, out2, _ = ctl(d, "history", "--name", "part-red")
+            check(rc2 == 0 and (" %d/20 " % q["samples_used"]) in out2, "history shows the samples the job used (%s)" % out2[-200:])
 
         tol = os.path.join(TMP, "near-specular-tolerances.json")
         # Wide where a rougher finish moves the colour (its true differences: 8.1, 5.9, 2.2 and 1.7 at
@@ -483,7 +498,33 @@ def test_qc():
 
         rc, q, lines, err = qc("--material", "analytic:1012", "--samples", "4", "--min-samples", "4", "--name", "part-few")
         check(rc == 4 and q and q["verdict"] == "undecided", "4 samples cannot decide: exit 4 (%d)" % rc)
+        if q:
+            check("holds its tolerance" in q.get("advice", "") and "more samples (it had 4)" in q.get("advice", ""),
+                  "an undecided verdict says what would decide it (%s)" % q.get("advice", "")[:200])
+            rc2, out2, _ = ctl(d, "qc", "--reference", golden, "--material", "analytic:1012", "--samples", "4", "--min-samples", "4",
+                               "--name", "part-few-2")
+            check(rc2 == 4 and "what would decide it:" in out2 and "report for the customer: qc-report.html" in out2,
+                  "gantryctl qc prints the advice and names the customer's report (%s)" % out2[-300:])
 
+        # References by name: the golden scan named, taken by a QC job, listed, refused where ambiguous, removed.
+        rc2, out2, err2 = ctl(d, "reference", "add", "golden-1012", golden)
+        check(rc2 == 0 and "reference golden-1012 names scan " + golden in out2, "a complete scan gets a reference name (%s)" % (out2 + err2)[-200:])
+        rc, out2, err2 = ctl(d, "--json", "qc", "--reference", "golden-1012", "--material", "analytic:1012,tint=1.3/1/1", "--name", "by-name")
+        named = [j["qc"] for j in (json.loads(l) for l in out2.splitlines() if l.startswith("{")) if "qc" in j]
+        check(rc == 3 and named and named[-1]["reference"]["kind"] == "scan" and named[-1]["reference"]["spec"] == "golden-1012" and
+              golden in named[-1]["reference"]["name"], "gantryctl qc --reference NAME takes the named scan (%d %s)" % (rc, err2[-200:]))
+        rc2, out2, err2 = ctl(d, "reference", "add", "golden-1012", pass_id or golden)
+        check(rc2 != 0 and "already names scan " + golden in err2, "a name is not taken twice (%s)" % err2[-200:])
+        rc2, out2, err2 = ctl(d, "reference", "add", "blue-acrylic", golden)
+        check(rc2 == 2 and "is a material of" in err2, "a name that is a material of --materials is refused (%s)" % err2[-200:])
+        rc2, out2, err2 = ctl(d, "reference", "add", "x y", golden)
+        check(rc2 == 2 and "is not a reference name" in err2, "a name with a space is refused (%s)" % err2[-200:])
+        rc2, out2, _ = ctl(d, "reference", "list")
+        check(rc2 == 0 and "golden-1012" in out2 and golden in out2 and "analytic:1012" in out2, "reference list names it (%s)" % out2[-300:])
+        rc2, out2, _ = ctl(d, "reference", "remove", "golden-1012")
+        check(rc2 == 0 and "removed" in out2, "a reference name is removed")
+        rc2, out2, err2 = ctl(d, "qc", "--reference", "golden-1012")
+        check(rc2 == 2 and "qc/reference" in err2, "a removed name is no reference any more (%s)" % err2[-200:])
         rc2, out2, err2 = ctl(d, "qc", "--reference", "no-such-scan-or-material")
         check(rc2 == 2 and "qc/reference" in err2, "an unknown reference: exit 2 naming qc/reference (%d %s)" % (rc2, err2[-200:]))
         bad_tol = os.path.join(TMP, "bad-tolerances.json")
@@ -501,7 +542,7 @@ def test_qc():
               "the history holds the QC figures")
         rc2, out2, err2 = ctl(d, "--json", "history", "--qc-verdict", "fail")
         failed = json.loads(out2).get("scans", []) if rc2 == 0 else []
-        check(rc2 == 0 and sorted(r["name"] for r in failed) == ["part-red", "part-rough"], "history filters by verdict (%s)" % out2[-300:])
+        check(rc2 == 0 and sorted(r["name"] for r in failed) == ["by-name", "part-red", "part-rough"], "history filters by verdict (%s)" % out2[-300:])
         if pass_id:
             code, png = call(d, "GET", "/api/v1/scans/%s/files/qc.png" % pass_id)
             check(code == 200 and png[:8] == b"\x89PNG\r\n\x1a\n", "qc.png is served")

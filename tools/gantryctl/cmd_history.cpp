@@ -31,11 +31,18 @@ cli::Subcommand history_command(Globals& g) {
                 print(h);
                 return 0;
               }
-              std::printf("%-20s %-20s %-12s %4s %-20s %10s %-9s\n", "scan", "name", "status", "n", "queued", "mapped RMSE", "QC");
-              for (const auto& r : h.value("scans", nlohmann::json::array()))
-                std::printf("%-20s %-20s %-12s %4d %-20s %10s %-9s\n", text(r, "scan").c_str(), text(r, "name").substr(0, 20).c_str(),
-                            text(r, "status").c_str(), r.value("n", 0), text(r, "queued_at").c_str(), num(r, "mapped_rmse").c_str(),
+              std::printf("%-20s %-20s %-12s %7s %-20s %10s %-9s\n", "scan", "name", "status", "samples", "queued", "mapped RMSE", "QC");
+              for (const auto& r : h.value("scans", nlohmann::json::array())) {
+                // Samples used of planned: a QC job's the verdict used, a scan's measured.
+                int used = r.contains("samples_done") && r["samples_done"].is_number_integer() ? r["samples_done"].get<int>() : 0;
+                if (r.contains("qc") && r["qc"].is_object() && r["qc"].contains("samples_used") && r["qc"]["samples_used"].is_number_integer())
+                  used = r["qc"]["samples_used"].get<int>();
+                const int n = r.contains("n") && r["n"].is_number_integer() ? r["n"].get<int>() : 0;
+                const std::string samples = std::to_string(used) + "/" + std::to_string(n);
+                std::printf("%-20s %-20s %-12s %7s %-20s %10s %-9s\n", text(r, "scan").c_str(), text(r, "name").substr(0, 20).c_str(),
+                            text(r, "status").c_str(), samples.c_str(), text(r, "queued_at").c_str(), num(r, "mapped_rmse").c_str(),
                             text(r, "qc_verdict").c_str());
+              }
               return 0;
             };
           }};

@@ -19,7 +19,10 @@ void qc_summary(const std::string& id, const nlohmann::json& qc) {
     std::printf("  %-10s %9.3f %19s %9s %9s  %s\n", text(c, "name").c_str(), c.value("value", 0.0), interval,
                 num(c, "tolerance", "%.3f").c_str(), num(c, "margin", "%.3f").c_str(), text(c, "state").c_str());
   }
+  if (qc.contains("stopped_because")) std::printf("  %s\n", text(qc, "stopped_because").c_str());
+  if (qc.contains("advice")) std::printf("  what would decide it: %s\n", text(qc, "advice").c_str());
   if (qc.contains("plot")) std::printf("  plot: %s (gantryctl fetch %s --out DIR)\n", text(qc, "plot").c_str(), id.c_str());
+  if (qc.contains("reports")) std::printf("  report for the customer: qc-report.html, qc-report.csv (gantryctl fetch %s --out DIR)\n", id.c_str());
 }
 
 struct Args {

@@ -42,6 +42,7 @@ cli::Subcommand resume_command(Globals& g);
 cli::Subcommand history_command(Globals& g);
 cli::Subcommand fetch_command(Globals& g);
 cli::Subcommand watch_command(Globals& g);
+cli::Subcommand reference_command(Globals& g);
 // The requests without a body: pause, abort, estop, reset, home, cancel SCAN.
 std::vector<cli::Subcommand> request_commands(Globals& g);
 

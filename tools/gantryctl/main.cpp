@@ -7,7 +7,8 @@
 int main(int argc, char** argv) {
   using namespace gantryctl;
   Globals g;
-  std::vector<cli::Subcommand> subs = {scan_command(g), qc_command(g), watch_command(g), status_command(g), resume_command(g)};
+  std::vector<cli::Subcommand> subs = {scan_command(g), qc_command(g), reference_command(g), watch_command(g), status_command(g),
+                                       resume_command(g)};
   for (auto& s : request_commands(g)) subs.push_back(std::move(s));
   subs.push_back(history_command(g));
   subs.push_back(fetch_command(g));

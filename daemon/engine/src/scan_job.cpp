@@ -12,6 +12,7 @@
 #include "base/error.h"
 #include "base/input_file.h"
 #include "base/output_file.h"
+#include "base/utc_time.h"
 #include "brdf/dirs_file.h"
 #include "brdf/evaluation.h"
 #include "brdf/image_difference.h"
@@ -19,6 +20,7 @@
 #include "brdf/render.h"
 #include "gantryd/engine/device_check.h"
 #include "gantryd/engine/plot.h"
+#include "gantryd/engine/qc_report.h"
 #include "gantryd/engine/truth_material.h"
 #include "gantryd/formats/journal.h"
 #include "gantryd/formats/scan_folder.h"
@@ -530,6 +532,10 @@ class ScanJob {
     std::string why;
     if (qc_->plot(o_.folder / "qc.png", &why)) q["plot"] = "qc.png";
     else q["plot_skipped"] = why;
+    q["stopped_because"] = qc_stop_reason(q);
+    if (const std::string advice = qc_advice(q); !advice.empty()) q["advice"] = advice;
+    q["reports"] = {"qc-report.html", "qc-report.csv"};
+    write_qc_reports(o_.folder, out_.json, brdf::utc_now_iso());
   }
 
   ScanSession& session_;

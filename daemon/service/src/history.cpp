@@ -37,6 +37,11 @@ CREATE TABLE IF NOT EXISTS scans (
 CREATE INDEX IF NOT EXISTS scans_name ON scans(name);
 CREATE INDEX IF NOT EXISTS scans_queued ON scans(queued_at);
 CREATE INDEX IF NOT EXISTS scans_status ON scans(status);
+CREATE TABLE IF NOT EXISTS reference_names (
+  name TEXT PRIMARY KEY,
+  scan TEXT NOT NULL,
+  named_at TEXT NOT NULL
+);
 )sql";
 
 // The columns of `scans` and the record's member each holds, in one order for every statement.
@@ -253,6 +258,40 @@ std::vector<HistoryRecord> History::query(const HistoryQuery& q) {
   return out;
 }
 
+bool History::name_reference(const ReferenceName& r) {
+  std::lock_guard lock(m_);
+  Statement s(db_, "INSERT OR IGNORE INTO reference_names (name, scan, named_at) VALUES (?, ?, ?)", file_);
+  s.text(1, r.name);
+  s.text(2, r.scan);
+  s.text(3, r.named_at);
+  s.step();
+  return sqlite3_changes(db_) == 1;
+}
+
+bool History::remove_reference(const std::string& name) {
+  std::lock_guard lock(m_);
+  Statement s(db_, "DELETE FROM reference_names WHERE name = ?", file_);
+  s.text(1, name);
+  s.step();
+  return sqlite3_changes(db_) == 1;
+}
+
+std::optional<ReferenceName> History::reference(const std::string& name) {
+  std::lock_guard lock(m_);
+  Statement s(db_, "SELECT name, scan, named_at FROM reference_names WHERE name = ?", file_);
+  s.text(1, name);
+  if (!s.step()) return std::nullopt;
+  return ReferenceName{s.col_text(0), s.col_text(1), s.col_text(2)};
+}
+
+std::vector<ReferenceName> History::references() {
+  std::lock_guard lock(m_);
+  Statement s(db_, "SELECT name, scan, named_at FROM reference_names ORDER BY name", file_);
+  std::vector<ReferenceName> out;
+  while (s.step()) out.push_back({s.col_text(0), s.col_text(1), s.col_text(2)});
+  return out;
+}
+
 std::vector<HistoryRecord> History::with_status(const std::vector<ScanState>& statuses) {
   std::vector<HistoryRecord> out;
   for (const auto& st : statuses) {
@@ -262,15 +301,6 @@ std::vector<HistoryRecord> History::with_status(const std::vector<ScanState>& st
     for (auto& r : query(q)) out.push_back(std::move(r));
   }
   return out;
-}
-
-std::string utc_now_iso() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 bool valid_iso_time(const std::string& s) {

@@ -56,6 +56,8 @@ std::string content_type(const fs::path& p) {
   if (e == ".jsonl") return "application/x-ndjson";
   if (e == ".png") return "image/png";
   if (e == ".pgm") return "image/x-portable-graymap";
+  if (e == ".html") return "text/html; charset=utf-8";
+  if (e == ".csv") return "text/csv; charset=utf-8";
   return "application/octet-stream";
 }
 
@@ -250,6 +252,9 @@ struct ApiServer::Impl {
       HttpResponse r;
       r.file = service().file(m[1], m[2]);
       r.content_type = content_type(*r.file);
+      // A scan's page (qc-report.html) shows, never runs: no scripts, no requests, its own origin.
+      r.headers.push_back({"Content-Security-Policy", "default-src 'none'; style-src 'unsafe-inline'; img-src data:; sandbox"});
+      r.headers.push_back({"X-Content-Type-Options", "nosniff"});
       return r;
     });
     struct Control {
@@ -263,6 +268,20 @@ struct ApiServer::Impl {
         return reply(200, (service().*c.call)());
       });
     }
+    add("GET", api + "/references", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().references()); });
+    add("POST", api + "/references", [this](const HttpRequest& req, const std::smatch&) {
+      nlohmann::json body;
+      try {
+        body = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
+      } catch (const brdf::InputError& e) {
+        throw ServiceError(400, e.what(), "(body)");
+      }
+      return reply(201, service().name_reference(body));
+    });
+    add("POST", api + R"(/references/([^/]+)/remove)", [this](const HttpRequest& req, const std::smatch& m) {
+      expect_empty_body(req);
+      return reply(200, service().remove_reference(m[1]));
+    });
     add("GET", api + "/budget", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().budget()); });
     add("GET", api + "/budget.png", [this](const HttpRequest&, const std::smatch&) {
       HttpResponse r;

@@ -1,5 +1,7 @@
 #include "gantryd/service/service.h"
 
+#include "base/request_fields.h"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -232,12 +234,64 @@ QcReference Service::reference(const std::string& spec) const {
         throw RequestError("qc/reference", "scan " + spec + " is " + state_name(r->status) + ", not complete: it cannot be a reference");
       return scan_reference(folder(spec), spec, [this](const std::string& m) { return material(m); });
     }
+  // A name given to a complete scan (POST /references).
+  if (safe_name(spec))
+    if (const auto named = history_->reference(spec)) {
+      QcReference r = scan_reference(folder(named->scan), spec, [this](const std::string& m) { return material(m); });
+      r.name = spec + " (scan " + named->scan + ")";
+      return r;
+    }
   try {
     check_material(spec);
   } catch (const RequestError& e) {
-    throw RequestError("qc/reference", std::string(e.what()).substr(10) + " (nor a scan id of this service)");
+    throw RequestError("qc/reference", std::string(e.what()).substr(10) + " (nor a scan id or reference name of this service)");
   }
   return material_reference(spec, material(spec));
+}
+
+nlohmann::json Service::name_reference(const nlohmann::json& body) {
+  if (!body.is_object()) throw RequestError("(body)", "not a JSON object");
+  brdf::only_fields(body, "", {"name", "scan"});
+  if (!body.contains("name")) throw RequestError("name", "missing");
+  if (!body.contains("scan")) throw RequestError("scan", "missing");
+  const std::string name = brdf::field_text(body["name"], "name"), scan = brdf::field_text(body["scan"], "scan");
+  if (!safe_name(name) || name.size() > 64)
+    throw RequestError("name", "\"" + name.substr(0, 64) + "\" is not a reference name (1 to 64 letters, digits, . _ -)");
+  if (valid_id(name) && history_->get(name)) throw RequestError("name", "\"" + name + "\" is the id of a scan; choose another name");
+  if (o_.materials)
+    for (const auto& m : material_names())
+      if (m == name) throw RequestError("name", "\"" + name + "\" is a material of " + o_.materials->string() + "; choose another name");
+  const HistoryRecord r = record_of(scan);
+  if (r.status != ScanState::complete)
+    throw ServiceError(409, "scan " + scan + " is " + state_name(r.status) + ", not complete: it cannot be a reference");
+  const ReferenceName ref{name, scan, utc_now_iso()};
+  if (!history_->name_reference(ref)) {
+    const auto held = history_->reference(name);
+    throw ServiceError(409, "\"" + name + "\" already names scan " + (held ? held->scan : std::string("?")) +
+                                "; remove it first (gantryctl reference remove " + name + ")");
+  }
+  spdlog::info("reference {} names scan {}", name, scan);
+  return {{"name", name}, {"scan", scan}, {"named_at", ref.named_at}};
+}
+
+nlohmann::json Service::references() {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& r : history_->references()) {
+    nlohmann::json j = {{"name", r.name}, {"scan", r.scan}, {"named_at", r.named_at}};
+    if (const auto rec = history_->get(r.scan)) {
+      j["scan_name"] = rec->name;
+      j["material"] = rec->material;
+      j["n"] = rec->n;
+      j["ended_at"] = rec->ended_at;
+    }
+    a.push_back(j);
+  }
+  return {{"references", a}};
+}
+
+nlohmann::json Service::remove_reference(const std::string& name) {
+  if (!history_->remove_reference(name)) throw ServiceError(404, "no reference named \"" + name.substr(0, 64) + "\"");
+  return {{"removed", name}};
 }
 
 Service::Job& Service::job_locked(const std::string& id) {

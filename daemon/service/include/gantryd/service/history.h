@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/utc_time.h"
 #include "gantryd/formats/scan_state.h"
 
 struct sqlite3;
@@ -39,6 +40,11 @@ struct HistoryQuery {
   int limit = 100;                    // [1, 10000], newest first
 };
 
+// A name given to a complete scan, for QC jobs to take as their reference (`--reference golden-blue`).
+struct ReferenceName {
+  std::string name, scan, named_at;
+};
+
 class History {
  public:
   // Opens or creates the database; runtime_error naming the file when it cannot.
@@ -51,6 +57,11 @@ class History {
   std::optional<HistoryRecord> get(const std::string& id);
   std::vector<HistoryRecord> query(const HistoryQuery& q);
   std::vector<HistoryRecord> with_status(const std::vector<ScanState>& statuses);
+  // Reference names: false when the name is taken (name_reference) or unknown (remove_reference).
+  bool name_reference(const ReferenceName& r);
+  bool remove_reference(const std::string& name);
+  std::optional<ReferenceName> reference(const std::string& name);
+  std::vector<ReferenceName> references();  // by name
 
  private:
   std::mutex m_;
@@ -59,7 +70,7 @@ class History {
 };
 
 // The current time as the history writes it.
-std::string utc_now_iso();
+using brdf::utc_now_iso;
 // Whether `s` is YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ and a real date and time (a date a query may take).
 bool valid_iso_time(const std::string& s);
 

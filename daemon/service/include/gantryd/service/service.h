@@ -82,6 +82,11 @@ class Service {
   nlohmann::json reset();                                // clears a latched e-stop
   nlohmann::json home();                                 // homes the axes now (409 while a scan runs)
   nlohmann::json history(const HistoryQuery& q);
+  // Reference names for QC jobs: {"name", "scan"} names a complete scan (400 naming the field, 409
+  // when the scan is not complete or the name is taken); the list by name; removing one (404 unknown).
+  nlohmann::json name_reference(const nlohmann::json& body);
+  nlohmann::json references();
+  nlohmann::json remove_reference(const std::string& name);
   // Scan time against expected error for n = 1..40 on this gantry and model (scan_budget.h): computed
   // once in the background (202 {"state": "computing"} meanwhile), kept in DATA/cache.
   nlohmann::json budget();

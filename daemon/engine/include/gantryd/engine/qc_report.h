@@ -1,0 +1,26 @@
+#pragma once
+// A QC job's report for the customer, in the terms of a multi-angle spectrophotometer and a gloss
+// meter, from its report.json (docs/qc.md, "The report"): qc-report.html (one page, printable, no
+// scripts) and qc-report.csv (the same table for a spreadsheet or a LIMS). Per aspecular angle the
+// part's and the reference's L*, a*, b*, the differences dL*, da*, db* and CIEDE2000 with its interval,
+// tolerance, margin and state; per gloss angle the gloss in GU of both, the difference with its
+// interval, tolerance, margin and state; the part, the reference, operator, date (UTC), samples used,
+// why the job stopped, and for an undecided verdict what would decide it.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace gantry::daemon {
+
+// What would decide an undecided verdict, from the QC section's criteria and sample counts: the
+// criteria whose interval holds the tolerance, and more samples or a reference scanned with more.
+std::string qc_advice(const nlohmann::json& qc);
+// Why the job stopped measuring, in words.
+std::string qc_stop_reason(const nlohmann::json& qc);
+
+// Writes folder/qc-report.html and folder/qc-report.csv from a complete QC job's report.json
+// content; `date` is when it ended (UTC ISO 8601).
+void write_qc_reports(const std::filesystem::path& folder, const nlohmann::json& report, const std::string& date);
+
+}  // namespace gantry::daemon
