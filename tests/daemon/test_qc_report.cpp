@@ -45,7 +45,7 @@ TEST_CASE("QC report: HTML and CSV in a QC engineer's terms, every text escaped"
   const std::string h = slurp(dir / "qc-report.html"), c = slurp(dir / "qc-report.csv");
   // The part's name is shown, never run.
   CHECK_THAT(h, !Contains("<script>") && Contains("&lt;script&gt;alert(1)&lt;/script&gt;, &quot;part&quot; 12"));
-  CHECK_THAT(h, Contains("class=\"verdict fail\"") && Contains("golden-blue (a scan of 12 samples)") && Contains("2026-12-18T09:30:00Z"));
+  CHECK_THAT(h, Contains("class=\"verdict fail\"") && Contains("golden-blue, 12 samples") && Contains("2026-12-18T09:30:00Z"));
   // Per angle: part and reference L* a* b*, dL* da* db*, dE00 with its interval, tolerance, margin, state.
   CHECK_THAT(h, Contains("<tr><td>-15</td><td>52.50</td><td>16.60</td><td>31.50</td><td>50.00</td><td>16.00</td><td>30.00</td>"
                          "<td>2.50</td><td>0.60</td><td>1.50</td><td>2.13</td><td>[2.01, 2.29]</td><td>2.00</td><td>-0.13</td>"

@@ -143,9 +143,9 @@ Facts facts(const nlohmann::json& report, const std::string& date) {
   f.items.push_back({"scan", text(report, "scan")});
   std::string reference = text(ref, "name");
   if (reference.empty()) reference = text(ref, "spec");
-  if (text(ref, "kind") == "scan") reference += " (a scan of " + fixed(number(ref, "samples"), 0) + " samples)";
+  if (text(ref, "kind") == "scan") reference += ", " + fixed(number(ref, "samples"), 0) + " samples";
   f.items.push_back({"reference", reference});
-  f.items.push_back({"operator", text(report, "operator").empty() ? "-" : text(report, "operator")});
+  f.items.push_back({"operator", text(report, "operator").empty() ? "not given" : text(report, "operator")});
   f.items.push_back({"date (UTC)", date});
   f.items.push_back({"verdict", text(qc, "verdict")});
   f.items.push_back({"samples used", fixed(number(qc, "samples_used"), 0) + " of " + fixed(number(qc, "samples_planned"), 0) + " planned"});
@@ -164,7 +164,7 @@ std::string html_page(const nlohmann::json& report, const std::string& date) {
   std::string h =
       "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>QC report: " + html(text(report, "name")) +
       "</title>\n<style>body{font:14px/1.4 system-ui,sans-serif;margin:24px;color:#1f2328}h1{font-size:20px}"
-      "table{border-collapse:collapse;margin:8px 0 20px}th,td{border:1px solid #c8ccd1;padding:3px 8px;text-align:right}"
+      "table{border-collapse:collapse;margin:8px 0 20px}th,td{border:1px solid #c8ccd1;padding:3px 8px;text-align:right;white-space:nowrap}"
       "th{background:#f0f2f4}td.t{text-align:left}.pass{color:#1b7f3b;font-weight:700}.fail{color:#b3261e;font-weight:700}"
       ".undecided{color:#a15c00;font-weight:700}.verdict{font-size:22px;padding:4px 14px;border:2px solid}"
       "dl{display:grid;grid-template-columns:max-content 1fr;gap:2px 16px}dt{color:#5f6368}dd{margin:0}</style></head>\n<body>\n";
