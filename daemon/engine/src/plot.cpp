@@ -90,4 +90,26 @@ int remove_plot_scratch(const fs::path& dir) {
   return removed;
 }
 
+namespace {
+// A single-quoted gnuplot string: quotes doubled.
+std::string quoted(const std::string& s) {
+  std::string o = "'";
+  for (const char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
+  return o + "'";
+}
+}  // namespace
+
+bool labelled_pair(const std::filesystem::path& left, const std::string& left_label, const std::filesystem::path& right,
+                   const std::string& right_label, int width_px, int height_px, const std::filesystem::path& png, std::string* why) {
+  PlotFiles f;
+  f.script = "set terminal pngcairo size " + std::to_string(width_px) + "," + std::to_string(height_px) +
+             " font ',12' background rgb 'white'\nset output 'plot.png'\nset multiplot layout 1,2\n"
+             "unset border\nunset tics\nunset key\nset size ratio -1\nset lmargin 0\nset rmargin 0\nset bmargin 0\nset tmargin 2\n";
+  for (const auto& [file, label] : {std::pair{left, left_label}, std::pair{right, right_label}})
+    f.script += "set title " + quoted(label) + " noenhanced\nplot " + quoted(std::filesystem::absolute(file).string()) +
+                " binary filetype=png with rgbimage\n";
+  f.script += "unset multiplot\n";
+  return run_gnuplot(f, png, why);
+}
+
 }  // namespace gantry::daemon

@@ -265,7 +265,20 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
   return j;
 }
 
-bool QcEvaluator::plot(const std::filesystem::path& png, std::string* why) const {
+namespace {
+// Text for a double-quoted gnuplot string shown as typed (noenhanced): backslashes and double quotes escaped, no control characters.
+std::string gnuplot_text(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    if (c == '\\' || c == '"') o += '\\';
+    o += c;
+  }
+  return o;
+}
+}  // namespace
+
+bool QcEvaluator::plot(const std::filesystem::path& png, std::string* why, const std::string& caption) const {
   if (!last_) {
     *why = "no assessment (fewer samples than min_samples)";
     return false;
@@ -294,23 +307,25 @@ bool QcEvaluator::plot(const std::filesystem::path& png, std::string* why) const
   PlotFiles f;
   f.data.push_back({"colour.dat", colour});
   f.data.push_back({"gloss.dat", gloss});
-  const std::string title = std::string("QC: ") + qc::to_string(verdict()) + " after " + std::to_string(assessed_samples()) +
-                            " samples (reference " + kind_name(ref_.kind) + ")";
+  std::string title = std::string("QC: ") + qc::to_string(verdict()) + " after " + std::to_string(assessed_samples()) +
+                      " samples (reference " + kind_name(ref_.kind) + ")";
+  title = gnuplot_text(title);
+  if (!caption.empty()) title += "\\n" + gnuplot_text(caption);  // gnuplot's line break
   f.script =
       "set terminal pngcairo size 1500,900 font ',10'\nset output 'plot.png'\n"
-      "set multiplot layout 2,3 title '" + title + "'\nset grid\nset xlabel 'aspecular angle [deg]'\nset xrange [-25:120]\n"
-      "set key bottom left\n"
+      "set multiplot layout 2,3 title \"" + title + "\" noenhanced\nset grid\nset xlabel 'aspecular angle [deg]'\nset xrange [-25:120]\n"
+      "set key below horizontal\n"
       "set title 'L*'\nplot 'colour.dat' u 1:2 w lp lw 2 pt 7 t 'sample', '' u 1:5 w lp dt 2 pt 6 t 'reference'\n"
       "set title 'a*'\nplot 'colour.dat' u 1:3 w lp lw 2 pt 7 t 'sample', '' u 1:6 w lp dt 2 pt 6 t 'reference'\n"
       "set title 'b*'\nplot 'colour.dat' u 1:4 w lp lw 2 pt 7 t 'sample', '' u 1:7 w lp dt 2 pt 6 t 'reference'\n"
-      "set title 'CIEDE2000 against the reference'\nset key top right\nset yrange [0:*]\n"
-      "plot 'colour.dat' u 1:(0):11 w filledcurves lc rgb '#c8e6c9' t 'tolerance', "
+      "set title 'CIEDE2000 against the reference'\nset key top right opaque box\nset yrange [0:*]\n"
+      "plot 'colour.dat' u 1:(0):11 w filledcurves fs transparent solid 0.5 lc rgb '#c8e6c9' t 'tolerance', "
       "'' u 1:8:9:10 w yerrorlines lw 2 pt 7 lc rgb 'black' t 'dE00 (interval)'\n"
       "set title 'Gloss (ASTM D523)'\nset xlabel 'geometry'\nset xrange [-0.5:2.5]\nset xtics ('20 deg' 0, '60 deg' 1, '85 deg' 2)\n"
-      "set ylabel 'GU'\nset yrange [0:*]\n"
+      "set ylabel 'GU'\nset yrange [0:*]\nset offsets 0, 0, graph 0.08, 0\nset key top left opaque box\n"
       "plot 'gloss.dat' u 1:4:(0.3) w boxes fs solid 0.3 lc rgb 'gray' t 'reference', "
-      "'' u 1:4:($4-$7):($4+$7) w yerrorbars pt 0 lc rgb '#2e7d32' t 'tolerance', "
-      "'' u 1:3:5:6 w yerrorbars pt 7 ps 2 lc rgb 'black' t 'sample (interval)'\n"
+      "'' u 1:4:($4-$7 < 0 ? 0 : $4-$7):($4+$7) w yerrorbars pt 0 lc rgb '#2e7d32' t 'tolerance', "
+      "'' u 1:3:($5 < 0 ? 0 : $5):6 w yerrorbars pt 7 ps 2 lc rgb 'black' t 'sample (interval)'\n"
       "unset multiplot\n";
   return run_gnuplot(f, png, why);
 }

@@ -512,7 +512,13 @@ class ScanJob {
     if (truth_) {
       const auto& a = *truth_image;
       brdf::write_png(o_.folder / "truth.png", a);
-      brdf::write_png(o_.folder / "comparison.png", brdf::side_by_side({a, b}));
+      // Labelled through gnuplot; without it, the two side by side (truth left) unlabelled.
+      std::string why;
+      if (!labelled_pair(o_.folder / "truth.png", "truth", o_.folder / "reconstruction.png", "reconstruction", 2 * a.width + 8,
+                         a.height + 36, o_.folder / "comparison.png", &why)) {
+        spdlog::warn("scan {}: comparison.png without labels: {}", o_.scan_id, why);
+        brdf::write_png(o_.folder / "comparison.png", brdf::side_by_side({a, b}));
+      }
       files.push_back("truth.png");
       files.push_back("comparison.png");
     }
@@ -530,12 +536,15 @@ class ScanJob {
     nlohmann::json& q = out_.json["qc"];
     q = qc_->report(out_.samples_total);
     std::string why;
-    if (qc_->plot(o_.folder / "qc.png", &why)) q["plot"] = "qc.png";
+    const std::string date = brdf::utc_now_iso();
+    const std::string caption = "part " + request_.name + ", reference " + request_.qc->reference +
+                                (request_.operator_name.empty() ? std::string() : ", operator " + request_.operator_name) + ", " + date;
+    if (qc_->plot(o_.folder / "qc.png", &why, caption)) q["plot"] = "qc.png";
     else q["plot_skipped"] = why;
     q["stopped_because"] = qc_stop_reason(q);
     if (const std::string advice = qc_advice(q); !advice.empty()) q["advice"] = advice;
     q["reports"] = {"qc-report.html", "qc-report.csv"};
-    write_qc_reports(o_.folder, out_.json, brdf::utc_now_iso());
+    write_qc_reports(o_.folder, out_.json, date);
   }
 
   ScanSession& session_;

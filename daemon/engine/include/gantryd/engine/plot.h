@@ -18,6 +18,11 @@ struct PlotFiles {
 // False, with the reason in *why, when the plot could not be made.
 bool run_gnuplot(const PlotFiles& files, const std::filesystem::path& png, std::string* why);
 
+// Two PNG files side by side, each under its label (the truth and the reconstruction of a scan), as
+// one PNG of `width_px` x `height_px`; false, with *why, when gnuplot cannot make it.
+bool labelled_pair(const std::filesystem::path& left, const std::string& left_label, const std::filesystem::path& right,
+                   const std::string& right_label, int width_px, int height_px, const std::filesystem::path& png, std::string* why);
+
 // Removes the temporary folders a killed run_gnuplot left in `dir` (".plot-XXXXXX"); the number removed.
 int remove_plot_scratch(const std::filesystem::path& dir);
 

@@ -70,7 +70,8 @@ class QcEvaluator {
   nlohmann::json report(int samples_planned) const;
   // L*, a*, b* and CIEDE2000 against aspecular angle (sample and reference, the tolerance band) and the
   // gloss values beside the reference's.
-  bool plot(const std::filesystem::path& png, std::string* why) const;
+  // `caption`: who and what, under the title (part, reference, operator, date).
+  bool plot(const std::filesystem::path& png, std::string* why, const std::string& caption = {}) const;
 
  private:
   struct Step {
