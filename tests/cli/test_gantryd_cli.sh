@@ -119,6 +119,14 @@ check "j['material']['spec'] == 'sample:orange-lacquer' and len(j['config']['has
 for f in reconstruction.binary truth.png reconstruction.png comparison.png samples.json plan.json; do
   [ -s "$tmp/dry/$f" ] && echo "ok:   $f" || { echo "FAIL: missing $f"; fails=$((fails + 1)); }
 done
+# comparison.png: the two 256-pixel renderings under their labels (a title row above, as made by
+# gantryd's labelled_pair), not the bare pair (512 + 4 by 256).
+python3 - "$tmp/dry/comparison.png" <<'PY' && echo "ok:   comparison.png has the labelled layout" || { echo "FAIL: comparison.png is not labelled"; fails=$((fails + 1)); }
+import struct, sys
+head = open(sys.argv[1], "rb").read(24)
+w, h = struct.unpack(">II", head[16:24])
+sys.exit(0 if head[:8] == b"\x89PNG\r\n\x1a\n" and (w, h) == (2 * 256 + 8, 256 + 36) else 1)
+PY
 # The journal is a SAMPLES.json that `brdf reconstruct` takes.
 expect 0 "" -- "$1/brdf" reconstruct --model "$(dirname "$1")/default.model" --samples "$tmp/dry/samples.json" --out "$tmp/r.binary"
 
