@@ -84,5 +84,5 @@ target_link_libraries(gantry_daemon INTERFACE gantry_service gantry_engine gantr
 
 add_executable(gantryd commands/main.cpp commands/cmd_plan.cpp commands/cmd_reachable.cpp commands/cmd_dry_run.cpp
                commands/cmd_check.cpp commands/cmd_serve.cpp commands/cmd_soak.cpp commands/cmd_budget.cpp
-               commands/cmd_qc_study.cpp commands/plan_cache_options.cpp)
+               commands/cmd_qc_study.cpp commands/plan_cache_options.cpp commands/journal_logger.cpp)
 target_link_libraries(gantryd PRIVATE gantry_daemon gantry_cli PkgConfig::SYSTEMD PkgConfig::HTTPLIB)

@@ -96,6 +96,12 @@ add_test(NAME service_console COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
                                       ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
                                       ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
 set_tests_properties(service_console PROPERTIES LABELS loopback TIMEOUT 900)
+# gantryd's log under systemd against a journal socket of its own (a private mount namespace, as root;
+# skipped, never passed, without one).
+add_test(NAME service_journal COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_journal.py
+                                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
+                                      ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
+set_tests_properties(service_journal PROPERTIES LABELS loopback TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Under the sanitizers everything runs about ten times slower: the tests that wait on real time scale
 # their waits by GANTRY_TEST_TIME_SCALE.
 if(GANTRY_SANITIZE)

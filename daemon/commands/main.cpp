@@ -3,9 +3,12 @@
 // devices and run whole scans on the simulated gantry in one process.
 #include "cli/run_tool.h"
 #include "commands.h"
+#include "journal_logger.h"
 
 int main(int argc, char** argv) {
   namespace c = gantry::daemon::cli;
+  cli::ToolHooks hooks;
+  hooks.logger = c::journal_logger;
   return cli::run_tool("gantryd", "gantryd - gantry reflectance acquisition controller\n  gantryd --config FILE [--listen 127.0.0.1:PORT] [--data DIR]   runs the service",
                              {{"plan", "Plan poses and scan order for a direction set; moves nothing", c::add_plan},
                               {"reachable", "Export the MERL cells this gantry can measure (MASK.bin)", c::add_reachable},
@@ -14,5 +17,5 @@ int main(int argc, char** argv) {
                               {"budget", "Scan time against expected error for n = 1..N samples (table, JSON, PNG)", c::add_budget},
                               {"qc-study", "Early-stop statistics of QC jobs on simulated parts (benchmark)", c::add_qc_study},
                               {"soak", "Back-to-back simulated scans through the service under client load (benchmark)", c::add_soak}},
-                             argc, argv, c::add_serve);
+                             argc, argv, c::add_serve, hooks);
 }

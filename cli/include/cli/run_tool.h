@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -107,6 +108,8 @@ inline constexpr const char* kLogPattern = "%Y-%m-%d %H:%M:%S.%e %z %^%l%$ %n: %
 // --url), and its own exit codes for the errors it knows (nullopt: the shared mapping below).
 struct ToolHooks {
   std::function<void(CLI::App&)> options;
+  // The tool's logger in place of the one below (gantryd's to the journal under systemd), or null.
+  std::function<std::shared_ptr<spdlog::logger>(const char* tool)> logger;
   std::function<std::optional<int>(const std::exception& e, const std::string& who)> exit_code;
 };
 
@@ -131,9 +134,10 @@ inline int run_tool(const char* tool, const char* description, const std::vector
   // Logs go to standard error: standard output is the command's result (and a service's readiness line).
   // Each line: local date and time with its UTC offset, the level (coloured on a terminal: warnings
   // yellow, errors red) and the program: "2026-12-24 15:04:16.223 +00:00 warning gantryd: ...".
-  spdlog::set_default_logger(spdlog::stderr_color_mt(tool));
+  std::shared_ptr<spdlog::logger> own = hooks.logger ? hooks.logger(tool) : nullptr;
+  spdlog::set_default_logger(own ? own : spdlog::stderr_color_mt(tool));
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
-  spdlog::set_pattern(kLogPattern);
+  if (!own) spdlog::set_pattern(kLogPattern);
   auto run = [&](const std::string& name, const std::function<int()>& action) {
     const std::string who = name.empty() ? std::string(tool) : std::string(tool) + " " + name;
     try {
