@@ -42,6 +42,16 @@ bool equal_time_constant(const std::string& a, const std::string& b) {
   return d == 0;
 }
 
+// A POST's JSON body (400 naming "(body)" when it is missing or not JSON); `wanted` says what it must hold.
+nlohmann::json json_body(const HttpRequest& req, const std::string& wanted) {
+  if (req.body.empty()) throw ServiceError(400, "request body: " + wanted + " is required", "(body)");
+  try {
+    return brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
+  } catch (const brdf::InputError& e) {
+    throw ServiceError(400, e.what(), "(body)");
+  }
+}
+
 // A POST without a body of its own: nothing, or an empty JSON object.
 void expect_empty_body(const HttpRequest& req) {
   if (req.body.empty()) return;
@@ -224,14 +234,7 @@ struct ApiServer::Impl {
     const std::string api = "/api/v1";
     add("GET", api + "/status", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().status()); });
     add("POST", api + "/scans", [this](const HttpRequest& req, const std::smatch&) {
-      if (req.body.empty()) throw ServiceError(400, "request body: a JSON object with at least \"name\" is required", "(body)");
-      nlohmann::json body;
-      try {
-        body = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
-      } catch (const brdf::InputError& e) {
-        throw ServiceError(400, e.what(), "(body)");
-      }
-      return reply(202, service().submit(body));
+      return reply(202, service().submit(json_body(req, "a JSON object with at least \"name\"")));
     });
     auto history = [this](const HttpRequest& req, const std::smatch&) { return reply(200, service().history(history_query(req))); };
     add("GET", api + "/scans", history);
@@ -270,13 +273,7 @@ struct ApiServer::Impl {
     }
     add("GET", api + "/references", [this](const HttpRequest&, const std::smatch&) { return reply(200, service().references()); });
     add("POST", api + "/references", [this](const HttpRequest& req, const std::smatch&) {
-      nlohmann::json body;
-      try {
-        body = brdf::parse_json_input(req.body, "request body", kMaxJsonDepthBody);
-      } catch (const brdf::InputError& e) {
-        throw ServiceError(400, e.what(), "(body)");
-      }
-      return reply(201, service().name_reference(body));
+      return reply(201, service().name_reference(json_body(req, "{\"name\", \"scan\"}")));
     });
     add("POST", api + R"(/references/([^/]+)/remove)", [this](const HttpRequest& req, const std::smatch& m) {
       expect_empty_body(req);
