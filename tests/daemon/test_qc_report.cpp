@@ -11,12 +11,12 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-nlohmann::json criterion(const std::string& name, double value, double low, double high, double tol, const std::string& state) {
+nlohmann::json qc_criterion_json(const std::string& name, double value, double low, double high, double tol, const std::string& state) {
   return {{"name", name}, {"value", value}, {"low", low}, {"high", high}, {"tolerance", tol}, {"margin", tol - value}, {"state", state}};
 }
 
 // A QC report.json of two colour angles and one gloss angle, a hostile part name.
-nlohmann::json report(const std::string& verdict) {
+nlohmann::json qc_report_json(const std::string& verdict) {
   nlohmann::json qc = {
       {"verdict", verdict}, {"samples_used", 20}, {"samples_planned", 20}, {"stopped_early", false}, {"confirm", 2},
       {"reference", {{"kind", "scan"}, {"name", "golden-blue"}, {"spec", "20261217-171826-001"}, {"samples", 12}}},
@@ -25,12 +25,12 @@ nlohmann::json report(const std::string& verdict) {
       {"figures", {{"lab", {{52.5, 16.6, 31.5}, {37.3, 16.6, 19.2}}}, {"gloss_gu", {0.75}}}},
       {"reference_figures", {{"lab", {{50.0, 16.0, 30.0}, {37.0, 16.5, 19.0}}}, {"gloss_gu", {0.70}}}},
       {"criteria",
-       {criterion("dE00@-15", 2.13, 2.01, 2.29, 2.0, "fail"), criterion("dE00@45", 1.9, 1.6, 2.3, 2.0, "undecided"),
-        criterion("gloss@60", 0.05, 0.0, 0.4, 5.0, "pass")}}};
+       {qc_criterion_json("dE00@-15", 2.13, 2.01, 2.29, 2.0, "fail"), qc_criterion_json("dE00@45", 1.9, 1.6, 2.3, 2.0, "undecided"),
+        qc_criterion_json("gloss@60", 0.05, 0.0, 0.4, 5.0, "pass")}}};
   return {{"name", "<script>alert(1)</script>, \"part\" 12"}, {"scan", "20261218-090000-004"}, {"operator", "=HYPERLINK(\"x\")"}, {"qc", qc}};
 }
 
-std::string slurp(const std::filesystem::path& p) {
+std::string read_whole_file(const std::filesystem::path& p) {
   std::ifstream f(p);
   std::stringstream s;
   s << f.rdbuf();
@@ -41,8 +41,8 @@ std::string slurp(const std::filesystem::path& p) {
 
 TEST_CASE("QC report: HTML and CSV in a QC engineer's terms, every text escaped", "[qc][report]") {
   const auto dir = test::scratch_folder("gantry-qc-report", "html-csv");
-  d::write_qc_reports(dir, report("fail"), "2026-12-18T09:30:00Z");
-  const std::string h = slurp(dir / "qc-report.html"), c = slurp(dir / "qc-report.csv");
+  d::write_qc_reports(dir, qc_report_json("fail"), "2026-12-18T09:30:00Z");
+  const std::string h = read_whole_file(dir / "qc-report.html"), c = read_whole_file(dir / "qc-report.csv");
   // The part's name is shown, never run.
   CHECK_THAT(h, !Contains("<script>") && Contains("&lt;script&gt;alert(1)&lt;/script&gt;, &quot;part&quot; 12"));
   CHECK_THAT(h, Contains("class=\"verdict fail\"") && Contains("golden-blue, 12 samples") && Contains("2026-12-18T09:30:00Z"));
@@ -62,11 +62,11 @@ TEST_CASE("QC report: HTML and CSV in a QC engineer's terms, every text escaped"
 }
 
 TEST_CASE("QC report: an undecided verdict says what would decide it, a decided one gives no advice", "[qc][report]") {
-  const std::string advice = d::qc_advice(report("undecided")["qc"]);
+  const std::string advice = d::qc_advice(qc_report_json("undecided")["qc"]);
   CHECK_THAT(advice, Contains("dE00@45 [1.60, 2.30] holds its tolerance 2.00"));
   CHECK_THAT(advice, Contains("more samples (it had 20)") && Contains("a reference scanned with more samples (it has 12)"));
-  CHECK(d::qc_advice(report("fail")["qc"]).empty());
-  auto early = report("pass")["qc"];
+  CHECK(d::qc_advice(qc_report_json("fail")["qc"]).empty());
+  auto early = qc_report_json("pass")["qc"];
   early["stopped_early"] = true;
   early["samples_used"] = 7;
   CHECK(d::qc_stop_reason(early) == "stopped early after 7 of 20 samples: the verdict held for 2 assessments in a row");
