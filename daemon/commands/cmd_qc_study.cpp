@@ -16,6 +16,7 @@
 #include "brdf/dirs_file.h"
 #include "commands.h"
 #include "gantryd/engine/dry_run.h"
+#include "gantryd/engine/qc_report.h"
 #include "gantryd/engine/scan_job.h"
 
 namespace gantry::daemon::cli {
@@ -87,7 +88,14 @@ class Study {
     if (ev != "undecided" && fv != "undecided" && ev != fv) ++early_vs_full_;
     if (ev != "undecided" && ev != tv) ++early_vs_truth_;
     if (fv != "undecided" && fv != tv) ++full_vs_truth_;
-    std::printf("%-34s %-10s %3d %-10s %-10s\n", spec.c_str(), ev.c_str(), n, fv.c_str(), tv.c_str());
+    // The full job's intervals against the part's true differences (the stated coverage is 95 %).
+    const QcCoverage cov = qc_interval_coverage(fq);
+    coverage_.colour_covered += cov.colour_covered;
+    coverage_.colour_total += cov.colour_total;
+    coverage_.gloss_covered += cov.gloss_covered;
+    coverage_.gloss_total += cov.gloss_total;
+    std::printf("%-34s %-10s %3d %-10s %-10s dE00 %d/%d gloss %d/%d in the interval\n", spec.c_str(), ev.c_str(), n, fv.c_str(),
+                tv.c_str(), cov.colour_covered, cov.colour_total, cov.gloss_covered, cov.gloss_total);
     std::fflush(stdout);
     parts_.push_back({{"part", spec}, {"reference", ref_spec}, {"early", ev}, {"early_samples", n}, {"full", fv},
                       {"truth", tv}, {"early_scan", id + "-early"}, {"full_scan", id + "-full"}});
@@ -103,12 +111,20 @@ class Study {
                                     {"early_disagrees_with_full", early_vs_full_},
                                     {"early_disagrees_with_truth", early_vs_truth_},
                                     {"full_disagrees_with_truth", full_vs_truth_},
-                                    {"samples_planned", a_.samples}};
+                                    {"samples_planned", a_.samples},
+                                    {"interval_coverage",
+                                     {{"stated", 0.95},
+                                      {"dE00", {{"covered", coverage_.colour_covered}, {"total", coverage_.colour_total}}},
+                                      {"gloss", {{"covered", coverage_.gloss_covered}, {"total", coverage_.gloss_total}}}}}};
     brdf::write_json(out_ / "study.json", {{"summary", summary}, {"parts", parts_}});
     std::printf("%zu parts: %d decided within the plan; pass after median %.1f samples (%zu), fail after median %.1f (%zu) of %d; "
                 "early vs full disagree %d, early vs truth %d, full vs truth %d -> %s\n",
                 parts_.size(), early_decided_, median(pass_n_), pass_n_.size(), median(fail_n_), fail_n_.size(), a_.samples,
                 early_vs_full_, early_vs_truth_, full_vs_truth_, (out_ / "study.json").c_str());
+    const auto share = [](int k, int n) { return n ? 100.0 * k / n : 0.0; };
+    std::printf("interval coverage of the full jobs (stated 95 %%): dE00 %d of %d (%.1f %%), gloss %d of %d (%.1f %%)\n",
+                coverage_.colour_covered, coverage_.colour_total, share(coverage_.colour_covered, coverage_.colour_total),
+                coverage_.gloss_covered, coverage_.gloss_total, share(coverage_.gloss_covered, coverage_.gloss_total));
   }
 
  private:
@@ -120,6 +136,7 @@ class Study {
   nlohmann::json parts_ = nlohmann::json::array();
   std::vector<double> pass_n_, fail_n_;
   int early_vs_full_ = 0, early_vs_truth_ = 0, full_vs_truth_ = 0, early_decided_ = 0;
+  QcCoverage coverage_;
 };
 
 int run_study(const StudyArgs& a) {

@@ -73,3 +73,16 @@ TEST_CASE("QC report: an undecided verdict says what would decide it, a decided 
   // A report without its QC figures (older, or cut) leaves blanks, never throws.
   CHECK_NOTHROW(d::write_qc_reports(test::scratch_folder("gantry-qc-report", "empty"), nlohmann::json::object(), "2026-12-18T09:30:00Z"));
 }
+
+TEST_CASE("QC report: interval coverage counts the true values inside the printed intervals", "[qc][report]") {
+  auto qc = qc_report_json("fail")["qc"];
+  CHECK(d::qc_interval_coverage(qc).colour_total == 0);  // no truth: nothing to count
+  qc["truth"]["criteria"] = {qc_criterion_json("dE00@-15", 2.2, 0, 0, 2, "fail"), qc_criterion_json("dE00@45", 2.5, 0, 0, 2, "fail"),
+                             qc_criterion_json("gloss@60", 0.3, 0, 0, 5, "pass")};
+  const auto c = d::qc_interval_coverage(qc);
+  // 2.2 in [2.01, 2.29]; 2.5 not in [1.6, 2.3]; 0.3 in [0.0, 0.4].
+  CHECK(c.colour_covered == 1);
+  CHECK(c.colour_total == 2);
+  CHECK(c.gloss_covered == 1);
+  CHECK(c.gloss_total == 1);
+}

@@ -238,6 +238,29 @@ std::string qc_advice(const nlohmann::json& qc) {
   return a + "; or agree a tolerance with the customer that the interval falls on one side of.";
 }
 
+QcCoverage qc_interval_coverage(const nlohmann::json& qc) {
+  QcCoverage c;
+  const nlohmann::json& truth = child(child(qc, "truth"), "criteria");
+  for (const auto& t : truth) {
+    const std::string name = text(t, "name");
+    const auto v = number(t, "value");
+    const nlohmann::json* est = nullptr;
+    for (const auto& e : child(qc, "criteria"))
+      if (text(e, "name") == name) est = &e;
+    const auto lo = est ? number(*est, "low") : std::nullopt, hi = est ? number(*est, "high") : std::nullopt;
+    if (!v || !lo || !hi) continue;
+    const bool in = *lo <= *v && *v <= *hi;
+    if (name.rfind("gloss", 0) == 0) {
+      ++c.gloss_total;
+      c.gloss_covered += in;
+    } else {
+      ++c.colour_total;
+      c.colour_covered += in;
+    }
+  }
+  return c;
+}
+
 void write_qc_reports(const std::filesystem::path& folder, const nlohmann::json& report, const std::string& date) {
   brdf::write_output_file(folder / "qc-report.html", html_page(report, date), "QC report");
   brdf::write_output_file(folder / "qc-report.csv", csv_file(report, date), "QC report");

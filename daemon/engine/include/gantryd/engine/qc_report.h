@@ -19,6 +19,14 @@ std::string qc_advice(const nlohmann::json& qc);
 // Why the job stopped measuring, in words.
 std::string qc_stop_reason(const nlohmann::json& qc);
 
+// Whether the printed intervals hold the truth, on the simulated gantry: of a job's criteria, how
+// many have a true value (report qc.truth.criteria, the part's truth against the reference's) inside
+// their [low, high], colour (dE00) and gloss apart. Zero counts when the report has no truth.
+struct QcCoverage {
+  int colour_covered = 0, colour_total = 0, gloss_covered = 0, gloss_total = 0;
+};
+QcCoverage qc_interval_coverage(const nlohmann::json& qc);
+
 // Writes folder/qc-report.html and folder/qc-report.csv from a complete QC job's report.json
 // content; `date` is when it ended (UTC ISO 8601).
 void write_qc_reports(const std::filesystem::path& folder, const nlohmann::json& report, const std::string& date);
