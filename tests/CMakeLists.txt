@@ -72,36 +72,29 @@ target_compile_definitions(test_dry_run_protocols PRIVATE GANTRY_FIXTURE_DIR="${
 add_test(NAME dry_run_protocols COMMAND test_dry_run_protocols)
 set_tests_properties(dry_run_protocols PROPERTIES FIXTURES_REQUIRED merl90 LABELS loopback RESOURCE_LOCK gige)
 
+# The service's tests, each a Python script of tests/service/ run on the built binaries, the source,
+# the built-in model and the measured materials, against daemons on 127.0.0.1.
+function(gantry_service_test name script timeout)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/${script}
+                                ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
+                                ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
+  set_tests_properties(${name} PROPERTIES LABELS loopback TIMEOUT ${timeout} ${ARGN})
+endfunction()
 # gantryd as a service, end to end over HTTP on 127.0.0.1 and through gantryctl: scans, pause, abort,
 # e-stop in a move, kill -9 and resume, SIGTERM, bad requests, the bearer token.
-add_test(NAME service COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_service.py
-                              ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
-                              ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
-set_tests_properties(service PROPERTIES LABELS loopback TIMEOUT 900)
+gantry_service_test(service test_service.py 900)
 # The service attacked over raw sockets: bytes that are not UTF-8, many streams and slow or idle
 # connections against the e-stop, two daemons on one gantry or port, chunked and pipelined requests.
-add_test(NAME service_attack COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_attack.py
-                                     ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
-                                     ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
-set_tests_properties(service_attack PROPERTIES LABELS loopback TIMEOUT 900)
+gantry_service_test(service_attack test_attack.py 900)
 # gantryctl as a technician meets it: addresses, near-miss names, sentences, a queue held by the e-stop,
 # Ctrl-C while following, `gantryctl watch`, the bar on a 60-column pseudo-terminal.
-add_test(NAME service_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_client.py
-                                     ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
-                                     ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
-set_tests_properties(service_client PROPERTIES LABELS loopback TIMEOUT 900)
+gantry_service_test(service_client test_client.py 900)
 # The web console in Debian's chromium (headless, through chromium-driver and python3-selenium): each
 # page against a running service, a scan followed to its end, a QC job's verdict, the e-stop button.
-add_test(NAME service_console COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_console.py
-                                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
-                                      ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
-set_tests_properties(service_console PROPERTIES LABELS loopback TIMEOUT 900)
+gantry_service_test(service_console test_console.py 900)
 # gantryd's log under systemd against a journal socket of its own (a private mount namespace, as root;
 # skipped, never passed, without one).
-add_test(NAME service_journal COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service/test_journal.py
-                                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} ${GANTRY_DEFAULT_MODEL}
-                                      ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl)
-set_tests_properties(service_journal PROPERTIES LABELS loopback TIMEOUT 600 SKIP_RETURN_CODE 77)
+gantry_service_test(service_journal test_journal.py 600 SKIP_RETURN_CODE 77)
 # Under the sanitizers everything runs about ten times slower: the tests that wait on real time scale
 # their waits by GANTRY_TEST_TIME_SCALE.
 if(GANTRY_SANITIZE)

@@ -94,7 +94,7 @@ nlohmann::json check_row(ScanSession& session, const BudgetArgs& a, const std::v
 
 // A service's budget of the same model, gantry, materials and settings (DATA/cache, written by GET
 // /api/v1/budget): read instead of computed. Says on standard error why one there is not used.
-std::optional<Budget> cached_budget(const BudgetArgs& a, ScanSession& session, const BudgetOptions& o) {
+std::optional<Budget> cached_budget(const BudgetArgs& a, ScanSession& session, const BudgetOptions& o, const BudgetFixedTimes& fixed) {
   if (a.data.empty()) return std::nullopt;
   const auto lab = a.lab_materials.empty() ? std::nullopt : std::optional<std::filesystem::path>(a.lab_materials);
   const std::filesystem::path file = std::filesystem::path(a.data) / "cache" /
@@ -123,8 +123,7 @@ std::optional<Budget> cached_budget(const BudgetArgs& a, ScanSession& session, c
   b.rows.assign(t.rows.begin(), t.rows.begin() + o.n_max);
   b.model_checksum = session.model().checksum_hex();
   b.config_hash = session.gantry().config.hash;
-  b.fixed = budget_fixed_times(session.gantry());
-  b.fixed_time_s = b.fixed.warmup_s;
+  b.fixed = fixed;
   std::printf("(from the service's cache %s)\n", file.c_str());
   return b;
 }
@@ -148,11 +147,12 @@ int run_budget(const BudgetArgs& a) {
   } else {
     over = std::to_string(o.materials) + " held-out materials (analytic:" + std::to_string(kBudgetFirstMaterial) + "..)";
   }
+  const BudgetFixedTimes fixed = budget_fixed_times(session.gantry());
   // Each row as it is computed: the whole table takes about a minute.
   std::printf("%s on %s, model %s: planned scan time and expected mapped RMSE over %s.\nOn top of the poses: %s.\n\n",
               session.gantry().config.name.c_str(), a.config.c_str(), session.model().checksum_hex().c_str(), over.c_str(),
-              fixed_times_text(budget_fixed_times(session.gantry())).c_str());
-  std::optional<Budget> cached = cached_budget(a, session, o);
+              fixed_times_text(fixed).c_str());
+  std::optional<Budget> cached = cached_budget(a, session, o, fixed);
   std::fputs(budget_table_head().c_str(), stdout);
   std::fflush(stdout);
   o.on_row = [](const BudgetRow& r) {

@@ -11,6 +11,11 @@ double trapezoid_time_s(double d, double v, double a) {
   return 2 * std::sqrt(d / a);
 }
 
+double homing_time_s(const hw::AxisSpec& axis, double distance) {
+  constexpr double kHomingSpeedFraction = 0.5;
+  return trapezoid_time_s(distance, axis.max_velocity * kHomingSpeedFraction, axis.acceleration);
+}
+
 double trapezoid_position(double d, double v, double a, double t) {
   const double total = trapezoid_time_s(d, v, a);
   if (t <= 0) return 0;

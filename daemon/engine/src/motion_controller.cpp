@@ -34,8 +34,8 @@ hw::Status MotionController::home_axes(const std::vector<hw::Axis*>& axes) {
   for (auto* a : axes) {
     if (auto s = a->start_homing(); !s) return s;
     const auto& cfg = a->spec();
-    // Worst case: from one end of the travel at half speed.
-    longest = std::max(longest, trapezoid_time_s(cfg.max - cfg.min, cfg.max_velocity * 0.5, cfg.acceleration));
+    // Worst case: from one end of the travel.
+    longest = std::max(longest, homing_time_s(cfg, cfg.max - cfg.min));
   }
   for (auto* a : axes) {
     const auto s = a->wait_idle(longest * 2 + c_->kinematics().config().measurement.move_timeout_margin_s);
@@ -71,7 +71,7 @@ double MotionController::homing_estimate_s() {
     const auto& cfg = a->spec();
     // The switch sits where homing leaves the axis (home_position).
     const double to_switch = std::min(std::abs(cfg.home_position - st->position), cfg.max - cfg.min);
-    longest = std::max(longest, trapezoid_time_s(to_switch, cfg.max_velocity * 0.5, cfg.acceleration));
+    longest = std::max(longest, homing_time_s(cfg, to_switch));
   }
   return longest;
 }

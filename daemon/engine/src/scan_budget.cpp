@@ -28,7 +28,7 @@ BudgetFixedTimes budget_fixed_times(const GantryModel& g) {
   f.warmup_s = g.config.light.warmup_s;
   f.dark_frames_s = dark_frames_time_s(g.config);
   for (const auto& a : g.config.axes)
-    f.homing_max_s = std::max(f.homing_max_s, trapezoid_time_s(a.max - a.min, a.max_velocity * 0.5, a.acceleration));
+    f.homing_max_s = std::max(f.homing_max_s, homing_time_s(a, a.max - a.min));
   f.calibration_s = white_tile_time_s(*g.planner, g.config, g.kinematics->home());
   return f;
 }
@@ -58,7 +58,6 @@ Budget compute_budget(const GantryModel& g, const brdf::Model& model, const Budg
   b.options = o;
   b.model_checksum = model.checksum_hex();
   b.config_hash = g.config.hash;
-  b.fixed_time_s = g.config.light.warmup_s;
   b.fixed = budget_fixed_times(g);
   const std::vector<std::uint8_t> mask = reachable_mask(*g.planner, o.cancelled);
   std::vector<std::shared_ptr<const brdf::Material>> mats;
@@ -129,7 +128,7 @@ nlohmann::json to_json(const Budget& b) {
   return {{"rows", rows},
           {"model_checksum", b.model_checksum},
           {"config_hash", b.config_hash},
-          {"fixed_time_s", b.fixed_time_s},
+          {"fixed_time_s", b.fixed.warmup_s},  // the field before fixed_times
           {"fixed_times", fixed},
           {"materials", materials},
           {"restarts", b.options.restarts},

@@ -46,12 +46,16 @@ std::optional<AxisValues> white_tile_pose(const PosePlanner& planner, const Gant
   return best;
 }
 
+AxisValues white_tile_out(const GantryConfig& g, AxisValues pose) {
+  pose[g.axis_index(g.tile.axis)] = g.tile.out_position;
+  return pose;
+}
+
 double white_tile_time_s(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here) {
   const auto tile = white_tile_pose(planner, g, here);
   if (!tile) return 0;
-  AxisValues out = *tile;
-  out[g.axis_index(g.tile.axis)] = g.tile.out_position;
-  return move_time_s(g, here, *tile) + move_time_s(g, *tile, out) + 2 * g.measurement.settle_s + g.measurement.planning_exposure_s;
+  return move_time_s(g, here, *tile) + move_time_s(g, *tile, white_tile_out(g, *tile)) + 2 * g.measurement.settle_s +
+         g.measurement.planning_exposure_s;
 }
 
 Scanner::Scanner(const PosePlanner& planner, Devices& devices)
@@ -190,9 +194,7 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
   ++r.calibrations_done;
   // Slide the tile out again before the sample is measured (from the planned pose: read-back values
   // may sit a positioning error outside a soft limit).
-  AxisValues out = *best;
-  out[g_.axis_index(g_.tile.axis)] = g_.tile.out_position;
-  if (auto s = motion_.move_to(out, &r.motion); !s) return s;
+  if (auto s = motion_.move_to(white_tile_out(g_, *best), &r.motion); !s) return s;
   r.calibration_s += clock.now_s() - t0;
   return {};
 }

@@ -68,6 +68,8 @@ std::string content_type(const fs::path& p) {
   if (e == ".pgm") return "image/x-portable-graymap";
   if (e == ".html") return "text/html; charset=utf-8";
   if (e == ".csv") return "text/csv; charset=utf-8";
+  if (e == ".js") return "text/javascript; charset=utf-8";
+  if (e == ".css") return "text/css; charset=utf-8";
   return "application/octet-stream";
 }
 
@@ -86,9 +88,7 @@ std::optional<HttpResponse> console_file(const HttpRequest& req) {
     if (req.method != "GET") return error(405, "method " + req.method.substr(0, 16) + " not allowed on " + req.path.substr(0, 128));
     HttpResponse r;
     r.body.assign(reinterpret_cast<const char*>(f.data), f.size);
-    const auto ends = [&](std::string_view e) { return name.size() >= e.size() && name.substr(name.size() - e.size()) == e; };
-    r.content_type = ends(".html") ? "text/html; charset=utf-8" : ends(".js") ? "text/javascript; charset=utf-8"
-                                                                : ends(".css") ? "text/css; charset=utf-8" : "application/octet-stream";
+    r.content_type = content_type(fs::path(std::string(name)));
     r.headers.push_back({"Content-Security-Policy",
                          "default-src 'self'; img-src 'self' blob: data:; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"});
     r.headers.push_back({"X-Content-Type-Options", "nosniff"});

@@ -38,7 +38,7 @@ class MotionController {
   // Homes the axes that are not homed (all together), then waits.
   hw::Status home(MotionReport* report = nullptr);
   // How long home() would take [s]: the slowest axis not homed, from where it reads to its switch
-  // (at home_position) at half speed; 0 when every axis is homed or cannot be read.
+  // (at home_position; gantry::homing_time_s); 0 when every axis is homed or cannot be read.
   double homing_estimate_s();
   // Moves to `target` (axis units, /axes order). Refuses a target the constraints reject, with the reason.
   hw::Status move_to(const AxisValues& target, MotionReport* report = nullptr);

@@ -52,7 +52,6 @@ struct Budget {
   std::vector<BudgetRow> rows;
   std::string model_checksum, config_hash;
   std::vector<double> per_material;  // the last row's error per material (the checks compare with it)
-  double fixed_time_s = 0;  // once per switch-on: light warm-up (dark frames, homing and calibration come on top)
   BudgetFixedTimes fixed;
 };
 

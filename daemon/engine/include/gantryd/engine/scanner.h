@@ -124,6 +124,8 @@ class Scanner {
 // reach from `here` whose direct path is clear (else the quickest), the tile slid in; nullopt when
 // none is reachable.
 std::optional<AxisValues> white_tile_pose(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here);
+// `pose` with the tile slid out (/white_tile out_position), as after a calibration.
+AxisValues white_tile_out(const GantryConfig& g, AxisValues pose);
 // One white-tile calibration from `here` [s]: to the tile pose, the tile out again, settling after
 // each move, one planning exposure; 0 when the geometry is unreachable.
 double white_tile_time_s(const PosePlanner& planner, const GantryConfig& g, const AxisValues& here);
