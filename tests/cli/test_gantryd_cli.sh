@@ -257,6 +257,8 @@ python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['rows'][1]['n']=7
 expect 0 "the cached budget is not used: .*rows/1/n: 7 outside \[2, 2\]; computing" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --lab-materials "$merl" --data "$tmp/svc-data"
 expect 2 "--lab-materials: Directory does not exist" -- "$bin" budget --config "$cfg" --lab-materials "$tmp/nowhere"
 expect 2 "no material files" -- "$bin" budget --config "$cfg" --n-max 2 --lab-materials "$tmp/svc-data"
+mkdir -p "$tmp/bad-lab" && head -c 300 "$merl/alum-bronze.json" > "$tmp/bad-lab/cut.json"
+expect 2 "cut.json" -- "$bin" budget --config "$cfg" --n-max 2 --lab-materials "$tmp/bad-lab"
 expect 2 "needs --token-file" -- "$bin" --config "$cfg" --listen 0.0.0.0:0 --data "$tmp/svc"
 expect 2 "port \"99999\" outside" -- "$bin" --config "$cfg" --listen 127.0.0.1:99999 --data "$tmp/svc"
 expect 2 "expected HOST:PORT" -- "$bin" --config "$cfg" --listen localhost --data "$tmp/svc"

@@ -517,6 +517,19 @@ def test_qc():
         check(rc2 != 0 and "already names scan " + golden in err2, "a name is not taken twice (%s)" % err2[-200:])
         rc2, out2, err2 = ctl(d, "reference", "add", "blue-acrylic", golden)
         check(rc2 == 2 and "is a material of" in err2, "a name that is a material of --materials is refused (%s)" % err2[-200:])
+        # Hostile bodies: each refused naming its field, nothing named.
+        for body, want in (({"name": "n" * 10000, "scan": golden}, "name"), ({"name": 7, "scan": golden}, "name"),
+                           ({"name": "ok-name"}, "scan"), ({"name": "ok-name", "scan": golden, "x": 1}, "x"),
+                           ({"name": "ok-name", "scan": ["a"]}, "scan"), ({"name": "ok-name", "scan": "no-such-scan"}, None)):
+            code, r = call(d, "POST", "/api/v1/references", body)
+            check(code in (400, 404) and (want is None or r.get("field") == want), "POST /references %s: %d naming %s (%s)" %
+                  (str(body)[:40], code, r.get("field"), r.get("error", "")[:80]))
+        code, r = call(d, "POST", "/api/v1/references", raw=b"[" * 100 + b"]" * 100)
+        check(code == 400, "a deeply nested body is refused (%d)" % code)
+        code, r = call(d, "POST", "/api/v1/references", raw=b'{"name": "ok-na')
+        check(code == 400, "a truncated body is refused (%d)" % code)
+        code, r = call(d, "GET", "/api/v1/references")
+        check(code == 200 and [x["name"] for x in r["references"]] == ["golden-1012"], "none of them named anything")
         rc2, out2, err2 = ctl(d, "reference", "add", "x y", golden)
         check(rc2 == 2 and "is not a reference name" in err2, "a name with a space is refused (%s)" % err2[-200:])
         rc2, out2, _ = ctl(d, "reference", "list")
