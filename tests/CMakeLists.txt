@@ -45,7 +45,8 @@ file(MAKE_DIRECTORY ${GANTRY_FIXTURE_DIR})
 add_test(NAME fixture_merl90_train
          COMMAND brdf train --materials ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl --holdout paper10
                  --split soft-specular --out ${GANTRY_FIXTURE_DIR}/merl90.model)
-set_tests_properties(fixture_merl90_train PROPERTIES FIXTURES_SETUP merl90 RUN_SERIAL TRUE)
+# Started first (COST: ctest runs the costliest first): three tests wait for it.
+set_tests_properties(fixture_merl90_train PROPERTIES FIXTURES_SETUP merl90 COST 200)
 
 add_executable(test_merl90 merl/test_merl90.cpp)
 target_link_libraries(test_merl90 PRIVATE brdf_core catch_main)
@@ -101,3 +102,12 @@ if(GANTRY_SANITIZE)
   set_tests_properties(service service_attack service_client service_console PROPERTIES TIMEOUT 9000 ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
   set_tests_properties(dry_run_protocols PROPERTIES ENVIRONMENT GANTRY_TEST_TIME_SCALE=10)
 endif()
+# The longest tests start first (a fresh build has no timings of its own: ctest orders by COST), so that
+# the run does not end on one of them with a core idle. Their seconds in the dev build, 2026-12-24.
+foreach(entry IN ITEMS service:94 gantryd_cli:79 service_attack:63 brdf_cli:42 dry_run_protocols:33 hostile_files:25
+                       dry_run:23 service_console:21 service_client:21 merl90:19)
+  string(REPLACE ":" ";" entry ${entry})
+  list(GET entry 0 test_name)
+  list(GET entry 1 test_cost)
+  set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+endforeach()

@@ -25,12 +25,15 @@ void require_finite_nonnegative(const brdf::Reconstruction& r) {
   }
 }
 
-double error_of(const std::vector<brdf::Sample>& s, const brdf::Material& m, const brdf::ReconstructionOptions& o) {
-  const auto& model = small().model;
-  const auto r = brdf::reconstruct(model, s, o);
+// The material mapped onto the model's cells, once: the error of each reconstruction is measured on it.
+brdf::TestMaterial prepared(const brdf::Material& m) {
   const brdf::Material* p = &m;
-  const auto t = brdf::prepare_test_materials(model, std::span<const brdf::Material* const>(&p, 1));
-  return brdf::mapped_rmse(model, t[0], r.coefficients()).mean();
+  return std::move(brdf::prepare_test_materials(small().model, std::span<const brdf::Material* const>(&p, 1)).front());
+}
+
+double error_of(const std::vector<brdf::Sample>& s, const brdf::TestMaterial& truth, const brdf::ReconstructionOptions& o) {
+  const auto r = brdf::reconstruct(small().model, s, o);
+  return brdf::mapped_rmse(small().model, truth, r.coefficients()).mean();
 }
 
 }  // namespace
@@ -79,6 +82,7 @@ TEST_CASE("The float and double evaluation paths agree", "[stability]") {
 TEST_CASE("Multiplicative noise degrades the error gracefully and monotonically", "[stability]") {
   const auto& mat = small().mats[5];
   const auto clean = samples_of(mat, 20, 12);
+  const auto truth = prepared(mat);
   std::vector<double> err;
   for (double level : {0.0, 0.01, 0.05, 0.10}) {
     double sum = 0;
@@ -92,7 +96,7 @@ TEST_CASE("Multiplicative noise degrades the error gracefully and monotonically"
         auto s = clean;
         for (auto& x : s)
           for (double& v : x.rgb) v *= std::max(1 + sign * level * brdf::standard_normal(rng), 0.0);
-        sum += error_of(s, mat, {brdf::Pipeline::best, 12, 0.1});
+        sum += error_of(s, truth, {brdf::Pipeline::best, 12, 0.1});
       }
     err.push_back(sum / 16);
   }
