@@ -4,7 +4,9 @@
 // reference. Reports how many samples pass and fail verdicts take, and how often the early verdict
 // differs from the full scan's and from the truth's (the simulated part's own figures).
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <memory>
 
@@ -18,6 +20,7 @@
 #include "gantryd/engine/dry_run.h"
 #include "gantryd/engine/qc_report.h"
 #include "gantryd/engine/scan_job.h"
+#include "gantryd/engine/truth_material.h"
 
 namespace gantry::daemon::cli {
 
@@ -29,6 +32,28 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kVariations = {"", "", ",tint=1.03/1/1", ",tint=1.1/1/1", ",tint=1/1/0.9", ",roughness=1.3",
                                               ",roughness=2"};
 
+// Measured materials that are one product in several batches: files whose stems differ only in a
+// trailing number (MERL's blue-metallic-paint and blue-metallic-paint2), two or more of them.
+struct MaterialFamily {
+  std::string name;  // the stem without its number
+  std::vector<fs::path> files;  // sorted: the first is the reference
+};
+
+std::vector<MaterialFamily> material_families(const std::string& dir) {
+  std::map<std::string, std::vector<fs::path>> by_name;
+  for (const fs::path& p : material_files(dir)) {
+    std::string stem = p.stem().string();
+    while (!stem.empty() && std::isdigit(static_cast<unsigned char>(stem.back()))) stem.pop_back();
+    by_name[stem].push_back(p);
+  }
+  std::vector<MaterialFamily> out;
+  for (auto& [name, files] : by_name)
+    if (files.size() >= 2) out.push_back({name, std::move(files)});
+  if (out.empty())
+    throw brdf::InputError("--materials " + dir + ": no two material files whose names differ only in a trailing number");
+  return out;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -37,7 +62,7 @@ double median(std::vector<double> v) {
 }
 
 struct StudyArgs {
-  std::string config, model, out;
+  std::string config, model, out, materials;
   std::vector<int> references{1001, 1002, 1006, 1007};
   int samples = 20;
   std::uint64_t seed = 11;
@@ -62,17 +87,23 @@ class Study {
     return rep;
   }
 
-  // A part of reference material `ref` with variation `v`: a QC job with early stop and the same part
-  // measured in full, each a fresh simulation.
-  void part(int ref, const std::string& v, int k) {
-    const std::string ref_spec = "analytic:" + std::to_string(ref);
-    const std::string spec = ref_spec + v;
+  // The golden scan of reference material `spec`, in folder ref-`key`.
+  void reference(const std::string& key, const std::string& spec) {
+    ScanRequest rr;
+    rr.samples = a_.samples;
+    rr.material = spec;
+    run("ref-" + key, rr);
+  }
+
+  // Part `spec` against the golden scan ref-`key` (material `ref_spec`): a QC job with early stop and
+  // the same part measured in full, each a fresh simulation.
+  void part(const std::string& key, const std::string& ref_spec, const std::string& spec, int k) {
     ScanRequest q;
     q.samples = a_.samples;
     q.material = spec;
     q.qc = QcRequest{};
-    q.qc->reference = (out_ / ("ref-" + std::to_string(ref))).string();
-    const std::string id = "part-" + std::to_string(ref) + "-" + std::to_string(k);
+    q.qc->reference = (out_ / ("ref-" + key)).string();
+    const std::string id = "part-" + key + "-" + std::to_string(k);
     q.sim_seed = sim_seed_++;
     const ScanReport early = run(id + "-early", q);
     q.qc->early_stop = false;
@@ -90,11 +121,9 @@ class Study {
     if (fv != "undecided" && fv != tv) ++full_vs_truth_;
     // The full job's intervals against the part's true differences (the stated coverage is 95 %).
     const QcCoverage cov = qc_interval_coverage(fq);
-    coverage_.colour_covered += cov.colour_covered;
-    coverage_.colour_total += cov.colour_total;
-    coverage_.gloss_covered += cov.gloss_covered;
-    coverage_.gloss_total += cov.gloss_total;
-    std::printf("%-34s %-10s %3d %-10s %-10s dE00 %d/%d gloss %d/%d in the interval\n", spec.c_str(), ev.c_str(), n, fv.c_str(),
+    (built_in_material(spec) ? analytic_coverage_ : measured_coverage_) += cov;
+    const std::string shown = spec.size() > 34 ? "..." + spec.substr(spec.size() - 31) : spec;
+    std::printf("%-34s %-10s %3d %-10s %-10s dE00 %d/%d gloss %d/%d in the interval\n", shown.c_str(), ev.c_str(), n, fv.c_str(),
                 tv.c_str(), cov.colour_covered, cov.colour_total, cov.gloss_covered, cov.gloss_total);
     std::fflush(stdout);
     parts_.push_back({{"part", spec}, {"reference", ref_spec}, {"early", ev}, {"early_samples", n}, {"full", fv},
@@ -112,19 +141,45 @@ class Study {
                                     {"early_disagrees_with_truth", early_vs_truth_},
                                     {"full_disagrees_with_truth", full_vs_truth_},
                                     {"samples_planned", a_.samples},
-                                    {"interval_coverage",
-                                     {{"stated", 0.95},
-                                      {"dE00", {{"covered", coverage_.colour_covered}, {"total", coverage_.colour_total}}},
-                                      {"gloss", {{"covered", coverage_.gloss_covered}, {"total", coverage_.gloss_total}}}}}};
+                                    {"interval_coverage", coverage_json()}};
     brdf::write_json(out_ / "study.json", {{"summary", summary}, {"parts", parts_}});
     std::printf("%zu parts: %d decided within the plan; pass after median %.1f samples (%zu), fail after median %.1f (%zu) of %d; "
                 "early vs full disagree %d, early vs truth %d, full vs truth %d -> %s\n",
                 parts_.size(), early_decided_, median(pass_n_), pass_n_.size(), median(fail_n_), fail_n_.size(), a_.samples,
                 early_vs_full_, early_vs_truth_, full_vs_truth_, (out_ / "study.json").c_str());
+    QcCoverage all = analytic_coverage_;
+    all += measured_coverage_;
+    print_coverage("all parts", all);
+    if (measured_coverage_.colour_total > 0) {
+      print_coverage("analytic parts", analytic_coverage_);
+      print_coverage("measured parts", measured_coverage_);
+    }
+  }
+
+ private:
+  static void print_coverage(const char* which, const QcCoverage& c) {
     const auto share = [](int k, int n) { return n ? 100.0 * k / n : 0.0; };
-    std::printf("interval coverage of the full jobs (stated 95 %%): dE00 %d of %d (%.1f %%), gloss %d of %d (%.1f %%)\n",
-                coverage_.colour_covered, coverage_.colour_total, share(coverage_.colour_covered, coverage_.colour_total),
-                coverage_.gloss_covered, coverage_.gloss_total, share(coverage_.gloss_covered, coverage_.gloss_total));
+    std::printf("interval coverage of the full jobs, %s (stated 95 %%): dE00 %d of %d (%.1f %%; within twice the tolerance %d of %d, "
+                "%.1f %%), gloss %d of %d (%.1f %%)\n",
+                which, c.colour_covered, c.colour_total, share(c.colour_covered, c.colour_total), c.colour_near_covered,
+                c.colour_near_total, share(c.colour_near_covered, c.colour_near_total), c.gloss_covered, c.gloss_total,
+                share(c.gloss_covered, c.gloss_total));
+  }
+
+  static nlohmann::json coverage_json(const QcCoverage& c) {
+    return {{"dE00", {{"covered", c.colour_covered}, {"total", c.colour_total}}},
+            {"dE00_within_twice_tolerance", {{"covered", c.colour_near_covered}, {"total", c.colour_near_total}}},
+            {"gloss", {{"covered", c.gloss_covered}, {"total", c.gloss_total}}}};
+  }
+
+  nlohmann::json coverage_json() const {
+    QcCoverage all = analytic_coverage_;
+    all += measured_coverage_;
+    nlohmann::json j = coverage_json(all);
+    j["stated"] = 0.95;
+    j["analytic"] = coverage_json(analytic_coverage_);
+    j["measured"] = coverage_json(measured_coverage_);
+    return j;
   }
 
  private:
@@ -136,7 +191,7 @@ class Study {
   nlohmann::json parts_ = nlohmann::json::array();
   std::vector<double> pass_n_, fail_n_;
   int early_vs_full_ = 0, early_vs_truth_ = 0, full_vs_truth_ = 0, early_decided_ = 0;
-  QcCoverage coverage_;
+  QcCoverage analytic_coverage_, measured_coverage_;
 };
 
 int run_study(const StudyArgs& a) {
@@ -146,15 +201,22 @@ int run_study(const StudyArgs& a) {
   const fs::path model = a.model.empty() ? default_model_path() : fs::path(a.model);
   ScanSession session(a.config, model);
   if (!session.simulated()) throw brdf::InputError("--config " + a.config + ": qc-study needs the simulated gantry");
+  const auto families = a.materials.empty() ? std::vector<MaterialFamily>{} : material_families(a.materials);
   Study study(a, session);
   std::printf("%-34s %-10s %3s %-10s %-10s\n", "part", "early", "n", "full", "truth");
   for (int ref : a.references) {
-    ScanRequest rr;
-    rr.samples = a.samples;
-    rr.material = "analytic:" + std::to_string(ref);
-    study.run("ref-" + std::to_string(ref), rr);
+    const std::string key = std::to_string(ref), spec = "analytic:" + key;
+    study.reference(key, spec);
     int k = 0;
-    for (const std::string& v : kVariations) study.part(ref, v, k++);
+    for (const std::string& v : kVariations) study.part(key, spec, spec + v, k++);
+  }
+  // Measured materials: the family's first file the reference, itself twice and its siblings the parts.
+  for (const MaterialFamily& f : families) {
+    const std::string ref = f.files.front().string();
+    study.reference(f.name, ref);
+    int k = 0;
+    for (int again = 0; again < 2; ++again) study.part(f.name, ref, ref, k++);
+    for (std::size_t i = 1; i < f.files.size(); ++i) study.part(f.name, ref, f.files[i].string(), k++);
   }
   study.write();
   return 0;
@@ -168,6 +230,9 @@ Action add_qc_study(CLI::App& app) {
   app.add_option("--model", a->model, "Model (default: the built-in model)");
   app.add_option("--out", a->out, "Folder for the scans and study.json")->required();
   app.add_option("--references", a->references, "Indices of the analytic reference materials")->capture_default_str();
+  app.add_option("--materials", a->materials,
+                 "Folder of measured materials (.binary, .json): each family of files whose names differ only in a trailing "
+                 "number adds its first as a reference, itself and the others as parts");
   app.add_option("--samples", a->samples, "Samples a full scan measures")->capture_default_str()->check(CLI::Range(2, 200));
   app.add_option("--seed", a->seed, "First simulation seed of the parts")->capture_default_str();
   return [a] { return run_study(*a); };

@@ -167,10 +167,20 @@ const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
   const CameraConfig& cam = config_.camera;
   const CameraPose cp = camera_pose(cam, arms.camera);
   const double dl = config_.light.distance_mm;
-  const auto sources = disc_points(arms.light * dl, arms.light, config_.light.source_radius_mm, settings_.light_samples);
   const double aperture_mm = cam.focal_length_mm / (2 * cam.f_number);
-  const auto apertures = disc_points(cp.position_mm, arms.camera, aperture_mm, settings_.aperture_samples);
-  const double weight = dl * dl / (sources.size() * apertures.size());
+  // The pixels a measurement can use (the sample's region of interest on the sensor, 4 pixels beyond
+  // the 2 of the measurer's region: the measured pose differs from the true one by a fraction of a
+  // pixel) see every light and aperture point; the rest of a driver's larger window (its margin,
+  // never measured: docs/drivers.md) only the centres of both, at an eighth of the cost.
+  const Region exact = roi_region(cam, config_.sample, cp, 4);
+  const int light_points[2] = {1, settings_.light_samples}, aperture_points[2] = {1, settings_.aperture_samples};
+  std::vector<Eigen::Vector3d> sources_of[2], apertures_of[2];
+  double weight_of[2];
+  for (int q = 0; q < 2; ++q) {
+    sources_of[q] = disc_points(arms.light * dl, arms.light, config_.light.source_radius_mm, light_points[q]);
+    apertures_of[q] = disc_points(cp.position_mm, arms.camera, aperture_mm, aperture_points[q]);
+    weight_of[q] = dl * dl / (sources_of[q].size() * apertures_of[q].size());
+  }
   const double hw = config_.sample.width_mm / 2, hh = config_.sample.height_mm / 2;
   const TileConfig& tc = config_.tile;
   std::vector<std::array<float, 3>> out(static_cast<std::size_t>(r.width) * r.height);
@@ -178,7 +188,12 @@ const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
   for (int y = 0; y < r.height; ++y) {
     for (int x = 0; x < r.width; ++x) {
       std::array<double, 3> L{0, 0, 0};
-      const auto p = sample_point(cam, cp, r.x + x + 0.5, r.y + y + 0.5);
+      const int px = r.x + x, py = r.y + y;
+      const int q = px >= exact.x && px < exact.x + exact.width && py >= exact.y && py < exact.y + exact.height ? 1 : 0;
+      const auto& sources = sources_of[q];
+      const auto& apertures = apertures_of[q];
+      const double weight = weight_of[q];
+      const auto p = sample_point(cam, cp, px + 0.5, py + 0.5);
       if (p && std::abs(p->x()) <= hw && std::abs(p->y()) <= hh) {
         for (const auto& s : sources) {
           const Eigen::Vector3d toward_light = s - *p;

@@ -2,6 +2,7 @@
 // the aperture integrals, the prediction from a model and the decision rule.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -9,9 +10,11 @@
 
 #include "base/rng.h"
 #include "base/units.h"
+#include "brdf/analytic/two_lobe.h"
 #include "brdf/analytic/material.h"
 #include "brdf/instrument_geometry.h"
 #include "qc/colour.h"
+#include "qc/difference_scale.h"
 #include "qc/figures.h"
 #include "qc/posterior_precision.h"
 #include "qc/prediction.h"
@@ -231,6 +234,89 @@ TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow t
   const double seed_high = assess(en, ensemble(p, rn, other_seed), default_tolerances()).criteria[3].high;
   CHECK(scan_high > 0.0);
   CHECK(scan_high < seed_high);
+}
+
+TEST_CASE("The difference scale: 0 for the same material and a tint, growing with a change of shape, noise taken out", "[qc]") {
+  auto& s = test::small();
+  // The first material with a microfacet lobe, whose roughness a change of finish scales.
+  const auto rough_lobe = [](const brdf::analytic::Lobe& l) {
+    return std::holds_alternative<brdf::analytic::GtrLobe>(l) || std::holds_alternative<brdf::analytic::MicrofacetLobe>(l);
+  };
+  const auto& m = *std::find_if(s.mats.begin(), s.mats.end(), [&](const auto& x) {
+    return std::any_of(x.base().begin(), x.base().end(), rough_lobe);
+  });
+  const auto part = test::samples_of(m, 20, 3);
+  auto at = [&](const brdf::Material& x, double noise, std::uint64_t seed) {
+    brdf::Rng rng(seed);
+    std::vector<brdf::Sample> out;
+    for (const auto& p : part) {
+      brdf::Sample q{p.direction, x.eval(p.direction), std::nullopt};
+      if (noise > 0) {
+        q.sigma = brdf::Rgb{};
+        for (int c = 0; c < 3; ++c) {
+          (*q.sigma)[c] = noise * q.rgb[c];
+          q.rgb[c] *= 1 + noise * brdf::standard_normal(rng);
+        }
+      }
+      out.push_back(q);
+    }
+    return out;
+  };
+  CHECK(difference_scale(s.model, part, part) == 0.0);
+  // A tint scales the values per channel: a constant per channel in the mapped domain, taken out.
+  auto tinted = part;
+  for (auto& x : tinted) x.rgb = {1.1 * x.rgb[0], x.rgb[1], 0.9 * x.rgb[2]};
+  CHECK(difference_scale(s.model, tinted, part) < 0.05);
+  // Two noisy scans of one material: what differs is their noise, which the sigmas say.
+  const auto a = at(m, 0.03, 1), b = at(m, 0.03, 2);
+  CHECK(difference_scale(s.model, a, b) < 0.05);
+  auto unsaid = a;
+  for (auto& x : unsaid) x.sigma.reset();
+  auto unsaid_b = b;
+  for (auto& x : unsaid_b) x.sigma.reset();
+  CHECK(difference_scale(s.model, unsaid, unsaid_b) > difference_scale(s.model, a, b));
+  // Other materials: the further the shape, the larger; a material against itself at the scale of the
+  // training spread is about 1.
+  double previous = 0;
+  for (const double rough : {1.3, 2.0, 4.0}) {
+    std::vector<brdf::analytic::Lobe> base = m.base();
+    for (auto& l : base)
+      if (auto* g = std::get_if<brdf::analytic::GtrLobe>(&l)) g->alpha = std::min(g->alpha * rough, brdf::analytic::kAlphaMax);
+      else if (auto* f = std::get_if<brdf::analytic::MicrofacetLobe>(&l)) f->alpha = std::min(f->alpha * rough, 1.0);
+    const brdf::analytic::AnalyticMaterial rougher("rougher", std::move(base), m.coating());
+    const double lambda = difference_scale(s.model, at(rougher, 0, 0), part);
+    CAPTURE(rough, lambda);
+    CHECK(lambda > previous);
+    previous = lambda;
+  }
+  const double other = difference_scale(s.model, at(&m == &s.mats[7] ? s.mats[8] : s.mats[7], 0, 0), part);
+  CHECK(other > 0.3);
+  CHECK(other < 3.0);
+  CHECK(difference_scale(s.model, std::span(part).first(1), std::span(part).first(1)) == 0.0);
+}
+
+TEST_CASE("A difference scale adds the part's own misfit to a paired comparison, in proportion", "[qc]") {
+  auto& s = test::small();
+  const Design design;
+  const Predictor p(s.model, design);
+  PosteriorOptions po;
+  po.members = 60;
+  const auto samples = test::samples_of(s.mats[3], 20, 5);
+  const brdf::Reconstruction r = brdf::reconstruct(s.model, samples, {});
+  const Ensemble reference = ensemble(p, r, po);
+  auto width_at = [&](double lambda) {
+    PosteriorOptions own = po;
+    own.difference_scale = lambda;
+    const Assessment a = assess(ensemble(p, r, own), reference, default_tolerances());
+    double w = 0;
+    for (std::size_t k = 0; k < 6; ++k) w += a.criteria[k].high - a.criteria[k].low;
+    return w;
+  };
+  // 0: the draws pair exactly (the same reconstruction: a zero-width interval), as without the option.
+  CHECK(width_at(0) == Approx(0.0).margin(1e-9));
+  const double w_small = width_at(0.02), w_large = width_at(0.2);
+  CHECK(w_small > 0);
+  CHECK(w_large > 4 * w_small);
 }
 
 TEST_CASE("The posterior precision's solve equals the dense inverse, by Woodbury below K samples and by Cholesky above", "[qc]") {

@@ -517,6 +517,9 @@ def test_qc():
         check(rc2 != 0 and "already names scan " + golden in err2, "a name is not taken twice (%s)" % err2[-200:])
         rc2, out2, err2 = ctl(d, "reference", "add", "blue-acrylic", golden)
         check(rc2 == 2 and "is a material of" in err2, "a name that is a material of --materials is refused (%s)" % err2[-200:])
+        for name in (golden, "20991231-235959-001"):
+            rc2, out2, err2 = ctl(d, "reference", "add", name, golden)
+            check(rc2 == 2 and "has the form of a scan id" in err2, "a name of a scan id's form is refused, %s (%s)" % (name, err2[-200:]))
         # Hostile bodies: each refused naming its field, nothing named.
         for body, want in (({"name": "n" * 10000, "scan": golden}, "name"), ({"name": 7, "scan": golden}, "name"),
                            ({"name": "ok-name"}, "scan"), ({"name": "ok-name", "scan": golden, "x": 1}, "x"),

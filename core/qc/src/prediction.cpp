@@ -114,6 +114,12 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
   e.estimate = p.figures(r);
   const int members = o.members;
   Rng prior_rng(o.seed), noise_rng(o.seed ^ (0xD1B54A32D192ED03ull * (o.noise_stream + 1)));
+  // z = z_shared + lambda z_own, the own draws keyed by the scan's stream (two scans' are independent).
+  assert(o.difference_scale >= 0);
+  const double lambda = o.difference_scale;
+  const std::uint64_t own_key = 0x94D049BB133111EBull * (o.noise_stream + 1);
+  Rng own_prior_rng(o.seed ^ own_key);
+  const auto with_own = [lambda](double shared_z, Rng& own_rng) { return lambda > 0 ? shared_z + lambda * standard_normal(own_rng) : shared_z; };
   // Column m of W is member m's w; of V, its per-sample terms D^-1 (s o z_noise + s_r z_model), channel c
   // in rows c n .. c n + n - 1. Each random stream is drawn in the same order as one member at a time.
   Eigen::MatrixXd w(3 * K, members), v(3 * n, members);
@@ -122,7 +128,7 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
     // Cov(w) = A^T D^-1 (s^2 + s_r^2) D^-1 A + Lambda = P, so Cov(u) = P^-1, the posterior covariance.
     for (Eigen::Index j = 0; j < K; ++j) {
       Eigen::Vector3d z;
-      for (int c = 0; c < 3; ++c) z(c) = standard_normal(prior_rng);
+      for (int c = 0; c < 3; ++c) z(c) = with_own(standard_normal(prior_rng), own_prior_rng);
       const Eigen::Vector3d lz = prior_root[static_cast<std::size_t>(j)] * z;
       for (int c = 0; c < 3; ++c) w(c * K + j, m) = lz(c);
     }
@@ -130,11 +136,12 @@ Ensemble ensemble(const Predictor& p, const Reconstruction& r, const PosteriorOp
       // What the model misses at a direction is the material's: keyed by the sample's place in the plan,
       // so two scans of one material along one plan share it there (a model cell would not do: the
       // measured directions of two scans differ by the gantry's pose noise, across cell boundaries).
-      Rng model_rng(o.seed ^ (0x9E3779B97F4A7C15ull * (sample_index[static_cast<std::size_t>(i)] + 1)) ^
-                    (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1)));
+      const std::uint64_t key = o.seed ^ (0x9E3779B97F4A7C15ull * (sample_index[static_cast<std::size_t>(i)] + 1)) ^
+                                (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(m + 1));
+      Rng model_rng(key), own_model_rng(key ^ own_key);
       for (int c = 0; c < 3; ++c) {
         const double noise = o.draw_noise ? noise_sd(i, c) * standard_normal(noise_rng) : 0.0;
-        v(c * n + i, m) = d_inv(i, c) * (noise + o.model_residual * standard_normal(model_rng));
+        v(c * n + i, m) = d_inv(i, c) * (noise + o.model_residual * with_own(standard_normal(model_rng), own_model_rng));
       }
     }
   }

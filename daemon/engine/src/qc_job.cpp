@@ -14,6 +14,7 @@
 #include "brdf/rusinkiewicz.h"
 #include "gantryd/engine/plot.h"
 #include "gantryd/formats/scan_folder.h"
+#include "qc/difference_scale.h"
 
 namespace gantry::daemon {
 
@@ -123,6 +124,7 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   if (ref_.kind == QcReference::Kind::scan) {
     try {
       reference_ = reference_ensemble(ref_.samples, false);
+      reference_reconstruction_ = brdf::reconstruct(p.model(), ref_.samples, reference_options(false));
     } catch (const brdf::InputError& e) {
       throw RequestError("qc/reference", "scan " + ref_.spec + ": " + e.what());
     }
@@ -138,15 +140,26 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   }
 }
 
-qc::Ensemble QcEvaluator::reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const {
+brdf::ReconstructionOptions QcEvaluator::reference_options(bool exact) const {
   brdf::ReconstructionOptions o;
   o.pipeline = pipeline_;
   o.reject_outliers = !exact;
   o.covariance = false;  // the ensemble draws its own posterior
+  return o;
+}
+
+qc::Ensemble QcEvaluator::reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const {
   qc::PosteriorOptions ref_posterior = posterior_;
   ref_posterior.noise_stream = 1;  // the part's is 0
   ref_posterior.draw_noise = !exact;
-  return qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), samples, o), ref_posterior);
+  return qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), samples, reference_options(exact)), ref_posterior);
+}
+
+std::vector<brdf::Sample> QcEvaluator::reference_values_at(std::span<const brdf::Sample> part) const {
+  std::vector<brdf::Sample> out;
+  out.reserve(part.size());
+  for (const auto& s : part) out.push_back({s.direction, reference_reconstruction_->eval(s.direction), std::nullopt});
+  return out;
 }
 
 std::optional<std::vector<brdf::Sample>> QcEvaluator::reference_at(std::span<const brdf::Sample> part) const {
@@ -187,12 +200,21 @@ bool QcEvaluator::update(std::span<const brdf::Sample> samples, bool last_look) 
   o.pipeline = pipeline_;
   o.covariance = false;  // the ensemble draws its own posterior
   const brdf::Reconstruction r = brdf::reconstruct(predictor_.model(), samples, o);
-  part_ = qc::ensemble(predictor_, r, posterior_);
   same_directions_.reset();
   const bool scan = ref_.kind == QcReference::Kind::scan;
+  // A material's own values are exact: no outlier check, no noise drawn.
+  const auto same = scan ? reference_at(samples) : std::optional(material_at(samples));
+  // How far the part's shape is from the reference's where both are known: a scan's samples there (or
+  // its whole reconstruction's values), a material's values without noise.
+  std::vector<brdf::Sample> compared = same ? *same : reference_values_at(samples);
+  if (!scan)
+    for (auto& c : compared) c.sigma.reset();
+  qc::PosteriorOptions part_posterior = posterior_;
+  part_posterior.difference_scale = qc::difference_scale(predictor_.model(), samples, compared);
+  part_ = qc::ensemble(predictor_, r, part_posterior);
+  difference_scale_ = part_posterior.difference_scale;
   try {
-    // A material's own values are exact: no outlier check, no noise drawn.
-    if (const auto same = scan ? reference_at(samples) : std::optional(material_at(samples))) {
+    if (same) {
       qc::Ensemble e = reference_ensemble(*same, !scan);
       last_ = qc::assess(*part_, e, q_.tolerances);
       same_directions_ = std::move(e);
@@ -224,7 +246,7 @@ nlohmann::json QcEvaluator::report(int samples_planned) const {
   j["tolerances"] = to_json(q_.tolerances);
   j["early_stop"] = q_.early_stop;
   j["uncertainty"] = {{"model_residual", posterior_.model_residual}, {"members", posterior_.members}, {"seed", posterior_.seed},
-                      {"coverage", q_.tolerances.coverage}};
+                      {"coverage", q_.tolerances.coverage}, {"difference_scale", difference_scale_}};
   j["min_samples"] = q_.min_samples;
   j["confirm"] = q_.confirm;
   j["verdict"] = qc::to_string(verdict());

@@ -256,9 +256,23 @@ QcCoverage qc_interval_coverage(const nlohmann::json& qc) {
     } else {
       ++c.colour_total;
       c.colour_covered += in;
+      if (const auto tol = number(*est, "tolerance"); tol && *v <= 2 * *tol) {
+        ++c.colour_near_total;
+        c.colour_near_covered += in;
+      }
     }
   }
   return c;
+}
+
+QcCoverage& QcCoverage::operator+=(const QcCoverage& o) {
+  colour_covered += o.colour_covered;
+  colour_total += o.colour_total;
+  gloss_covered += o.gloss_covered;
+  gloss_total += o.gloss_total;
+  colour_near_covered += o.colour_near_covered;
+  colour_near_total += o.colour_near_total;
+  return *this;
 }
 
 void write_qc_reports(const std::filesystem::path& folder, const nlohmann::json& report, const std::string& date) {

@@ -257,7 +257,10 @@ nlohmann::json Service::name_reference(const nlohmann::json& body) {
   const std::string name = brdf::field_text(body["name"], "name"), scan = brdf::field_text(body["scan"], "scan");
   if (!safe_name(name) || name.size() > 64)
     throw RequestError("name", "\"" + name.substr(0, 64) + "\" is not a reference name (1 to 64 letters, digits, . _ -)");
-  if (valid_id(name) && history_->get(name)) throw RequestError("name", "\"" + name + "\" is the id of a scan; choose another name");
+  // A name of a scan id's form could later be the id of a scan: --reference would then be ambiguous.
+  static const std::regex scan_id_form(R"([0-9]{8}-[0-9]{6}-[0-9]+)");
+  if (std::regex_match(name, scan_id_form) || (valid_id(name) && history_->get(name)))
+    throw RequestError("name", "\"" + name + "\" has the form of a scan id (YYYYMMDD-HHMMSS-NNN); choose another name");
   if (o_.materials)
     for (const auto& m : material_names())
       if (m == name) throw RequestError("name", "\"" + name + "\" is a material of " + o_.materials->string() + "; choose another name");

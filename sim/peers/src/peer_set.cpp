@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <deque>
+#include <thread>
 #include <stdexcept>
 
 #include "drivers/config/aravis_config.h"
@@ -75,13 +76,18 @@ struct PeerSet::Impl {
   std::vector<Entry> entries;
   std::vector<std::string> followed;  // axes of readback peers
 
+  // The peers stop together: each waits for its own thread's next poll (the fake camera's 100 ms
+  // cycle the longest), so one after another would add their waits up.
   ~Impl() {
-    for (auto& e : entries) {
-      if (e.server) e.server->stop();
-      if (e.grbl) e.grbl->stop();
-      if (e.light) e.light->stop();
-      if (e.camera) e.camera->stop();
-    }
+    std::vector<std::thread> stopping;
+    for (auto& e : entries)
+      stopping.emplace_back([&e] {
+        if (e.server) e.server->stop();
+        if (e.grbl) e.grbl->stop();
+        if (e.light) e.light->stop();
+        if (e.camera) e.camera->stop();
+      });
+    for (auto& t : stopping) t.join();
   }
 
   const Entry* find(const std::string& name) const {

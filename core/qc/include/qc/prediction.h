@@ -24,7 +24,8 @@
 // independent between two scans), z_model from the seed and the sample's index in the plan (what the
 // model misses at a direction belongs to the material), z_prior from the seed (what no sample constrains).
 // Two ensembles with the same seed and different noise streams pair member by member: in their
-// difference, what is shared cancels and the two scans' noise adds.
+// difference, what is shared cancels and the two scans' noise adds; PosteriorOptions::difference_scale
+// adds back the misfit of the difference itself (for a part whose shape differs from the reference's).
 #include <cstdint>
 #include <vector>
 
@@ -72,6 +73,11 @@ struct PosteriorOptions {
   // covariance is P^-1 (P - A^T D^-1 S D^-1 A) P^-1 (S the samples' mapped variances): that of the same
   // estimator given noiseless values.
   bool draw_noise = true;
+  // lambda >= 0 (qc/difference_scale.h): this scan's own model and prior draws, added to those it shares
+  // with an ensemble of the same seed, z = z_shared + lambda z_own (z_own from this scan's stream).
+  // 0 for the reference and for a part of its shape, whose difference from it then has no misfit of its
+  // own; a part whose shape differs has one of lambda times a training material's.
+  double difference_scale = 0;
 };
 
 struct Ensemble {

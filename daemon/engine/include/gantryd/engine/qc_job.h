@@ -86,6 +86,8 @@ class QcEvaluator {
   brdf::Pipeline pipeline_;
   brdf::qc::PosteriorOptions posterior_;
   brdf::qc::Ensemble reference_;
+  std::optional<brdf::Reconstruction> reference_reconstruction_;  // a scan's, of all its samples
+  double difference_scale_ = 0;                                    // the last look's (qc/difference_scale.h)
   std::vector<std::array<double, 3>> reference_invariants_;  // per reference sample: theta_i, theta_o, angle(l, v)
   std::optional<brdf::qc::Ensemble> same_directions_;        // the reference at the last look's directions
   bool last_look_ = false;
@@ -96,7 +98,11 @@ class QcEvaluator {
   std::vector<Step> steps_;
 
   // Noise stream 1; `exact` (a material's own values): no outlier check and no noise drawn.
+  brdf::ReconstructionOptions reference_options(bool exact) const;
   brdf::qc::Ensemble reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const;
+  // The whole reference scan's reconstruction at the part's directions (no sigma): for the difference
+  // scale of a part measured along other directions.
+  std::vector<brdf::Sample> reference_values_at(std::span<const brdf::Sample> part) const;
   std::vector<brdf::Sample> material_at(std::span<const brdf::Sample> part) const;  // its f_r, the part's sigmas
   // The reference scan's samples nearest each part sample, in the part's order (so their model-misfit
   // draws pair); nullopt when one has none within kSameDirectionRad.

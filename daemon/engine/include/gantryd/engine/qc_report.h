@@ -24,6 +24,9 @@ std::string qc_stop_reason(const nlohmann::json& qc);
 // their [low, high], colour (dE00) and gloss apart. Zero counts when the report has no truth.
 struct QcCoverage {
   int colour_covered = 0, colour_total = 0, gloss_covered = 0, gloss_total = 0;
+  // The CIEDE2000 criteria whose true value is within twice their tolerance: where a verdict turns.
+  int colour_near_covered = 0, colour_near_total = 0;
+  QcCoverage& operator+=(const QcCoverage& o);
 };
 QcCoverage qc_interval_coverage(const nlohmann::json& qc);
 
