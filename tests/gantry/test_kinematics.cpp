@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "base/rng.h"
+#include "gantry/camera_model.h"
 #include "gantry/geometry.h"
 #include "gantry/motion.h"
 #include "sim_config.h"
@@ -141,4 +142,27 @@ TEST_CASE("constraints: separation, grazing, forbidden zones, soft limits, angul
   axes[2] = 210;
   CHECK_THAT(c.check_axes(axes).reason, Catch::Matchers::Contains("axis cam_az target 210.0000 deg outside its soft limits [-200, 200]"));
   CHECK(c.check_axes(rig.kin->home()));
+}
+
+TEST_CASE("the dark frames' window holds the ROI's region from every camera direction, and is small", "[gantry][camera]") {
+  const test::Rig rig(test::sim_json());
+  const gantry::CameraConfig& cam = rig.config.camera;
+  const gantry::Region w = gantry::roi_window(cam, rig.config.sample, 10);
+  brdf::Rng rng(5);
+  for (int i = 0; i < 2000; ++i) {
+    // Any direction of the open hemisphere, the grid's steps avoided.
+    const double t = std::acos(rng.uniform(std::cos(1.5620), 1.0)), a = rng.uniform(0, 2 * std::numbers::pi);
+    const gantry::Region r =
+        gantry::roi_region(cam, rig.config.sample, gantry::camera_pose(cam, {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)}), 2);
+    CAPTURE(t, a, r.x, r.y, r.width, r.height, w.x, w.y, w.width, w.height);
+    REQUIRE(r.x >= w.x);
+    REQUIRE(r.y >= w.y);
+    REQUIRE(r.x + r.width <= w.x + w.width);
+    REQUIRE(r.y + r.height <= w.y + w.height);
+  }
+  // Seen from the normal the region is the largest: the window is it and its margin, far below the sensor.
+  const gantry::Region normal = gantry::roi_region(cam, rig.config.sample, gantry::camera_pose(cam, Eigen::Vector3d::UnitZ()), 10);
+  CHECK(w.width <= normal.width + 4);
+  CHECK(w.height <= normal.height + 4);
+  CHECK(static_cast<double>(w.width) * w.height < 0.05 * cam.width_px * cam.height_px);
 }

@@ -137,8 +137,9 @@ TEST_CASE("dry run with the AZ axes on independent pymodbus AZ drives: complete,
 }
 
 // The camera behind a lossy link that resends (tests/drivers/gige_resend_relay.py at 127.0.0.2, the
-// camera peer reached "via" it): 2 % of the stream's data packets lost, every full frame the scan
-// takes (dark frames, white tile, samples) made whole by packet resend, none re-triggered; the
+// camera peer reached "via" it): 2 % of the stream's data packets lost; the packets Aravis finds
+// missing are resent, a frame it gives up on (a frame's last packet lost: the frames here are of one
+// or two packets) is triggered again by the driver, no measurement has to take a frame again; the
 // result as on a clean link.
 TEST_CASE("dry run with the camera behind a 2 % lossy link that resends: complete, no frame lost", "[dry-run][loopback][gige]") {
   const double scale = time_scale();
@@ -163,8 +164,7 @@ TEST_CASE("dry run with the camera behind a 2 % lossy link that resends: complet
   CHECK(cam["packet_resend"] == true);
   CHECK(cam["resend_requests"].get<long>() > 0);
   CHECK(cam["packets_resent"].get<long>() > 0);
-  CHECK(cam["incomplete"] == 0);
-  CHECK(cam["retriggered"] == 0);
+  CHECK(cam["retriggered"] == cam["incomplete"]);
   CHECK(run.report["faults"]["frames_retried"] == 0);
   CHECK(run.mapped_rmse <= 1.25 * run.mapped_rmse_noise_free + 0.01);
   fs::remove_all(po.out);

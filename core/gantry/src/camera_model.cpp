@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "base/units.h"
+
 namespace gantry {
 
 namespace {
@@ -66,6 +68,20 @@ Region roi_region(const CameraConfig& c, const SampleConfig& s, const CameraPose
     x1 = std::min(x1 + (x1 - x0) % 2, c.width_px - (c.width_px % 2));
     y1 = std::min(y1 + (y1 - y0) % 2, c.height_px - (c.height_px % 2));
   }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+Region roi_window(const CameraConfig& c, const SampleConfig& s, int margin) {
+  int x0 = c.width_px, y0 = c.height_px, x1 = 0, y1 = 0;
+  for (int zenith_deg = 0; zenith_deg <= 89; zenith_deg += 1)
+    for (int azimuth_deg = 0; azimuth_deg < 360; azimuth_deg += zenith_deg == 0 ? 360 : 5) {
+      const double t = brdf::deg_to_rad(zenith_deg), a = brdf::deg_to_rad(azimuth_deg);
+      const Region r = roi_region(c, s, camera_pose(c, {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)}), margin);
+      x0 = std::min(x0, r.x);
+      y0 = std::min(y0, r.y);
+      x1 = std::max(x1, r.x + r.width);
+      y1 = std::max(y1, r.y + r.height);
+    }
   return {x0, y0, x1 - x0, y1 - y0};
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <spdlog/spdlog.h>
+
 #include "base/units.h"
 
 namespace gantry::daemon {
@@ -12,6 +14,7 @@ namespace {
 constexpr double kRoiShrink = 0.9;              // pixels within 0.9 r of the centre (edge pixels straddle it)
 constexpr double kSaturatedShare = 0.005;       // more saturated ROI pixels than this: shorter exposure
 constexpr double kTargetFraction = 0.6;         // aim for the 99th percentile here when lengthening
+constexpr int kDarkMarginPx = 8;                // the dark frames' window beyond every ROI region
 
 }  // namespace
 
@@ -71,11 +74,13 @@ double dark_frames_time_s(const GantryConfig& g) {
 double Measurer::dark_estimate_s() const { return dark_frames_time_s(g_); }
 
 hw::Status Measurer::measure_dark() {
-  const Region full{0, 0, g_.camera.width_px, g_.camera.height_px};
-  if (auto s = camera_.set_region(full); !s) return s;
-  region_ = full;
+  // Over the window any later region of interest falls in (the lamp is off now and its warm-up is
+  // long: the frames cannot wait for the poses), kDarkMarginPx beyond, for the read-back pose's error.
+  const Region window = roi_window(g_.camera, g_.sample, 2 + kDarkMarginPx);
+  if (auto s = camera_.set_region(window); !s) return s;
+  region_ = window;
   const auto [ta, tb] = dark_exposures_us(g_.camera);
-  const std::size_t n = static_cast<std::size_t>(full.width) * full.height;
+  const std::size_t n = static_cast<std::size_t>(window.width) * window.height;
   std::vector<double> da(n, 0), db(n, 0);
   for (auto [t, acc] : {std::pair{ta, &da}, std::pair{tb, &db}}) {
     for (int k = 0; k < g_.measurement.dark_frames; ++k) {
@@ -87,12 +92,25 @@ hw::Status Measurer::measure_dark() {
   dark_offset_.resize(n);
   dark_rate_.resize(n);
   const double inv = 1.0 / g_.measurement.dark_frames;
+  double offset_sum = 0, rate_sum = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const double a = da[j] * inv, b = db[j] * inv;
     dark_rate_[j] = static_cast<float>((b - a) / (tb - ta));
     dark_offset_[j] = static_cast<float>(a - dark_rate_[j] * ta);
+    offset_sum += dark_offset_[j];
+    rate_sum += dark_rate_[j];
   }
+  dark_window_ = window;
+  // The window's mean: for a pixel outside it (a read-back pose far from any the gantry reaches).
+  dark_offset_.push_back(static_cast<float>(offset_sum / static_cast<double>(n)));
+  dark_rate_.push_back(static_cast<float>(rate_sum / static_cast<double>(n)));
   return {};
+}
+
+std::size_t Measurer::dark_index(int u, int v) const {
+  const Region& w = dark_window_;
+  if (u < w.x || v < w.y || u >= w.x + w.width || v >= w.y + w.height) return dark_offset_.size() - 1;
+  return static_cast<std::size_t>(v - w.y) * w.width + (u - w.x);
 }
 
 std::vector<Measurer::RoiPixel> Measurer::roi_pixels(const Region& r, const CameraPose& pose) const {
@@ -103,8 +121,8 @@ std::vector<Measurer::RoiPixel> Measurer::roi_pixels(const Region& r, const Came
     for (int x = 0; x < r.width; ++x) {
       const auto p = sample_point(cam, pose, r.x + x + 0.5, r.y + y + 0.5);
       if (!p || p->head<2>().squaredNorm() > r2) continue;
-      roi.push_back({static_cast<std::size_t>(y) * r.width + x,
-                     static_cast<std::size_t>(r.y + y) * cam.width_px + r.x + x, cam.sensor == SensorKind::mono ? -1 : hw::bayer_channel(r.x + x, r.y + y)});
+      roi.push_back({static_cast<std::size_t>(y) * r.width + x, dark_index(r.x + x, r.y + y),
+                     cam.sensor == SensorKind::mono ? -1 : hw::bayer_channel(r.x + x, r.y + y)});
     }
   return roi;
 }
@@ -132,7 +150,7 @@ hw::Status Measurer::bracket(const std::vector<RoiPixel>& roi, std::vector<doubl
         ++saturated;
         continue;
       }
-      num[i] += dn - (dark_offset_[roi[i].sensor] + dark_rate_[roi[i].sensor] * t);
+      num[i] += dn - (dark_offset_[roi[i].dark] + dark_rate_[roi[i].dark] * t);
       den[i] += gain * t;
       level.push_back(dn);
     }
@@ -152,7 +170,7 @@ hw::Status Measurer::bracket(const std::vector<RoiPixel>& roi, std::vector<doubl
         out.underexposed = true;
         break;
       }
-      const double dark_level = dark_offset_[roi[0].sensor];
+      const double dark_level = dark_offset_[roi[0].dark];
       const double factor = std::clamp((kTargetFraction * max_dn - dark_level) / std::max(p99 - dark_level, 1.0), 2.0, 16.0);
       t = std::min(cam.exposure_max_us, t * factor);
       continue;
@@ -172,6 +190,11 @@ hw::Result<ChannelSignal> Measurer::measure(const AxisValues& axes) {
   }
   const std::vector<RoiPixel> roi = roi_pixels(r, pose);  // from the read-back pose
   if (roi.empty()) return hw::Fault{hw::FaultKind::failed, "measurement", "the region of interest images on no pixel"};
+  const std::size_t outside = dark_offset_.size() - 1;
+  if (const auto k = std::count_if(roi.begin(), roi.end(), [&](const RoiPixel& p) { return p.dark == outside; }))
+    spdlog::warn("measurement: {} pixel(s) of the region of interest lie outside the dark frames' window ({}, {}, {} x {}): "
+                 "their dark level is the window's mean",
+                 k, dark_window_.x, dark_window_.y, dark_window_.width, dark_window_.height);
   std::vector<double> num(roi.size(), 0), den(roi.size(), 0);
   ChannelSignal out;
   if (auto s = bracket(roi, num, den, out); !s) return s.fault();

@@ -29,6 +29,11 @@ std::optional<Eigen::Vector3d> sample_point(const CameraConfig& c, const CameraP
 // The smallest window holding the image of the ROI disc plus `margin_px`, clipped to the sensor;
 // Bayer sensors get even offsets and sizes so that the colour pattern is unchanged.
 Region roi_region(const CameraConfig& c, const SampleConfig& s, const CameraPose& p, int margin_px);
+// The window every roi_region(c, s, camera_pose(c, dir), margin_px) falls in, over the hemisphere of
+// camera directions (zenith 0 to 89 deg): the camera looks at the sample centre from one distance,
+// so the ROI images about the sensor centre, largest seen from the normal. What a measurement can
+// need before the pose is known (the dark frames, taken while the lamp is off).
+Region roi_window(const CameraConfig& c, const SampleConfig& s, int margin_px);
 // Whether the whole ROI boundary images inside the sensor.
 bool roi_inside_sensor(const CameraConfig& c, const SampleConfig& s, const CameraPose& p);
 // Pixels in the ROI's image, to first order: pi r^2 cos(theta_o) / (pitch d / f)^2.

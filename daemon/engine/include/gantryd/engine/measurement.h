@@ -42,7 +42,8 @@ class Measurer {
   Measurer(const GantryConfig& config, const Kinematics& kinematics, hw::Camera& camera, hw::Clock& clock);
 
   hw::Status configure();  // pixel format and gain
-  // Dark frames over the whole sensor at two exposures; the light must be off.
+  // Dark frames at two exposures over the window every region of interest falls in (roi_window); the
+  // light must be off.
   hw::Status measure_dark();
   bool has_dark() const { return !dark_offset_.empty(); }
   // The exposures measure_dark() takes [s] (dark_frames_time_s).
@@ -54,11 +55,14 @@ class Measurer {
   void set_frame_sink(std::function<void(const hw::Frame&)> sink) { frame_sink_ = std::move(sink); }
 
  private:
-  // A pixel of the region of interest: in the frame, on the sensor, and its colour (-1 mono).
+  // A pixel of the region of interest: in the frame, in the dark frames (dark_index), and its colour
+  // (-1 mono).
   struct RoiPixel {
-    std::size_t local, sensor;
+    std::size_t local, dark;
     int channel;
   };
+  // Sensor pixel (u, v) in the dark arrays; outside their window, the last entry (the window's mean).
+  std::size_t dark_index(int u, int v) const;
   hw::Result<hw::Frame> capture(double exposure_us);
   std::vector<RoiPixel> roi_pixels(const Region& r, const CameraPose& pose) const;
   // Exposure brackets until well exposed; sums each pixel's dark-subtracted DN and exposure into num and den.
@@ -67,7 +71,8 @@ class Measurer {
   const Kinematics& k_;
   hw::Camera& camera_;
   hw::Clock& clock_;
-  std::vector<float> dark_offset_, dark_rate_;  // B_j [DN], C_j [DN/us], whole sensor
+  std::vector<float> dark_offset_, dark_rate_;  // B_j [DN], C_j [DN/us] over dark_window_, then its mean
+  Region dark_window_{};
   Region region_{};
   int frames_retried_ = 0;
   std::function<void(const hw::Frame&)> frame_sink_;
