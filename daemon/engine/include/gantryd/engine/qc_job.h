@@ -61,6 +61,8 @@ class QcEvaluator {
   // samples there (each within kSameDirectionRad), a material's values there (known without noise).
   // The two posteriors then rest on the same directions, so what no sample constrains, and what the
   // model cannot follow, cancels: the comparison is differential, as against a physical standard.
+  // What does not cancel, the misfit of the difference itself for a part whose shape differs, is
+  // added back by the difference scale (qc/difference_scale.h; the report's uncertainty section).
   // A fail decides at any look; a pass only at `last_look` (the plan's last sample) and, against a
   // scan, with all its samples paired. A scan measured along other directions is compared whole.
   bool update(std::span<const brdf::Sample> samples, bool last_look);
