@@ -64,6 +64,25 @@ constexpr double kSharma[34][7] = {
 };
 
 // The gloss integral of qc/figures.h by a much finer midpoint rule, written out independently.
+// The small model, the QC design, its predictor and 60 members: what the prediction tests share.
+struct PredictionRig {
+  test::SmallModel& s = test::small();
+  Design design;
+  Predictor p{s.model, design};
+  PosteriorOptions po = [] {
+    PosteriorOptions o;
+    o.members = 60;
+    return o;
+  }();
+};
+
+// The summed widths of the six dE00 intervals.
+double colour_width(const Assessment& a) {
+  double w = 0;
+  for (std::size_t k = 0; k < 6; ++k) w += a.criteria[k].high - a.criteria[k].low;
+  return w;
+}
+
 double fine_gloss_gu(const brdf::Material& m, const GlossGeometry& g, int ns, int nr) {
   const double d = brdf::kRadPerDeg, theta = g.angle_deg * d;
   double flux = 0, incident = 0;
@@ -185,19 +204,13 @@ TEST_CASE("The decision rule: pass, fail and undecided from the ensemble's inter
 }
 
 TEST_CASE("Predicted figures and their posterior ensemble: more samples narrow the interval, paired draws cancel, scans' noise adds", "[qc]") {
-  auto& s = test::small();
-  const Design design;
-  const Predictor p(s.model, design);
-  PosteriorOptions po;
-  po.members = 60;
+  const PredictionRig rig;
+  const auto& [s, design, p, po] = rig;
   auto width = [&](int n) {
     const auto samples = test::samples_of(s.mats[4], n, 7);
     const brdf::Reconstruction r = brdf::reconstruct(s.model, samples, {});
     const Ensemble e = ensemble(p, r, po);
-    const Assessment a = assess(e, exact_ensemble(figures_of(s.mats[4], design), 1), default_tolerances());
-    double w = 0;
-    for (std::size_t k = 0; k < 6; ++k) w += a.criteria[k].high - a.criteria[k].low;
-    return w;
+    return colour_width(assess(e, exact_ensemble(figures_of(s.mats[4], design), 1), default_tolerances()));
   };
   const double w2 = width(2), w40 = width(40);
   CHECK(w40 < 0.5 * w2);
@@ -296,21 +309,15 @@ TEST_CASE("The difference scale: 0 for the same material and a tint, growing wit
 }
 
 TEST_CASE("A difference scale adds the part's own misfit to a paired comparison, in proportion", "[qc]") {
-  auto& s = test::small();
-  const Design design;
-  const Predictor p(s.model, design);
-  PosteriorOptions po;
-  po.members = 60;
+  const PredictionRig rig;
+  const auto& [s, design, p, po] = rig;
   const auto samples = test::samples_of(s.mats[3], 20, 5);
   const brdf::Reconstruction r = brdf::reconstruct(s.model, samples, {});
   const Ensemble reference = ensemble(p, r, po);
   auto width_at = [&](double lambda) {
     PosteriorOptions own = po;
     own.difference_scale = lambda;
-    const Assessment a = assess(ensemble(p, r, own), reference, default_tolerances());
-    double w = 0;
-    for (std::size_t k = 0; k < 6; ++k) w += a.criteria[k].high - a.criteria[k].low;
-    return w;
+    return colour_width(assess(ensemble(p, r, own), reference, default_tolerances()));
   };
   // 0: the draws pair exactly (the same reconstruction: a zero-width interval), as without the option.
   CHECK(width_at(0) == Approx(0.0).margin(1e-9));

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "follow.h"
 
 namespace gantryctl {
 
@@ -17,7 +18,7 @@ cli::Subcommand status_command(Globals& g) {
                 std::printf("scan: %s (%s), %s, sample %d of %d\n", text(s, "scan").c_str(), text(s, "name").c_str(),
                             text(s, "stage").c_str(), s.value("samples_done", 0), s.value("samples_total", 0));
               std::printf("queue: %zu scan(s)\n", s.value("queue", nlohmann::json::array()).size());
-              if (s.contains("held") && s["held"].is_string()) std::printf("held: %s\n", s["held"].get<std::string>().c_str());
+              if (const auto hold = queue_hold(s)) std::printf("held: %s\n", hold->c_str());
               const auto& gantry = s["gantry"];
               std::printf("gantry: %s%s\n", text(gantry, "name").c_str(), gantry.value("simulated", false) ? " (simulated)" : "");
               for (const auto& a : gantry.value("axes", nlohmann::json::array())) {

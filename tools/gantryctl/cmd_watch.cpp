@@ -23,10 +23,9 @@ cli::Subcommand watch_command(Globals& g) {
               if (!g.json) {
                 const nlohmann::json rec = g.api().get(kApi + "/scans/" + url_encode(scan));
                 std::string where = text(rec, "state");
-                if (rec.contains("position") && rec["position"].is_number())
-                  where += ", position " + std::to_string(rec["position"].get<int>());
+                if (const auto at = queue_position(rec)) where += ", position " + std::to_string(*at);
                 std::printf("watching scan %s (%s): %s\n", scan.c_str(), text(rec, "name").c_str(), where.c_str());
-                if (rec.contains("held") && rec["held"].is_string()) std::printf("held: %s\n", rec["held"].get<std::string>().c_str());
+                if (const auto hold = queue_hold(rec)) std::printf("held: %s\n", hold->c_str());
                 std::fflush(stdout);
               }
               const nlohmann::json rec = wait_for_scan(g.api(), url_encode(scan), std::nullopt, g.json);

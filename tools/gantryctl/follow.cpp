@@ -57,14 +57,25 @@ void say_on_interrupt(const std::string& id, int exit_code) {
 // (the first place is the caller's to say, a hold always).
 void say_queued(const nlohmann::json& rec, std::string* said) {
   std::string s = "scan " + rec.value("scan", std::string()) + " queued";
-  if (rec.contains("position") && rec["position"].is_number()) s += " (position " + std::to_string(rec["position"].get<int>()) + ")";
-  const bool held = rec.contains("held") && rec["held"].is_string();
-  if (held) s += "; held: " + rec["held"].get<std::string>();
+  if (const auto at = queue_position(rec)) s += " (position " + std::to_string(*at) + ")";
+  const auto hold = queue_hold(rec);
+  const bool held = hold.has_value();
+  if (hold) s += "; held: " + *hold;
   if (s != *said && (!said->empty() || held)) std::fprintf(stderr, "%s\n", s.c_str());
   *said = s;
 }
 
 }  // namespace
+
+std::optional<int> queue_position(const nlohmann::json& rec) {
+  if (rec.is_object() && rec.contains("position") && rec["position"].is_number_integer()) return rec["position"].get<int>();
+  return std::nullopt;
+}
+
+std::optional<std::string> queue_hold(const nlohmann::json& rec) {
+  if (rec.is_object() && rec.contains("held") && rec["held"].is_string()) return rec["held"].get<std::string>();
+  return std::nullopt;
+}
 
 std::string progress_line(const nlohmann::json& p, int columns) {
   const int done = p.value("samples_done", 0), total = std::max(1, p.value("samples_total", 1));

@@ -21,6 +21,11 @@ nlohmann::json wait_for_scan(ApiClient& api, const std::string& id, std::optiona
 int exit_for_status(const std::string& status);
 bool terminal(const std::string& status);
 
+// A scan record's place in the queue, and what holds the queue (a status's or a record's "held", set
+// while the e-stop is latched); nullopt when absent.
+std::optional<int> queue_position(const nlohmann::json& rec);
+std::optional<std::string> queue_hold(const nlohmann::json& rec);
+
 // The progress line for a terminal `columns` wide (at most columns - 1 characters, so that it never
 // wraps): the bar, "sample k of n", the stage, the time left and as much of the pose as fits.
 std::string progress_line(const nlohmann::json& progress, int columns);
