@@ -14,6 +14,19 @@ target_link_libraries(catch_main PUBLIC Catch2::Catch2)
 # the small model, child processes).
 target_include_directories(catch_main PUBLIC support)
 
+# The fixtures' files: models trained once per ctest run (FIXTURES_SETUP), for the tests that require them.
+set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)
+file(MAKE_DIRECTORY ${GANTRY_FIXTURE_DIR})
+# The small analytic model of the reconstruction and QC tests (support/small_model.h).
+add_executable(make_small_model support/make_small_model.cpp)
+target_link_libraries(make_small_model PRIVATE brdf_core)
+target_include_directories(make_small_model PRIVATE support)
+target_compile_definitions(make_small_model PRIVATE GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
+add_test(NAME fixture_small_model COMMAND make_small_model ${GANTRY_FIXTURE_DIR}/small.model)
+set_tests_properties(fixture_small_model PROPERTIES FIXTURES_SETUP small_model COST 150)
+# For catch_discover_tests(... PROPERTIES ${GANTRY_SMALL_MODEL_TESTS}) of the folders that use it.
+set(GANTRY_SMALL_MODEL_TESTS FIXTURES_REQUIRED small_model ENVIRONMENT GANTRY_SMALL_MODEL=${GANTRY_FIXTURE_DIR}/small.model)
+
 # One folder per library.
 add_subdirectory(base)
 add_subdirectory(brdf)
@@ -40,8 +53,6 @@ add_test(NAME hostile_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_ho
                                         ${CMAKE_SOURCE_DIR})
 
 # The shared 90-material MERL model (paper's hold-out), trained once through the CLI.
-set(GANTRY_FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)
-file(MAKE_DIRECTORY ${GANTRY_FIXTURE_DIR})
 add_test(NAME fixture_merl90_train
          COMMAND brdf train --materials ${GANTRY_SHARED_DATA_DIR}/nbrdf/merl --holdout paper10
                  --split soft-specular --out ${GANTRY_FIXTURE_DIR}/merl90.model)

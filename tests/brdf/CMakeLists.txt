@@ -17,4 +17,4 @@ add_executable(test_brdf
 )
 target_link_libraries(test_brdf PRIVATE brdf_core catch_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_brdf PRIVATE GANTRY_SHARED_DATA_DIR="${GANTRY_SHARED_DATA_DIR}")
-catch_discover_tests(test_brdf)
+catch_discover_tests(test_brdf PROPERTIES ${GANTRY_SMALL_MODEL_TESTS})

@@ -1,5 +1,8 @@
 #pragma once
-// A small model trained once on 10 built-in analytic materials, shared by the reconstruction tests.
+// A small model trained on 10 built-in analytic materials, shared by the reconstruction tests. Under
+// ctest it is trained once per run (the fixture fixture_small_model, tests/support/make_small_model.cpp)
+// and opened from $GANTRY_SMALL_MODEL; a test binary run by hand trains its own.
+#include <cstdlib>
 #include <numbers>
 
 #include "base/rng.h"
@@ -12,13 +15,22 @@
 
 namespace test {
 
+inline std::vector<brdf::analytic::AnalyticMaterial> small_materials() { return brdf::analytic::generate_materials(10, 21); }
+
+// Trains the small model on `mats` (small_materials()) into `path`.
+inline void write_small_model(const std::filesystem::path& path, const std::vector<brdf::analytic::AnalyticMaterial>& mats) {
+  std::vector<const brdf::Material*> t;
+  for (const auto& m : mats) t.push_back(&m);
+  brdf::write_model(path, brdf::train_model(t, {}, {}));
+}
+
 struct SmallModel {
-  std::vector<brdf::analytic::AnalyticMaterial> mats = brdf::analytic::generate_materials(10, 21);
+  std::vector<brdf::analytic::AnalyticMaterial> mats = small_materials();
   std::filesystem::path dir = test::scratch_folder("gantry-test", "recon");
   brdf::Model model = [this] {
-    std::vector<const brdf::Material*> t;
-    for (const auto& m : mats) t.push_back(&m);
-    brdf::write_model(dir / "small.model", brdf::train_model(t, {}, {}));
+    if (const char* trained = std::getenv("GANTRY_SMALL_MODEL"); trained && std::filesystem::is_regular_file(trained))
+      return brdf::Model::open(trained);
+    write_small_model(dir / "small.model", mats);
     return brdf::Model::open(dir / "small.model");
   }();
   ~SmallModel() { std::filesystem::remove_all(dir); }
