@@ -123,8 +123,8 @@ QcEvaluator::QcEvaluator(const qc::Predictor& p, const QcRequest& q, QcReference
   const std::size_t members = static_cast<std::size_t>(q_.members);
   if (ref_.kind == QcReference::Kind::scan) {
     try {
-      reference_ = reference_ensemble(ref_.samples, false);
       reference_reconstruction_ = brdf::reconstruct(p.model(), ref_.samples, reference_options(false));
+      reference_ = reference_ensemble(*reference_reconstruction_, false);
     } catch (const brdf::InputError& e) {
       throw RequestError("qc/reference", "scan " + ref_.spec + ": " + e.what());
     }
@@ -149,10 +149,14 @@ brdf::ReconstructionOptions QcEvaluator::reference_options(bool exact) const {
 }
 
 qc::Ensemble QcEvaluator::reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const {
+  return reference_ensemble(brdf::reconstruct(predictor_.model(), samples, reference_options(exact)), exact);
+}
+
+qc::Ensemble QcEvaluator::reference_ensemble(const brdf::Reconstruction& r, bool exact) const {
   qc::PosteriorOptions ref_posterior = posterior_;
   ref_posterior.noise_stream = 1;  // the part's is 0
   ref_posterior.draw_noise = !exact;
-  return qc::ensemble(predictor_, brdf::reconstruct(predictor_.model(), samples, reference_options(exact)), ref_posterior);
+  return qc::ensemble(predictor_, r, ref_posterior);
 }
 
 std::vector<brdf::Sample> QcEvaluator::reference_values_at(std::span<const brdf::Sample> part) const {

@@ -102,6 +102,7 @@ class QcEvaluator {
   // Noise stream 1; `exact` (a material's own values): no outlier check and no noise drawn.
   brdf::ReconstructionOptions reference_options(bool exact) const;
   brdf::qc::Ensemble reference_ensemble(std::span<const brdf::Sample> samples, bool exact) const;
+  brdf::qc::Ensemble reference_ensemble(const brdf::Reconstruction& r, bool exact) const;
   // The whole reference scan's reconstruction at the part's directions (no sigma): for the difference
   // scale of a part measured along other directions.
   std::vector<brdf::Sample> reference_values_at(std::span<const brdf::Sample> part) const;
