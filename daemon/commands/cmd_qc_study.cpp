@@ -197,11 +197,12 @@ class Study {
 int run_study(const StudyArgs& a) {
   const fs::path out = a.out;
   if (fs::exists(out) && !fs::is_directory(out)) throw brdf::InputError("--out " + a.out + ": exists and is not a folder");
+  // Refused before anything is written.
+  const auto families = a.materials.empty() ? std::vector<MaterialFamily>{} : material_families(a.materials);
   fs::create_directories(out);
   const fs::path model = a.model.empty() ? default_model_path() : fs::path(a.model);
   ScanSession session(a.config, model);
   if (!session.simulated()) throw brdf::InputError("--config " + a.config + ": qc-study needs the simulated gantry");
-  const auto families = a.materials.empty() ? std::vector<MaterialFamily>{} : material_families(a.materials);
   Study study(a, session);
   std::printf("%-34s %-10s %3s %-10s %-10s\n", "part", "early", "n", "full", "truth");
   for (int ref : a.references) {

@@ -231,6 +231,11 @@ expect 0 "budget" -- "$bin" --help
 expect 0 "--n-max" -- "$bin" budget --help
 expect 0 "--scans" -- "$bin" soak --help
 expect 2 "--check \"9\"" -- "$bin" budget --config "$cfg" --n-max 3 --check 9
+# qc-study's measured materials: a folder without a family (or none at all) is refused before --out is made.
+mkdir -p "$tmp/lonely" && cp "$src/../shared/data/nbrdf/merl/blue-acrylic.json" "$tmp/lonely/"
+expect 2 "--materials .*lonely: no two material files whose names differ only in a trailing number" -- "$bin" qc-study --config "$cfg" --out "$tmp/study-refused" --materials "$tmp/lonely"
+expect 2 "--materials .*no-such-folder: no two material files" -- "$bin" qc-study --config "$cfg" --out "$tmp/study-refused" --materials "$tmp/no-such-folder"
+[ ! -e "$tmp/study-refused" ] && echo "ok:   a refused qc-study made no --out folder" || { echo "FAIL: a refused qc-study made $tmp/study-refused"; fails=$((fails + 1)); }
 expect 0 "^\| 3 \| 0 min [0-9]+ s \| [0-9.]+ \+- [0-9.]+ \|" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2 --json "$tmp/b.json"
 expect 0 "On top of the poses: lamp warm-up 300 s once per switch-on, dark frames 4 s once per service start, homing at most" -- "$bin" budget --config "$cfg" --n-max 3 --materials 2 --restarts 2
 check "len(j['rows']) == 3 and all(r['expected_mapped_rmse'] > 0 and r['planned_time_s'] > 0 and r['expected_mapped_rmse_se'] >= 0 for r in j['rows'])" "$tmp/b.json"
