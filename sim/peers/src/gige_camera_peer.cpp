@@ -132,7 +132,12 @@ void GigeCameraPeer::start() {
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, static_cast<guint32>(std::min(c.width_px, 512)));
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT, static_cast<guint32>(std::min(c.height_px, 512)));
   arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_PIXEL_FORMAT, pfnc_of(pixel_format_of(c)));
-  arv_fake_camera_set_trigger_frequency(fake, 1000.0);
+  // The fake camera serves a software trigger at the next tick of this clock, and between ticks it
+  // polls its sockets with a timeout in whole milliseconds (arvgvfakecamera.c, _thread): the last
+  // millisecond before each tick it spins. At 1 kHz that is a core for as long as the stream runs,
+  // which slowed the work sharing the machine's cores by a tenth (docs/benchmarks.md, "Protocol dry
+  // runs"); at 200 Hz a trigger waits 2.5 ms on average and the spin is a fifth of a core.
+  arv_fake_camera_set_trigger_frequency(fake, 200.0);
   arv_fake_camera_set_fill_pattern(fake, &Impl::fill, impl_.get());
 }
 
