@@ -95,6 +95,27 @@ TEST_CASE("grbl: three axes on one link home and move, position read back from s
   CHECK(r.peer->overflows() == 0);
 }
 
+TEST_CASE("grbl: a controller that reboots as the driver connects misses the first ?, is soft reset and comes up locked", "[grbl][loopback]") {
+  GrblRig r;
+  r.peer->inject(peers::GrblPeer::Fault::reboot, 3);  // deaf for 0.3 s, then its banner; the rig's reply timeout is 0.5 s
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto c = r.x->connect();
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO((c ? std::string("ok") : c.fault().describe()));
+  REQUIRE(c);
+  CHECK(dt >= 0.3);
+  CHECK(dt < 0.5 + 3.0);  // the status wait, then the soft reset's banner (reset_timeout_s 3 s)
+  CHECK(r.controller->garbage_lines() == 0);  // the boot's banner and message were understood
+  const auto st = r.x->state();
+  REQUIRE(st);
+  CHECK(!st->alarm);
+  CHECK(!st->homed);
+  r.home(*r.x);
+  REQUIRE(r.x->start_move(40));
+  REQUIRE(r.x->wait_idle(60));
+  CHECK(r.x->state()->position == Approx(40).margin(0.1));
+}
+
 TEST_CASE("grbl: streamed lines never overflow the controller's receive buffer", "[grbl][loopback]") {
   GrblRig r;
   r.home(*r.x);

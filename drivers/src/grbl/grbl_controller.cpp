@@ -10,7 +10,6 @@ namespace gantry::drivers {
 namespace {
 
 constexpr char kSoftReset = 0x18;
-constexpr double kSettle_s = 0.1;  // [real s] listening after the port opens
 
 }  // namespace
 
@@ -141,12 +140,11 @@ hw::Status GrblController::soft_reset_locked(const std::string& device) {
 hw::Status GrblController::open_locked(const std::string& device) {
   if (auto s = link_->open(); !s) return fault(s.fault().kind, device, s.fault().message);
   reader_->clear();
-  // What the controller said before we listened (a start-up banner) is read and set aside first.
-  const double settle = hw::steady_now_s() + kSettle_s;
-  while (hw::steady_now_s() < settle)
-    if (auto s = pump_locked(kSettle_s / 4, device); !s) return s;
   pending_.clear();
-  // A controller that answers '?' keeps its state (a reset would lose a position mid-move).
+  // The link's open flushed what the controller said before; a start-up banner that comes later (a
+  // board reset by the port's opening boots for a second or two) is read and set aside whenever it
+  // arrives (process()). A controller that answers '?' keeps its state (a reset would lose a
+  // position mid-move); one still booting misses it and is soft reset.
   if (auto st = !status_locked(device) ? soft_reset_locked(device) : hw::Status{}; !st) return st;
   // The build options say how it homes; a busy controller is asked again before the first homing.
   if (!options_seen_) query_locked("$I", device).ok();

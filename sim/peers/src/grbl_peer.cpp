@@ -69,10 +69,10 @@ struct GrblPeer::Impl {
       }
     return false;
   }
-  int take_hang() {
+  int take(Fault f) {
     std::lock_guard lock(mutex);
     for (auto it = faults.begin(); it != faults.end(); ++it)
-      if (it->first == Fault::hang) {
+      if (it->first == f) {
         const int n = it->second;
         faults.erase(it);
         return n;
@@ -126,6 +126,19 @@ struct GrblPeer::Impl {
     std::snprintf(b, sizeof b, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%zu,%zu|FS:0,0>\r\n", name, m[0], m[1], m[2],
                   kPlannerBlocks - queue.size(), kRxBuffer - std::min(rx.size(), kRxBuffer));
     send(b);
+  }
+
+  // Power-up after a reset of the board: the motors stopped, the stream lost; with homing enabled
+  // GRBL starts in the alarm lock (main.c), until $H or $X.
+  void power_up() {
+    stop_all();
+    queue.clear();
+    rx.clear();
+    running = homing = false;
+    alarm = 0;
+    state = GrblState::alarm;
+    send(kBanner);
+    send("[MSG:'$H'|'$X' to unlock]\r\n");
   }
 
   void soft_reset() {
@@ -397,10 +410,16 @@ void GrblPeer::start() {
     impl_->send("[MSG:'$H'|'$X' to unlock]\r\n");
     long overflows = 0, lines = 0;
     while (!stop_) {
-      if (const int hang = impl_->take_hang()) {
+      if (const int hang = impl_->take(Fault::hang)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100 * hang));
         impl_->port->read(0);
         impl_->rx.clear();
+        continue;
+      }
+      if (const int boot = impl_->take(Fault::reboot)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 * boot));
+        impl_->port->read(0);
+        impl_->power_up();
         continue;
       }
       if (impl_->fault(Fault::hard_limit)) impl_->raise(1);

@@ -47,6 +47,8 @@ class GrblPeer {
     swallow_ok,        // the next "ok" is never sent
     hard_limit,        // ALARM:1 now: the motors stop and lose their home
     hang,              // answers nothing for `count` x 100 ms
+    reboot,            // a board reset (as an Arduino's when its port opens): deaf for `count` x 100 ms,
+                       // what came meanwhile lost, then its power-up: banner, not homed, locked
   };
 
   GrblPeer(std::string pty_path, std::vector<GrblPeerAxis> axes, GrblPeerOptions options = {});
