@@ -182,6 +182,30 @@ TEST_CASE("modbus drive alarms: read with the drive's code and text, refused mov
   REQUIRE(r.axis->wait_idle(60));
 }
 
+TEST_CASE("CiA 402: the profile is written once per enable, later moves write the target and the set-point only", "[modbus][loopback]") {
+  ModbusRig r("cia402", "tcp");
+  r.ready();
+  auto requests_to_start = [&](double to) {
+    const long before = r.server->requests();
+    REQUIRE(r.axis->start_move(to));
+    const long n = r.server->requests() - before;
+    REQUIRE(r.axis->wait_idle(60));
+    CHECK(std::abs(r.motor->true_position() - to) < 0.05);
+    return n;
+  };
+  const long first = requests_to_start(20);
+  const long second = requests_to_start(40);
+  // The first after homing also sets the mode (6060h) and the profile (6081h, 6083h, 6084h) and takes
+  // the controlword down; later the drive holds them: the target and the handshake only.
+  CHECK(second == first - 5);
+  CHECK(requests_to_start(10) == second);
+  // After a fault reset (enable() again) nothing of what the drive holds is taken for granted.
+  r.drive->raise_alarm(0x2310);
+  REQUIRE(r.axis->reset_alarm());
+  CHECK(requests_to_start(30) == first);
+  CHECK(requests_to_start(35) == second);
+}
+
 TEST_CASE("modbus: a stalled move is an alarm with the drive's code, not a success", "[modbus][loopback]") {
   const std::string family = GENERATE("az", "cia402");
   CAPTURE(family);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string_view>
+#include <utility>
 
 #include "gantry/hw/reconnect.h"
 #include "gantry/motion.h"
@@ -162,13 +163,13 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
   }
   if (!pos) return pos.fault();
   if (trail_.empty()) trail_.push_back(pos.value());
-  auto leg = [&](const AxisValues& to) {
-    hw::Status s = move_direct(to, report);
+  auto leg = [&](const AxisValues& to, std::optional<AxisValues> from) {
+    hw::Status s = move_direct(to, report, std::move(from));
     if (s) trail_.push_back(to);
     return s;
   };
   const Check direct = c_->check_path(pos.value(), target);
-  if (direct) return leg(target);
+  if (direct) return leg(target, pos.value());
   // One arm at a time (the other axes with the first), in either order, if both legs are clear.
   const Kinematics& k = c_->kinematics();
   const auto roles = k.geometry().roles();
@@ -178,8 +179,8 @@ hw::Status MotionController::move_to(const AxisValues& target, MotionReport* rep
       if (std::string_view(roles[j].name).rfind(first, 0) != 0) mid[k.joint_axes()[j]] = pos.value()[k.joint_axes()[j]];
     if (c_->check_axes(mid) && c_->check_path(pos.value(), mid) && c_->check_path(mid, target)) {
       if (report) report->staged.push_back(std::string("moved the ") + first + "arm first: " + direct.reason);
-      if (auto s = leg(mid); !s) return s;
-      return leg(target);
+      if (auto s = leg(mid, pos.value()); !s) return s;
+      return leg(target, std::nullopt);
     }
   }
   return hw::Fault{hw::FaultKind::invalid_argument, "planner", "move refused: " + direct.reason + " (and one arm at a time)"};
@@ -213,7 +214,7 @@ hw::Status MotionController::move_via(const AxisValues& target, const std::vecto
   return {};
 }
 
-hw::Status MotionController::move_direct(const AxisValues& target, MotionReport* report) {
+hw::Status MotionController::move_direct(const AxisValues& target, MotionReport* report, std::optional<AxisValues> from) {
   const GantryConfig& g = c_->kinematics().config();
   const int retries = g.measurement.move_retries;
   // Each axis may fail `retries` times within one move before the move is given up.
@@ -228,7 +229,7 @@ hw::Status MotionController::move_direct(const AxisValues& target, MotionReport*
   };
   while (true) {
     if (stop_requested()) return stopped();
-    auto pos = positions();
+    hw::Result<AxisValues> pos = from ? hw::Result<AxisValues>(*std::exchange(from, std::nullopt)) : positions();
     if (!pos) {
       const std::size_t i = index_of(pos.fault().device);
       if (i == axes_.size()) return pos.fault();

@@ -163,12 +163,10 @@ bool Scanner::calibration_valid(const hw::LightState& light) const {
          std::abs(calibration_->light_on_since_s - on_since) < kSameSwitchOn_s;
 }
 
-hw::Status Scanner::ensure_calibration(ScanResult& r) {
+hw::Status Scanner::ensure_calibration(ScanResult& r, const hw::LightState& light) {
   hw::Clock& clock = *d_.clock;
-  auto st = light_state();
-  if (!st) return st.status();
-  if (calibration_valid(*st)) return {};
-  const double on_since = clock.now_s() - st->on_time_s;
+  if (calibration_valid(light)) return {};
+  const double on_since = clock.now_s() - light.on_time_s;
   if (on_stage_) on_stage_("calibrating");
   const double t0 = clock.now_s();
   auto here = motion_.positions();
@@ -201,7 +199,6 @@ hw::Status Scanner::ensure_calibration(ScanResult& r) {
 
 hw::Result<ScanSample> Scanner::measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r) {
   hw::Clock& clock = *d_.clock;
-  if (auto st = light_state(); !st) return st.fault();
   const double t0 = clock.now_s();
   std::vector<AxisValues> waypoints = motion_.trail();
   for (const PlannedPose& q : plan.poses) waypoints.push_back(q.pose.axes);
@@ -227,6 +224,13 @@ hw::Result<ScanSample> Scanner::measure_pose(const PlannedPose& p, const Plan& p
   return smp;
 }
 
+std::optional<Scanner::StepError> Scanner::ready_to_measure(ScanResult& r, const std::string& what) {
+  auto light = light_state();
+  if (!light) return StepError{light.status(), what};
+  if (auto s = ensure_calibration(r, *light); !s) return StepError{s, "white-tile calibration"};
+  return std::nullopt;
+}
+
 void Scanner::stage(const char* name) const {
   if (on_stage_) on_stage_(name);
 }
@@ -243,7 +247,7 @@ std::optional<Scanner::StepError> Scanner::measure_poses(const Plan& plan, const
       return StepError{hw::Fault{hw::FaultKind::stopped, "scan", "stopped before sample " + std::to_string(done + 1) + " of " +
                                                                      std::to_string(total)},
                        "scan"};
-    if (auto s = ensure_calibration(r); !s) return StepError{s, "white-tile calibration"};
+    if (auto e = ready_to_measure(r, "sample " + std::to_string(r.samples.size()))) return e;
     stage("measuring");
     // Through the plan's poses when the direct move is refused: after a resume the gantry starts from
     // home or the white tile, not from the tour's previous pose.
@@ -253,6 +257,7 @@ std::optional<Scanner::StepError> Scanner::measure_poses(const Plan& plan, const
     if (!smp && smp.status().fault().device == "measurement" && smp.status().fault().kind == hw::FaultKind::failed) {
       spdlog::warn("sample {}: {}; measuring it once more", p.index, smp.status().fault().describe());
       ++r.measurements_retried;
+      if (auto e = ready_to_measure(r, "sample " + std::to_string(r.samples.size()))) return e;
       smp = measure_pose(p, plan, r);
     }
     if (!smp) return StepError{smp.status(), "sample " + std::to_string(r.samples.size())};
@@ -273,7 +278,7 @@ std::optional<Scanner::StepError> Scanner::measure_again(const Plan& plan, const
       return StepError{hw::Fault{hw::FaultKind::stopped, "scan", "stopped before measuring sample " + std::to_string(p.index) +
                                                                      " once more"},
                        "scan"};
-    if (auto s = ensure_calibration(r); !s) return StepError{s, "white-tile calibration"};
+    if (auto e = ready_to_measure(r, "measuring sample " + std::to_string(p.index) + " once more")) return e;
     stage("measuring");
     auto smp = measure_pose(p, plan, r);
     if (!smp) return StepError{smp.status(), "measuring sample " + std::to_string(p.index) + " once more"};

@@ -9,6 +9,7 @@
 // bits 10 + 12 say homing attained, bit 13 a homing error. Halt is controlword bit 8.
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "drive_protocol.h"
@@ -53,7 +54,7 @@ class Cia402 final : public DriveProtocol {
   Cia402(ModbusLink& link, const RegisterMap& map) : link_(link), m_(map), c_(map.cia402) {}
 
   hw::Status enable() override {
-    mode_ = -1;
+    forget();
     const double end = hw::steady_now_s() + 3 * kHandshake_s;
     while (true) {
       auto sw = read(c_.statusword);
@@ -105,22 +106,24 @@ class Cia402 final : public DriveProtocol {
 
   hw::Status move(std::int32_t target, double speed_cps, double accel_cps2) override {
     if (auto s = set_mode(c_.mode_profile_position); !s) return s;
-    if (auto s = write_value(link_, m_.word_order, c_.target_position, static_cast<std::uint32_t>(target)); !s) return s;
-    if (auto s = write_value(link_, m_.word_order, c_.profile_velocity, scaled(speed_cps, m_.velocity_scale)); !s) return s;
+    if (auto s = write(c_.target_position, static_cast<std::uint32_t>(target)); !s) return s;
+    // 6081h, 6083h, 6084h keep their values (IEC 61800-7-201, profile position mode: a set-point
+    // takes the profile as it stands): written when they change, or after enable() or a failed write.
+    if (auto s = write_once(c_.profile_velocity, scaled(speed_cps, m_.velocity_scale), velocity_); !s) return s;
     const std::uint32_t a = scaled(accel_cps2, m_.acceleration_scale);
-    if (auto s = write_value(link_, m_.word_order, c_.profile_acceleration, a); !s) return s;
-    if (auto s = write_value(link_, m_.word_order, c_.profile_deceleration, a); !s) return s;
+    if (auto s = write_once(c_.profile_acceleration, a, acceleration_); !s) return s;
+    if (auto s = write_once(c_.profile_deceleration, a, deceleration_); !s) return s;
     return set_point(kEnable | kChangeImmediately);
   }
 
   hw::Status home(int direction, double speed_cps, double accel_cps2) override {
     if (auto s = set_mode(c_.mode_homing); !s) return s;
     const int method = direction < 0 ? c_.homing_method_negative : c_.homing_method_positive;
-    if (auto s = write_value(link_, m_.word_order, c_.homing_method, static_cast<std::uint32_t>(method)); !s) return s;
+    if (auto s = write(c_.homing_method, static_cast<std::uint32_t>(method)); !s) return s;
     if (c_.homing_speed.present())
-      if (auto s = write_value(link_, m_.word_order, c_.homing_speed, scaled(speed_cps, m_.velocity_scale)); !s) return s;
+      if (auto s = write(c_.homing_speed, scaled(speed_cps, m_.velocity_scale)); !s) return s;
     if (c_.homing_acceleration.present())
-      if (auto s = write_value(link_, m_.word_order, c_.homing_acceleration, scaled(accel_cps2, m_.acceleration_scale)); !s)
+      if (auto s = write(c_.homing_acceleration, scaled(accel_cps2, m_.acceleration_scale)); !s)
         return s;
     if (auto s = control(kEnable); !s) return s;
     return control(kEnable | kNewSetPoint);
@@ -154,16 +157,41 @@ class Cia402 final : public DriveProtocol {
     auto v = read(m_.alarm_code);
     return v ? v.value() : 0;
   }
-  hw::Status control(std::uint16_t cw) { return write_value(link_, m_.word_order, c_.controlword, cw); }
+  // What the drive holds is unknown after a failed write: every cached value is written again.
+  hw::Status write(const Register& r, std::uint32_t v) {
+    auto s = write_value(link_, m_.word_order, r, v);
+    if (!s) forget();
+    return s;
+  }
+  hw::Status write_once(const Register& r, std::uint32_t v, std::optional<std::uint32_t>& held) {
+    if (held == v) return {};
+    if (auto s = write(r, v); !s) return s;
+    held = v;
+    return {};
+  }
+  void forget() {
+    mode_ = -1;
+    control_.reset();
+    velocity_.reset();
+    acceleration_.reset();
+    deceleration_.reset();
+  }
+  hw::Status control(std::uint16_t cw) {
+    if (auto s = write(c_.controlword, cw); !s) return s;
+    control_ = cw;
+    return {};
+  }
   hw::Status set_mode(int mode) {
     if (mode_ == mode) return {};
-    if (auto s = write_value(link_, m_.word_order, c_.modes_of_operation, static_cast<std::uint32_t>(mode)); !s) return s;
+    if (auto s = write(c_.modes_of_operation, static_cast<std::uint32_t>(mode)); !s) return s;
     mode_ = mode;
     return {};
   }
-  // New set-point handshake: bit 4 up, wait for the acknowledge (statusword bit 12), bit 4 down.
+  // New set-point handshake: bit 4 up (from low: the controlword is written as `base` first unless
+  // it is already), wait for the acknowledge (statusword bit 12), bit 4 down.
   hw::Status set_point(std::uint16_t base) {
-    if (auto s = control(base); !s) return s;
+    if (control_ != base)
+      if (auto s = control(base); !s) return s;
     if (auto s = control(base | kNewSetPoint); !s) return s;
     const double end = hw::steady_now_s() + kHandshake_s;
     while (true) {
@@ -182,7 +210,10 @@ class Cia402 final : public DriveProtocol {
   ModbusLink& link_;
   const RegisterMap& m_;
   const Cia402Map& c_;
-  int mode_ = -1;  // the mode last written (-1: unknown, after enable())
+  // What this driver last wrote (unknown after enable() and a failed write): only changes are written.
+  int mode_ = -1;
+  std::optional<std::uint16_t> control_;
+  std::optional<std::uint32_t> velocity_, acceleration_, deceleration_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 // answering is reconnected with backoff within measurement.outage_budget_s (real time); a stop request
 // ends that wait at once.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,7 +64,8 @@ class MotionController {
   hw::Status recover(hw::Axis& axis, const hw::Fault& f, MotionReport* report);
   hw::Status reconnect(hw::Axis& axis, const hw::Fault& f, MotionReport* report);
   // The move itself, with fault recovery (paths of retries after a re-homing are not checked again).
-  hw::Status move_direct(const AxisValues& target, MotionReport* report);
+  // `from`: the positions just read (move_to's); read again on every retry.
+  hw::Status move_direct(const AxisValues& target, MotionReport* report, std::optional<AxisValues> from = std::nullopt);
   hw::Status home_axes(const std::vector<hw::Axis*>& axes);
   std::size_t index_of(const std::string& device) const;  // axes_.size() if no axis has that name
   std::vector<AxisValues> trail_;

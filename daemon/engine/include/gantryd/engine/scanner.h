@@ -93,11 +93,12 @@ class Scanner {
   hw::Status prepare(ScanResult& r, const ScanHooks& hooks);
   // Waits out the lamp's warm-up in steps, telling on_step and asking stop_requested between them.
   hw::Status warm_up(double warmup_s, Preparation& left, const ScanHooks& hooks);
-  hw::Status ensure_calibration(ScanResult& r);
+  // Calibrates on the white tile unless the calibration holds for the lamp as `light` reads it.
+  hw::Status ensure_calibration(ScanResult& r, const hw::LightState& light);
   // Whether the calibration holds for the lamp as it is: not too old, and the same switch-on.
   bool calibration_valid(const hw::LightState& light) const;
-  // One pose: light check, move (directly, or through the trail and the plan's poses when the direct
-  // move is refused), read back, measure, convert.
+  // One pose: move (directly, or through the trail and the plan's poses when the direct move is
+  // refused), read back, measure, convert. ready_to_measure() first.
   hw::Result<ScanSample> measure_pose(const PlannedPose& p, const Plan& plan, ScanResult& r);
   hw::Result<hw::LightState> light_state();
   // What ended a scan: the fault and the step it came in ("sample 3", "white-tile calibration").
@@ -105,6 +106,9 @@ class Scanner {
     hw::Status status;
     std::string what;
   };
+  // Before each pose, one reading of the light: a failed lamp ends the scan (as `what`), and its
+  // on-time says whether the white-tile calibration holds or is done again.
+  std::optional<StepError> ready_to_measure(ScanResult& r, const std::string& what);
   // Every pose not yet done, in the plan's order, until done or `enough`; `done` counts the samples.
   std::optional<StepError> measure_poses(const Plan& plan, const ScanHooks& hooks, ScanResult& r, int& done);
   // The poses `remeasure` names, once more each (attempt 2).
