@@ -75,6 +75,30 @@ struct PeerSet::Impl {
   std::deque<CameraConfig> cameras;
   std::vector<Entry> entries;
   std::vector<std::string> followed;  // axes of readback peers
+  std::map<std::string, std::unique_ptr<PtyPair>> ptys;  // started together, taken by their peers
+
+  // The pty pair of the peer `name`, started with the others (start_ptys()).
+  std::unique_ptr<PtyPair> take_pty(const std::string& name) {
+    auto it = ptys.find(name);
+    if (it == ptys.end()) return std::make_unique<PtyPair>(dir->path(), name);
+    auto p = std::move(it->second);
+    ptys.erase(it);
+    return p;
+  }
+
+  // socat takes about 20 ms to start: the pairs of the peers on a serial line (GRBL, the light, RTU
+  // drives) start together. The descriptions are only read here; each peer checks its own.
+  void start_ptys(const nlohmann::json& peers) {
+    auto text = [](const nlohmann::json& j, const char* key) {
+      return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
+    };
+    for (const auto& [name, spec] : peers.items()) {
+      const std::string kind = text(spec, "kind");
+      if (kind == "grbl" || kind == "light_controller" || (kind == "modbus_drive" && text(spec, "transport") == "rtu"))
+        ptys[name] = std::make_unique<PtyPair>(dir->path(), name, false);
+    }
+    for (auto& [name, pty] : ptys) pty->ready();
+  }
 
   // The peers stop together: each waits for its own thread's next poll (the fake camera's 100 ms
   // cycle the longest), so one after another would add their waits up.
@@ -148,7 +172,7 @@ struct PeerSet::Impl {
       e.server = std::make_unique<ModbusServer>(TcpListen{}, slave, e.drive);
     } else {
       const auto line = drivers::config::parse_rtu(b.child("rtu"));
-      e.pty = std::make_unique<PtyPair>(dir->path(), a.name);
+      e.pty = take_pty(a.name);
       e.server = std::make_unique<ModbusServer>(SerialDevice{e.pty->peer().string(), line.baud, line.parity, line.data_bits, line.stop_bits},
                                                 slave, e.drive);
     }
@@ -194,7 +218,7 @@ struct PeerSet::Impl {
       entries.push_back(std::move(e));
       return;
     }
-    e.pty = std::make_unique<PtyPair>(dir->path(), controller);
+    e.pty = take_pty(controller);
     e.grbl = std::make_unique<GrblPeer>(e.pty->peer().string(), served, options);
     e.grbl->start();
     e.endpoint = e.pty->device().string();
@@ -216,7 +240,7 @@ struct PeerSet::Impl {
       entries.push_back(std::move(e));
       return;
     }
-    e.pty = std::make_unique<PtyPair>(dir->path(), "light");
+    e.pty = take_pty("light");
     e.light = std::make_unique<LightPeer>(e.pty->peer().string(), e.lamp);
     e.light->start();
     e.endpoint = e.pty->device().string();
@@ -269,7 +293,10 @@ PeerSet::PeerSet(const GantryConfig& config, std::shared_ptr<const brdf::Materia
   world_ = std::make_shared<SimWorld>(config, std::move(truth), std::move(physics));
   if (!(world_->settings().time_scale > 0))
     ConfigNode(config.raw, config.file).child("simulation").fail("time_scale", "must be above 0 when protocol peers serve the simulation (they run on their own threads)");
-  if (start) impl_->dir = std::make_unique<TempDir>("gantry-peers");
+  if (start) {
+    impl_->dir = std::make_unique<TempDir>("gantry-peers");
+    impl_->start_ptys(peers.json());
+  }
   auto need = [&](const std::string& name) {
     if (!peers.has(name)) peers.fail(name, "missing: every device needs a peer when /simulation/peers is given");
   };

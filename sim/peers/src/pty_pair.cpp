@@ -14,7 +14,7 @@
 
 namespace gantry::sim::peers {
 
-PtyPair::PtyPair(const std::filesystem::path& dir, const std::string& name)
+PtyPair::PtyPair(const std::filesystem::path& dir, const std::string& name, bool wait)
     : device_(dir / name), peer_(dir / (name + ".peer")) {
   const std::string a = "pty,rawer,echo=0,link=" + device_.string();
   const std::string b = "pty,rawer,echo=0,link=" + peer_.string();
@@ -33,6 +33,11 @@ PtyPair::PtyPair(const std::filesystem::path& dir, const std::string& name)
     execlp("socat", "socat", a.c_str(), b.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  if (wait) ready();
+}
+
+void PtyPair::ready() {
+  if (pid_ < 0) throw std::runtime_error("socat for " + device_.string() + " is not running");
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (!(std::filesystem::exists(device_) && std::filesystem::exists(peer_))) {
     int status = 0;

@@ -10,8 +10,11 @@ namespace gantry::sim::peers {
 
 class PtyPair {
  public:
-  // Starts socat and waits (at most 5 s) for both ends; throws std::runtime_error saying why not.
-  PtyPair(const std::filesystem::path& dir, const std::string& name);
+  // Starts socat and, unless `wait` is false, waits (at most 5 s) for both ends; throws
+  // std::runtime_error saying why not. socat takes about 20 ms to start: pairs made with `wait`
+  // false start together, and each is ready() before either end is opened.
+  PtyPair(const std::filesystem::path& dir, const std::string& name, bool wait = true);
+  void ready();  // waits for both ends as the constructor does
   ~PtyPair();
   PtyPair(const PtyPair&) = delete;
   PtyPair& operator=(const PtyPair&) = delete;
