@@ -293,6 +293,7 @@ class CappedWhenLit final : public gantry::hw::Camera {
     return black;
   }
   gantry::hw::Result<gantry::hw::CameraStats> stats() override { return c_->stats(); }
+  gantry::hw::Status standby() override { return c_->standby(); }
 
  private:
   std::unique_ptr<gantry::hw::Camera> c_;

@@ -124,6 +124,32 @@ TEST_CASE("aravis: a region inside the camera's window is cut from its frames, t
   CHECK(r.peer.window() == hw::Region{0, 0, 96, 96});
 }
 
+TEST_CASE("aravis: standby stops the camera's acquisition, the next trigger starts it again with the settings kept", "[camera][gige][loopback]") {
+  GigeRig r;
+  REQUIRE(r.cam->connect());
+  CHECK(r.cam->standby());  // nothing streams yet: nothing to stop
+  const hw::Region want{64, 32, 64, 32};
+  REQUIRE(r.cam->set_pixel_format(hw::PixelFormat::mono12));
+  REQUIRE(r.cam->set_region(want));
+  REQUIRE(r.cam->set_exposure_us(100));
+  auto grab = [&] {
+    REQUIRE(r.cam->trigger());
+    const auto f = r.cam->grab(2.0);
+    REQUIRE(f);
+    CHECK(f->region == want);
+    CHECK(f->exposure_us == Approx(100));
+    return f->id;
+  };
+  const auto first = grab();
+  CHECK(r.peer.acquiring());
+  REQUIRE(r.cam->standby());
+  CHECK(!r.peer.acquiring());
+  CHECK(r.cam->standby());  // twice is once
+  CHECK(grab() > first);
+  CHECK(r.peer.acquiring());
+  CHECK(r.cam->stats()->dropped == 0);
+}
+
 TEST_CASE("aravis: without a margin the window is the region asked for, and only a quarter smaller is cut", "[camera][gige][loopback]") {
   GigeRig r;
   REQUIRE(r.cam->connect());

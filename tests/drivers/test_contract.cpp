@@ -227,6 +227,14 @@ TEMPLATE_TEST_CASE("camera contract: validated settings with value and bound, gr
     CHECK(fr->id > last);
     last = fr->id;
   }
+  // Standby between scans; the next trigger gives a frame as before.
+  REQUIRE(c.standby());
+  REQUIRE(c.trigger());
+  const auto woken = c.grab(2.0);
+  REQUIRE(woken);
+  CHECK(woken->region == r);
+  CHECK(woken->id > last);
+  last = woken->id;
   // A frame lost in transport: the grab fails in bounded time and the loss is counted.
   const auto before = c.stats().value();
   f.drop_frames(true);

@@ -301,6 +301,9 @@ ScanResult Scanner::run(const Plan& plan, const ScanHooks& hooks) {
   auto finish = [&] {
     motion_.set_stop_request({});
     on_stage_ = {};
+    // The camera streams only while a scan measures: between scans nothing holds the link or the
+    // camera busy (the simulation's GigE camera spends a fifth of a core while it streams).
+    if (const auto s = d_.camera->standby(); !s) spdlog::warn("after the scan: camera: {}", s.fault().describe());
     r.total_s = clock.now_s() - start;
     r.homing_runs = motion_.homing_runs() - homing_runs;
     r.frames_retried = measurer_.frames_retried();

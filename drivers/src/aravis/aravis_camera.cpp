@@ -216,6 +216,13 @@ class AravisCamera final : public hw::Camera {
     }
   }
 
+  hw::Status standby() override {
+    std::lock_guard lock(mutex_);
+    if (!cam_ || !stream_) return {};
+    if (const auto m = stop_stream()) return lost("stopping acquisition: " + *m);
+    return {};
+  }
+
   // From the copy published after every grab: never waits for a grab in progress (the service's
   // status asks while a scan runs).
   hw::Result<hw::CameraStats> stats() override {
@@ -383,15 +390,17 @@ class AravisCamera final : public hw::Camera {
     return {};
   }
 
-  void stop_stream() {
-    if (!stream_) return;
+  // What failed in AcquisitionStop, if anything; the stream is let go either way.
+  std::optional<std::string> stop_stream() {
+    if (!stream_) return std::nullopt;
     stats_ = with_stream(stats_);  // the packet counts of this stream are kept
     primed_ = {0, 0, 0, 0};
     GError* e = nullptr;
     if (cam_) arv_camera_stop_acquisition(cam_, &e);
-    take(e);
+    auto failed = take(e);
     g_clear_object(&stream_);
     triggered_ = false;
+    return failed;
   }
 
   void drop() {

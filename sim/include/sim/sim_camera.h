@@ -37,6 +37,7 @@ class SimCamera final : public hw::Camera {
   hw::Status set_region(const Region& r) override;
   hw::Status set_pixel_format(hw::PixelFormat f) override;
   hw::Status trigger() override;
+  hw::Status standby() override { return {}; }  // it renders on demand: nothing streams
   hw::Result<hw::Frame> grab(double timeout_s) override;
   hw::Result<hw::CameraStats> stats() override;
 

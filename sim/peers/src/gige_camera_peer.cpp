@@ -152,6 +152,10 @@ void GigeCameraPeer::set_lost_packet_ratio(double ratio) {
 
 long GigeCameraPeer::frames() const { return impl_->frames.load(); }
 
+bool GigeCameraPeer::acquiring() const {
+  return impl_->gv && arv_fake_camera_get_acquisition_status(arv_gv_fake_camera_get_fake_camera(impl_->gv)) != 0;
+}
+
 hw::Region GigeCameraPeer::window() const {
   if (!impl_->gv) return {};
   ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(impl_->gv);

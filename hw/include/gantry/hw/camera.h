@@ -79,6 +79,9 @@ class Camera {
   // The frame of the last trigger, or a timeout fault after `timeout_s` (gantry time).
   virtual Result<Frame> grab(double timeout_s) = 0;
   virtual Result<CameraStats> stats() = 0;
+  // No frame is wanted for a while (a scan has ended): a camera that streams stops its stream
+  // (GenICam SFNC AcquisitionStop); the settings stay and the next trigger() starts it again.
+  virtual Status standby() = 0;
 };
 
 }  // namespace gantry::hw

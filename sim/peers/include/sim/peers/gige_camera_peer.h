@@ -3,7 +3,7 @@
 // this process, speaking GVCP/GVSP, its image filled by the simulated camera's sensor model from the
 // simulated world at the moment of the exposure. Its GenICam description is Aravis's own with the
 // 12- and 16-bit formats (Mono12, BayerRG12, BayerRG16) added to PixelFormat, its sensor size that of
-// the configured camera, and its trigger polled at 1 kHz. Only one can run per address (GVCP port 3956).
+// the configured camera, and a software trigger served at the next tick of a 200 Hz clock. Only one can run per address (GVCP port 3956).
 // The fake camera answers GVCP on the thread that fills the image, so a fill longer than the 3 s
 // heartbeat timeout drops the controller and stops the stream (a real camera answers during readout):
 // a fill over 1 s is reported on standard error, once.
@@ -36,6 +36,8 @@ class GigeCameraPeer {
   long frames() const;
   // The window the camera's registers hold (OffsetX, OffsetY, Width, Height), as a controller set it.
   hw::Region window() const;
+  // Whether a controller has started acquisition (AcquisitionStart) and not stopped it.
+  bool acquiring() const;
 
  private:
   struct Impl;
