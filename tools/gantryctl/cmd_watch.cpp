@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <optional>
+#include <utility>
 
 #include "commands.h"
 #include "follow.h"
@@ -20,15 +22,16 @@ cli::Subcommand watch_command(Globals& g) {
                 else
                   throw CallError(kConflict, "nothing to watch: no scan is running or queued (`gantryctl history` lists past scans)");
               }
+              std::optional<nlohmann::json> first;
               if (!g.json) {
-                const nlohmann::json rec = g.api().get(kApi + "/scans/" + url_encode(scan));
+                const nlohmann::json& rec = first.emplace(g.api().get(kApi + "/scans/" + url_encode(scan)));
                 std::string where = text(rec, "state");
                 if (const auto at = queue_position(rec)) where += ", position " + std::to_string(*at);
                 std::printf("watching scan %s (%s): %s\n", scan.c_str(), text(rec, "name").c_str(), where.c_str());
                 if (const auto hold = queue_hold(rec)) std::printf("held: %s\n", hold->c_str());
                 std::fflush(stdout);
               }
-              const nlohmann::json rec = wait_for_scan(g.api(), url_encode(scan), std::nullopt, g.json);
+              const nlohmann::json rec = wait_for_scan(g.api(), url_encode(scan), std::nullopt, g.json, kInterrupted, std::move(first));
               if (g.json) print(rec);
               else summary(rec);
               return exit_for_status(rec.value("state", std::string()));

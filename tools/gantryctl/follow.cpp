@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <thread>
+#include <utility>
 
 #include "gantryd/formats/scan_state.h"
 
@@ -115,14 +116,14 @@ int exit_for_status(const std::string& s) {
 }
 
 nlohmann::json wait_for_scan(ApiClient& api, const std::string& id, std::optional<std::uint64_t> after_seq, bool json,
-                             int interrupt_exit) {
+                             int interrupt_exit, std::optional<nlohmann::json> first) {
   const bool tty = ::isatty(2);
   say_on_interrupt(id, interrupt_exit);
   std::string last_stage, said;
   int last_done = -1;
   bool drawn = false;
   while (true) {
-    nlohmann::json rec = api.get("/api/v1/scans/" + id);
+    nlohmann::json rec = first ? *std::exchange(first, std::nullopt) : api.get("/api/v1/scans/" + id);
     const std::string state = rec.value("state", std::string());
     if (terminal(state)) {
       if (!json && tty && drawn) std::fprintf(stderr, "\n");

@@ -13,10 +13,12 @@
 namespace gantryctl {
 
 // Waits until scan `id` ends (events after `after_seq`, else after the record's own event_seq, and
-// polling when the stream breaks); returns its record (GET /api/v1/scans/ID). Ctrl-C meanwhile ends
-// gantryctl with `interrupt_exit` and a sentence: the scan goes on, and `gantryctl watch ID` follows it.
+// polling when the stream breaks); returns its record (GET /api/v1/scans/ID). `first`: the record
+// just read by the caller, taken for the first look instead of reading it again. Ctrl-C meanwhile
+// ends gantryctl with `interrupt_exit` and a sentence: the scan goes on, and `gantryctl watch ID`
+// follows it.
 nlohmann::json wait_for_scan(ApiClient& api, const std::string& id, std::optional<std::uint64_t> after_seq, bool json,
-                             int interrupt_exit = kInterrupted);
+                             int interrupt_exit = kInterrupted, std::optional<nlohmann::json> first = std::nullopt);
 // The exit code of a scan's final status: complete 0, failed 1, aborted/stopped/interrupted/cancelled 5.
 int exit_for_status(const std::string& status);
 bool terminal(const std::string& status);
