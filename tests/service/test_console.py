@@ -89,9 +89,12 @@ def test_pages_and_a_scan(drv):
         wait(drv, lambda x: "sample " in text(x, "live-samples") and text(x, "live-stage") in ("measuring", "calibrating", "preparing"),
              "the live page shows the stage and sample k of n")
         wait(drv, lambda x: len(x.find_elements(By.CSS_SELECTOR, "#samples-table tr.sample-row")) >= 1, "samples appear as they are measured")
+        # A row on the page stays the same element while later samples come (appended, not redrawn).
+        drv.execute_script("arguments[0].dataset.kept = 'yes'", drv.find_element(By.CSS_SELECTOR, "#samples-table tr.sample-row"))
         wait(drv, lambda x: text(x, "live-stage") == "complete", "the live page follows the scan to complete", timeout=180)
         rows = drv.find_elements(By.CSS_SELECTOR, "#samples-table tr.sample-row")
         check(len(rows) >= 8, "the live page lists every sample measured (%d of 8)" % len(rows))
+        check(rows[0].get_attribute("data-kept") == "yes", "the first sample's row was kept while the others were appended")
         check(len(drv.find_elements(By.CSS_SELECTOR, "#samples-chart circle")) >= 8 * 3, "the samples' chart has R, G, B points")
         check(text(drv, "live-samples") == "sample 8 of 8", "the live page ends at sample 8 of 8 (%s)" % text(drv, "live-samples"))
 

@@ -260,7 +260,12 @@ async function loadJournal(scan) {
     }
     const live = console_.live;
     if (live && live.scan === scan && live.samples.length < samples.length) {
-      live.samples = samples;
+      // The samples the events brought are the journal's first ones when the page followed the scan
+      // from its start: the rest is appended (the rows shown stay); otherwise the journal's list
+      // replaces them.
+      const same = (a, b) => a.index === b.index && (a.attempt || 1) === (b.attempt || 1);
+      if (live.samples.every((x, i) => same(x, samples[i]))) live.samples.push(...samples.slice(live.samples.length));
+      else live.samples = samples;
       renderLiveScan();
     }
   } catch (e) { /* the next events fill in */ }
@@ -360,6 +365,7 @@ function renderLiveScan() {
   const fraction = total ? Math.min(1, done / total) : 0;
   const bar = el("div", { class: "bar" }, el("div", {}));
   bar.firstChild.style.width = (100 * fraction).toFixed(1) + "%";
+  const view = liveSamplesView(live, total);
   body.replaceChildren(
     el("dl", { class: "facts" },
        el("dt", {}, "scan"), el("dd", {}, el("a", { href: "#/scan/" + encodeURIComponent(live.scan), id: "live-scan-id" }, live.scan),
@@ -374,45 +380,85 @@ function renderLiveScan() {
        el("button", { type: "button", id: "pause", disabled: !(running && s.state === "running"), onclick: () => control("/pause") }, "Pause"),
        el("button", { type: "button", id: "resume", disabled: !(running && s.state === "paused"), onclick: () => control("/resume") }, "Resume"),
        el("button", { type: "button", id: "abort", disabled: !running, onclick: () => control("/abort") }, "Abort")),
-    samplesChart(live.samples),
-    samplesTable(live.samples),
+    view.chart,
+    view.table,
   );
 }
 
-// The samples' reflectance (R, G, B, log scale) against their order.
-function samplesChart(samples) {
-  const W = 640, H = 180, L = 48, B = 24;
+// The samples' reflectance (R, G, B, log scale) against their order: whole decades around the
+// values, `n` places along the axis (at least the plan's samples, so that the scale holds as they come).
+function chartScale(samples, n) {
   const vals = samples.flatMap((s) => s.rgb.filter((v) => v > 0));
+  if (!vals.length) return { lo: 0, hi: 0, n, empty: true };
+  const lo = Math.floor(Math.log10(Math.min(...vals)));
+  return { lo, hi: Math.max(lo + 1, Math.ceil(Math.log10(Math.max(...vals)))), n: Math.max(n, 2), empty: false };
+}
+
+const CHART = { W: 640, H: 180, L: 48, B: 24 };
+
+function chartFrame(scale) {
+  const { W, H, L } = CHART;
   const root = svg("svg", { width: W, height: H, id: "samples-chart", role: "img", "aria-label": "measured reflectance per sample" });
-  if (!vals.length) return root;
-  const lo = Math.floor(Math.log10(Math.min(...vals))), hi = Math.max(lo + 1, Math.ceil(Math.log10(Math.max(...vals))));
-  const n = Math.max(samples.length, 2);
-  const x = (i) => L + (i / (n - 1)) * (W - L - 10);
-  const y = (v) => H - B - ((Math.log10(v) - lo) / (hi - lo)) * (H - B - 10);
-  for (let e = lo; e <= hi; ++e) {
-    root.append(svg("line", { x1: L, x2: W - 10, y1: y(10 ** e), y2: y(10 ** e), stroke: "#e3e6ea" }),
-                svg("text", { x: 4, y: y(10 ** e) + 4 }, "1e" + e));
+  if (scale.empty) return root;
+  for (let e = scale.lo; e <= scale.hi; ++e) {
+    const y = chartY(scale, 10 ** e);
+    root.append(svg("line", { x1: L, x2: W - 10, y1: y, y2: y, stroke: "#e3e6ea" }), svg("text", { x: 4, y: y + 4 }, "1e" + e));
   }
   root.append(svg("text", { x: L, y: H - 6 }, "sample (in measured order)"), svg("text", { x: W - 200, y: 12 }, "reflectance [1/sr], R G B"));
-  const colours = ["#d0021b", "#1b7f3b", "#1a56db"];
-  samples.forEach((s, i) => s.rgb.forEach((v, c) => {
-    if (v > 0) root.append(svg("circle", { cx: x(i) + (c - 1) * 2, cy: y(v), r: 3, fill: colours[c] }));
-  }));
   return root;
 }
 
-function samplesTable(samples) {
-  const rows = samples.map((s, i) => {
-    const d = s.planned_direction || {};
-    return el("tr", { class: "sample-row" }, el("td", { class: "num" }, i + 1), el("td", { class: "num" }, s.index),
-              el("td", { class: "num" }, fmt(d.theta_h_deg, 1)), el("td", { class: "num" }, fmt(d.theta_d_deg, 1)), el("td", { class: "num" }, fmt(d.phi_d_deg, 1)),
-              s.rgb.map((v) => el("td", { class: "num" }, fmt(v, 4))), el("td", {}, s.attempt === 2 ? "measured again" : ""));
-  });
-  return el("table", { id: "samples-table" },
-            el("thead", {}, el("tr", {}, el("th", { class: "num" }, "#"), el("th", { class: "num" }, "pose"), el("th", { class: "num" }, "θh°"),
-                               el("th", { class: "num" }, "θd°"), el("th", { class: "num" }, "φd°"), el("th", { class: "num" }, "R"),
-                               el("th", { class: "num" }, "G"), el("th", { class: "num" }, "B"), el("th", {}, ""))),
-            el("tbody", {}, rows));
+function chartY(scale, v) {
+  const { H, B } = CHART;
+  return H - B - ((Math.log10(v) - scale.lo) / (scale.hi - scale.lo)) * (H - B - 10);
+}
+
+function chartPoints(root, scale, samples, from) {
+  const { W, L } = CHART;
+  const colours = ["#d0021b", "#1b7f3b", "#1a56db"];
+  for (let i = from; i < samples.length; ++i) {
+    const x = L + (i / (scale.n - 1)) * (W - L - 10);
+    samples[i].rgb.forEach((v, c) => {
+      if (v > 0) root.append(svg("circle", { cx: x + (c - 1) * 2, cy: chartY(scale, v), r: 3, fill: colours[c] }));
+    });
+  }
+}
+
+function sampleRow(s, i) {
+  const d = s.planned_direction || {};
+  return el("tr", { class: "sample-row" }, el("td", { class: "num" }, i + 1), el("td", { class: "num" }, s.index),
+            el("td", { class: "num" }, fmt(d.theta_h_deg, 1)), el("td", { class: "num" }, fmt(d.theta_d_deg, 1)), el("td", { class: "num" }, fmt(d.phi_d_deg, 1)),
+            s.rgb.map((v) => el("td", { class: "num" }, fmt(v, 4))), el("td", {}, s.attempt === 2 ? "measured again" : ""));
+}
+
+function samplesTable() {
+  const tbody = el("tbody", {});
+  const table = el("table", { id: "samples-table" },
+                   el("thead", {}, el("tr", {}, el("th", { class: "num" }, "#"), el("th", { class: "num" }, "pose"), el("th", { class: "num" }, "θh°"),
+                                      el("th", { class: "num" }, "θd°"), el("th", { class: "num" }, "φd°"), el("th", { class: "num" }, "R"),
+                                      el("th", { class: "num" }, "G"), el("th", { class: "num" }, "B"), el("th", {}, ""))),
+                   tbody);
+  return { table, tbody };
+}
+
+// The live scan's chart and table, kept between events: a new sample appends its row and points (a
+// scan of thousands of samples costs each event one row, not the whole table); they are drawn anew
+// only when the journal's samples replace the list or the chart's scale has to change.
+function liveSamplesView(live, total) {
+  const scale = chartScale(live.samples, Math.max(total, live.samples.length));
+  let v = live.view;
+  const same = (a, b) => a.lo === b.lo && a.hi === b.hi && a.n === b.n && a.empty === b.empty;
+  if (!v || v.samples !== live.samples) {
+    v = live.view = { samples: live.samples, ...samplesTable(), rows: 0, chart: chartFrame(scale), scale, points: 0 };
+  } else if (!same(v.scale, scale)) {
+    v.chart = chartFrame(scale);
+    v.scale = scale;
+    v.points = 0;
+  }
+  for (; v.rows < live.samples.length; ++v.rows) v.tbody.append(sampleRow(live.samples[v.rows], v.rows));
+  if (!scale.empty) chartPoints(v.chart, scale, live.samples, v.points);
+  v.points = live.samples.length;
+  return v;
 }
 
 // ---------- history ----------
