@@ -189,7 +189,7 @@ const std::vector<std::array<float, 3>>& SimWorld::radiance(const Region& r) {
     for (int x = 0; x < r.width; ++x) {
       std::array<double, 3> L{0, 0, 0};
       const int px = r.x + x, py = r.y + y;
-      const int q = px >= exact.x && px < exact.x + exact.width && py >= exact.y && py < exact.y + exact.height ? 1 : 0;
+      const int q = exact.contains(px, py) ? 1 : 0;
       const auto& sources = sources_of[q];
       const auto& apertures = apertures_of[q];
       const double weight = weight_of[q];

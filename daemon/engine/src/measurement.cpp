@@ -109,7 +109,7 @@ hw::Status Measurer::measure_dark() {
 
 std::size_t Measurer::dark_index(int u, int v) const {
   const Region& w = dark_window_;
-  if (u < w.x || v < w.y || u >= w.x + w.width || v >= w.y + w.height) return dark_offset_.size() - 1;
+  if (!w.contains(u, v)) return dark_offset_.size() - 1;
   return static_cast<std::size_t>(v - w.y) * w.width + (u - w.x);
 }
 

@@ -15,6 +15,7 @@ namespace gantry::hw {
 struct Region {  // a sensor window, as GigE Vision's OffsetX/OffsetY/Width/Height [pixels]
   int x = 0, y = 0, width = 0, height = 0;
   bool operator==(const Region&) const = default;
+  bool contains(int px, int py) const { return px >= x && py >= y && px < x + width && py < y + height; }
 };
 
 enum class PixelFormat { mono8, mono12, mono16, bayer_rg8, bayer_rg12, bayer_rg16 };
